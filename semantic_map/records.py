@@ -13,7 +13,7 @@ from types import MappingProxyType
 
 from .errors import InputError
 
-__all__ = ["Detection", "Group", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
+__all__ = ["Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
 
 Vec3 = tuple[float, float, float]
 
@@ -116,3 +116,28 @@ class PlaceEstimate:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "posterior", _frozen_mapping(self.posterior))
+
+
+@dataclass(frozen=True, slots=True)
+class LabelledObject:
+    """A ground-truth object of a place dataset: its true group (None: free-standing) and concept."""
+
+    id: int
+    label: str
+    position: Vec3
+    group: int | None
+    concept: str | None
+
+
+@dataclass(frozen=True, slots=True)
+class LabelledPlace:
+    """A ground-truth place (a room) of a dataset, objects in their fixed, recorded order.
+
+    ``polygon_xy`` is the room outline in the map frame (metres), counter-clockwise, when known.
+    """
+
+    place_id: str
+    place_type: str
+    split: str  # "train" (train and test) or "test" (test only)
+    objects: tuple[LabelledObject, ...]
+    polygon_xy: tuple[tuple[float, float], ...] | None = None

@@ -1,0 +1,71 @@
+"""The ``semantic-map`` command.
+
+Each command module owns its subcommands and exposes ``register(top, groups)``: ``top`` is the
+top-level subparsers object (for ``replay``, ``query`` ...), ``groups`` maps the group commands
+``train``, ``evaluate`` and ``simulate`` to their subparsers. A handler is set with
+``parser.set_defaults(func=handler)`` and returns the exit code. Command modules import heavy
+dependencies (rosbags, mujoco, open3d, matplotlib) inside their handlers, so ``--help`` stays fast.
+
+Bad input: a :class:`~semantic_map.errors.SemanticMapError` (or a missing file) prints ``error: ...``
+and exits 2 — never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+from collections.abc import Sequence
+
+from ..errors import SemanticMapError
+
+__all__ = ["build_parser", "main"]
+
+COMMAND_MODULES: tuple[str, ...] = ("semantic_map.cli.places",)
+GROUPS: dict[str, str] = {
+    "train": "train a model from a dataset",
+    "evaluate": "evaluate on a dataset or protocol",
+    "simulate": "generate data in a MuJoCo world",
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        sys.stderr.write(f"error: {message}\n")
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="semantic-map", description="Semantic maps for mobile robots.")
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output (-vv: debug)")
+    top = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    top.required = True
+    groups = {}
+    for name, help_text in GROUPS.items():
+        p = top.add_parser(name, help=help_text)
+        sub = p.add_subparsers(dest=f"{name}_what", metavar="WHAT", parser_class=_Parser)
+        sub.required = True
+        groups[name] = sub
+    for module in COMMAND_MODULES:
+        importlib.import_module(module).register(top, groups)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    level = logging.WARNING - 10 * min(int(args.verbose), 2)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(args.func(args))
+    except SemanticMapError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+        sys.stderr.write(f"error: {exc.strerror}: {exc.filename}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("error: interrupted\n")
+        return 130
