@@ -7,7 +7,6 @@ import os
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import IO
 
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text"]
 
@@ -38,14 +37,13 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
                 tmp.unlink()
 
 
-def _write(target: str | os.PathLike[str], mode: str, data: str | bytes) -> None:
+def _write(target: str | os.PathLike[str], data: bytes) -> None:
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
-        f: IO[str] | IO[bytes]
-        with os.fdopen(fd, mode, **({"encoding": "utf-8"} if "b" not in mode else {})) as f:
-            f.write(data)  # type: ignore[arg-type]
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp_name, target)
@@ -57,9 +55,9 @@ def _write(target: str | os.PathLike[str], mode: str, data: str | bytes) -> None
 
 def atomic_write_text(target: str | os.PathLike[str], text: str) -> None:
     """Write ``text`` (UTF-8) to ``target`` atomically."""
-    _write(target, "w", text)
+    _write(target, text.encode("utf-8"))
 
 
 def atomic_write_bytes(target: str | os.PathLike[str], data: bytes) -> None:
     """Write ``data`` to ``target`` atomically."""
-    _write(target, "wb", data)
+    _write(target, data)

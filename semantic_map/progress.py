@@ -63,7 +63,7 @@ class Progress:
         rate = self.count / elapsed
         if self.total:
             frac = min(self.count / self.total, 1.0)
-            filled = int(round(24 * frac))
+            filled = round(24 * frac)
             left = (self.total - self.count) / rate if rate > 0 else float("inf")
             eta = f"{left:5.0f}s left" if left != float("inf") else "  ?s left"
             text = (

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 from types import MappingProxyType
 
 from .errors import InputError
@@ -32,7 +32,7 @@ def _frozen_mapping(value: Mapping[str, float]) -> Mapping[str, float]:
     return MappingProxyType({str(k): float(v) for k, v in value.items()})
 
 
-class Outcome(str, Enum):
+class Outcome(StrEnum):
     """Outcome of classifying a group (or a place) with one-vs-rest concept models."""
 
     CLASSIFIED = "classified"  # exactly one concept accepted

@@ -1,0 +1,195 @@
+"""Model files: both variants (distinctiveness-only, constrained) of both layers, with provenance.
+
+File format ``semantic_map.models/1`` (JSON)::
+
+    {"format": "semantic_map.models/1", "library_version", "vocabulary_digest", "default_variant",
+     "provenance": {"command", "data": {"digest", "places": [...], "n_group_exemplars"}, "parameters"},
+     "variants": {"constrained": {"concepts": <model>, "places": <model>}, "distinctiveness": {...}}}
+
+where <model> is :meth:`ConceptModel.to_dict` (hyperparameters and sufficient statistics).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from .._version import __version__
+from ..atomic import atomic_write_text
+from ..errors import DataFormatError, ModelError
+from ..records import LabelledPlace
+from ..vocabulary import PlacesVocabulary, load_places_vocabulary
+from .model import ConceptModel
+from .training import TrainParams, group_exemplars, train_layers
+
+__all__ = [
+    "MODELS_FORMAT",
+    "VARIANTS",
+    "ModelBundle",
+    "ModelSet",
+    "data_digest",
+    "load_model_set",
+    "load_models",
+    "shipped_models_path",
+    "train_model_set",
+]
+
+MODELS_FORMAT = "semantic_map.models/1"
+VARIANTS = ("distinctiveness", "constrained")
+
+
+@dataclass(frozen=True)
+class ModelBundle:
+    """One variant: the concept layer (object types -> concepts) and the place layer (concepts -> types)."""
+
+    concepts: ConceptModel
+    places: ConceptModel
+    variant: str
+    vocabulary_digest: str
+
+
+@dataclass(frozen=True)
+class ModelSet:
+    """What a model file holds: every variant, and where it came from."""
+
+    variants: dict[str, ModelBundle]
+    vocabulary_digest: str
+    default_variant: str = "constrained"
+    provenance: dict[str, Any] = field(default_factory=dict)
+
+    def bundle(self, variant: str | None = None) -> ModelBundle:
+        name = variant or self.default_variant
+        if name not in self.variants:
+            raise ModelError(f"model variant {name!r} not in this file; it has {sorted(self.variants)}")
+        return self.variants[name]
+
+    def to_json(self) -> str:
+        doc = {
+            "format": MODELS_FORMAT,
+            "library_version": __version__,
+            "vocabulary_digest": self.vocabulary_digest,
+            "default_variant": self.default_variant,
+            "provenance": self.provenance,
+            "variants": {
+                name: {"concepts": b.concepts.to_dict(), "places": b.places.to_dict()}
+                for name, b in sorted(self.variants.items())
+            },
+        }
+        return json.dumps(doc, indent=1, sort_keys=True) + "\n"
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the model file atomically."""
+        atomic_write_text(path, self.to_json())
+
+    @classmethod
+    def from_json(
+        cls, text: str, source: str = "<models>", vocab: PlacesVocabulary | None = None
+    ) -> ModelSet:
+        vocab = vocab or load_places_vocabulary()
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise DataFormatError(source, "<document>", f"not JSON ({exc}); is this a model file?") from exc
+        if not isinstance(doc, dict):
+            raise DataFormatError(source, "<document>", "expected a JSON object")
+        if doc.get("format") != MODELS_FORMAT:
+            raise DataFormatError(
+                source, "format", f"expected {MODELS_FORMAT!r}, got {doc.get('format')!r}; retrain the model"
+            )
+        for key in ("vocabulary_digest", "variants", "default_variant"):
+            if key not in doc:
+                raise DataFormatError(source, key, "missing")
+        if doc["vocabulary_digest"] != vocab.digest:
+            raise DataFormatError(
+                source,
+                "vocabulary_digest",
+                f"the model was trained on another vocabulary ({doc['vocabulary_digest']}, this package has "
+                f"{vocab.digest}); retrain it with `semantic-map train places`",
+            )
+        variants: dict[str, ModelBundle] = {}
+        for name, layers in doc["variants"].items():
+            models = {}
+            for layer, classes, features in (
+                ("concepts", vocab.concepts, vocab.object_types),
+                ("places", vocab.place_types, vocab.concepts),
+            ):
+                where = f"variants.{name}.{layer}"
+                try:
+                    model = ConceptModel.from_dict(layers[layer])
+                except (KeyError, TypeError) as exc:
+                    raise DataFormatError(source, f"{where}.{exc.args[0] if exc.args else ''}", "missing") from exc
+                except (ValueError, ModelError) as exc:
+                    raise DataFormatError(source, where, str(exc)) from exc
+                if model.classes_ != classes or model.feature_names_ != features:
+                    raise DataFormatError(source, where, "classes/features differ from the vocabulary")
+                models[layer] = model
+            variants[name] = ModelBundle(models["concepts"], models["places"], name, vocab.digest)
+        if doc["default_variant"] not in variants:
+            raise DataFormatError(source, "default_variant", f"{doc['default_variant']!r} is not a variant")
+        return cls(variants, vocab.digest, doc["default_variant"], dict(doc.get("provenance", {})))
+
+
+def data_digest(places: Sequence[LabelledPlace]) -> str:
+    """A digest of the places' content (ids, types, splits, labels, positions, groups, concepts)."""
+    h = hashlib.sha256()
+    for p in sorted(places, key=lambda p: p.place_id):
+        h.update(json.dumps([p.place_id, p.place_type, p.split]).encode())
+        for o in p.objects:
+            h.update(json.dumps([o.id, o.label, list(o.position), o.group, o.concept]).encode())
+    return h.hexdigest()[:16]
+
+
+def train_model_set(
+    places: Sequence[LabelledPlace],
+    params: TrainParams = TrainParams(),
+    *,
+    vocab: PlacesVocabulary | None = None,
+    command: str = "",
+) -> ModelSet:
+    """Train both variants on the places of ``params.splits``."""
+    vocab = vocab or load_places_vocabulary()
+    variants = {}
+    for name in VARIANTS:
+        concepts, place_model = train_layers(places, constrained=(name == "constrained"), params=params, vocab=vocab)
+        variants[name] = ModelBundle(concepts, place_model, name, vocab.digest)
+    train = [p for p in places if p.split in params.splits]
+    _, labels = group_exemplars(train, vocab, free_standing=params.free_standing_negatives)
+    provenance = {
+        "command": command,
+        "data": {
+            "digest": data_digest(places),
+            "places": sorted(p.place_id for p in train),
+            "n_group_exemplars": len(labels),
+        },
+        "parameters": params.as_dict(),
+    }
+    return ModelSet(variants, vocab.digest, "constrained", provenance)
+
+
+def shipped_models_path() -> Path:
+    """The model file that ships inside the package (a copy of place_models/office_kitchen.json)."""
+    return Path(str(resources.files("semantic_map").joinpath("data", "models", "office_kitchen.json")))
+
+
+def load_model_set(path: str | os.PathLike[str] | None = None) -> ModelSet:
+    """Load a model file (default: the shipped one)."""
+    p = Path(path) if path is not None else shipped_models_path()
+    if not p.is_file():
+        raise ModelError(
+            f"model file {str(p)!r} does not exist; train one with "
+            "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`"
+        )
+    return ModelSet.from_json(p.read_text(encoding="utf-8"), str(p))
+
+
+def load_models(path: str | os.PathLike[str] | None = None, variant: str = "constrained") -> ModelBundle:
+    """One variant of a model file (default: the shipped file, constrained variant)."""
+    return load_model_set(path).bundle(variant)
+
+

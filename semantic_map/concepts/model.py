@@ -1,0 +1,321 @@
+"""One-vs-rest naive-Bayes concept models (seed 001, eq. 1 and Fig. 2).
+
+One binary model per class c: P(c, o_1..o_n) = P(c) Π P(o_i | c), trained on positive exemplars (of c)
+against all other exemplars. The same estimator serves both layers: groups from object types, and
+places from group concepts.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import InputError, ModelError, UnknownLabelError
+from ..records import Outcome
+from ..vocabulary import nearest
+from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
+from .selection import constrain, distinctive
+
+__all__ = ["ConceptModel", "Decision", "OccurrenceMode"]
+
+
+class OccurrenceMode(StrEnum):
+    """How k occurrences of one type enter the likelihood at inference (the paper leaves it open).
+
+    - ``presence``: only presence counts: P(o_i=1|c) if k ≥ 1, else P(o_i=0|c).
+    - ``repeat``: each occurrence is one more sighting of the type: P(o_i=1|c)^k, P(o_i=0|c) for k = 0;
+      so two tables say more than one.
+    - ``poisson``: k ~ Poisson(λx), the count model whose P(k ≥ 1) is f(x); P(k=0) is P(o_i=0|c).
+    """
+
+    PRESENCE = "presence"
+    REPEAT = "repeat"
+    POISSON = "poisson"
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The outcome of one classification: the classes accepted and every posterior P(c=1 | x)."""
+
+    outcome: Outcome
+    accepted: tuple[str, ...]
+    label: str | None
+    posterior: dict[str, float]
+
+
+class ConceptModel:
+    """One-vs-rest naive-Bayes concept models with the 1 − exp(−λx) likelihood.
+
+    Parameters
+    ----------
+    lam : λ of f(x) = 1 − exp(−λx); ln 4 gives f(0.5) = 0.5.
+    delta : δ of x = (n + δ)/(N + 2δ).
+    kappa : distinctiveness threshold κ: an entry is kept only if |P(o=1|c=1) − P(o=1|c=0)| ≥ κ.
+    constrained : apply the constraint Σ P(o_i=1|c=1) ≥ Σ P(o_i=1|c=0) (the constrained model).
+    occurrence_mode : see :class:`OccurrenceMode`.
+    prior : P(c=1) for every class; ``None`` uses the smoothed exemplar frequency (n_t + δ)/(n + 2δ).
+    acceptance : a class is accepted when P(c=1 | x) ≥ ``acceptance``.
+    """
+
+    def __init__(
+        self,
+        *,
+        lam: float = DEFAULT_LAMBDA,
+        delta: float = DEFAULT_DELTA,
+        kappa: float = 0.05,
+        constrained: bool = True,
+        occurrence_mode: OccurrenceMode | str = OccurrenceMode.REPEAT,
+        prior: float | None = None,
+        acceptance: float = 0.5,
+    ) -> None:
+        self.lam = lam
+        self.delta = delta
+        self.kappa = kappa
+        self.constrained = constrained
+        self.occurrence_mode = occurrence_mode
+        self.prior = prior
+        self.acceptance = acceptance
+
+    # -- hyperparameters ---------------------------------------------------------------------------
+    def get_params(self) -> dict[str, Any]:
+        mode = OccurrenceMode(self.occurrence_mode).value
+        return {
+            "lam": self.lam,
+            "delta": self.delta,
+            "kappa": self.kappa,
+            "constrained": self.constrained,
+            "occurrence_mode": mode,
+            "prior": self.prior,
+            "acceptance": self.acceptance,
+        }
+
+    def _validate_params(self) -> None:
+        if not (self.lam > 0 and math.isfinite(self.lam)):
+            raise InputError(f"lam must be a positive finite number, got {self.lam!r}")
+        if not (self.delta > 0):
+            raise InputError(f"delta must be > 0, got {self.delta!r}")
+        if not (0.0 <= self.kappa < 1.0):
+            raise InputError(f"kappa must lie in [0, 1), got {self.kappa!r}")
+        if self.prior is not None and not (0.0 < self.prior < 1.0):
+            raise InputError(f"prior must lie in (0, 1) or be None, got {self.prior!r}")
+        if not (0.0 < self.acceptance < 1.0):
+            raise InputError(f"acceptance must lie in (0, 1), got {self.acceptance!r}")
+        try:
+            OccurrenceMode(self.occurrence_mode)
+        except ValueError as exc:
+            choices = ", ".join(m.value for m in OccurrenceMode)
+            raise InputError(f"occurrence_mode {self.occurrence_mode!r} unknown; use one of {choices}") from exc
+
+    # -- training ----------------------------------------------------------------------------------
+    def fit(
+        self,
+        X: ArrayLike,
+        y: Sequence[str | None],
+        *,
+        classes: Sequence[str],
+        feature_names: Sequence[str],
+    ) -> ConceptModel:
+        """Learn every class's model from exemplars.
+
+        ``X[e, i]`` counts the occurrences of feature i in exemplar e; ``y[e]`` is the exemplar's class or
+        ``None`` (an exemplar of no class: negative for all). Each class is trained on its exemplars
+        against all other exemplars.
+        """
+        self._validate_params()
+        counts = np.asarray(X, dtype=np.float64)
+        if counts.ndim != 2 or counts.shape[1] != len(feature_names):
+            raise InputError(
+                f"X must be (n_exemplars, {len(feature_names)}) counts, got shape {counts.shape}"
+            )
+        if counts.shape[0] != len(y):
+            raise InputError(f"X has {counts.shape[0]} exemplars but y has {len(y)} labels")
+        if not np.all(np.isfinite(counts)) or np.any(counts < 0):
+            raise InputError("X must hold finite, non-negative occurrence counts")
+        classes = tuple(classes)
+        index = {c: k for k, c in enumerate(classes)}
+        membership = np.zeros((len(classes), counts.shape[0]), dtype=bool)
+        for e, label in enumerate(y):
+            if label is None:
+                continue
+            if label not in index:
+                raise UnknownLabelError(label, "class", nearest(label, classes))
+            membership[index[label], e] = True
+        self._set_statistics(
+            classes,
+            tuple(feature_names),
+            count_pos=membership.astype(np.float64) @ counts,
+            count_neg=(~membership).astype(np.float64) @ counts,
+            n_pos=membership.sum(axis=1).astype(np.float64),
+            n_neg=(~membership).sum(axis=1).astype(np.float64),
+        )
+        return self
+
+    def _set_statistics(
+        self,
+        classes: tuple[str, ...],
+        feature_names: tuple[str, ...],
+        *,
+        count_pos: NDArray[np.float64],
+        count_neg: NDArray[np.float64],
+        n_pos: NDArray[np.float64],
+        n_neg: NDArray[np.float64],
+    ) -> None:
+        """Derive every learned table from the sufficient statistics (also used when loading a file)."""
+        self._validate_params()
+        self.classes_ = classes
+        self.feature_names_ = feature_names
+        self.feature_index_ = {f: i for i, f in enumerate(feature_names)}
+        self.count_pos_ = count_pos
+        self.count_neg_ = count_neg
+        self.n_pos_ = n_pos
+        self.n_neg_ = n_neg
+        self.x_pos_ = smoothed_ratio(count_pos, n_pos[:, None], self.delta)
+        self.x_neg_ = smoothed_ratio(count_neg, n_neg[:, None], self.delta)
+        self.p_pos_ = likelihood(self.x_pos_, self.lam)  # P(o_i=1 | c=1)
+        self.p_neg_ = likelihood(self.x_neg_, self.lam)  # P(o_i=1 | c=0)
+        kept = distinctive(self.p_pos_, self.p_neg_, self.kappa)
+        if self.constrained:
+            kept = constrain(self.p_pos_, self.p_neg_, kept)
+        self.kept_ = kept
+        if self.prior is None:
+            prior = smoothed_ratio(n_pos, n_pos + n_neg, self.delta)
+        else:
+            prior = np.full(len(classes), float(self.prior))
+        self.prior_ = prior
+        self.log_prior_pos_ = np.log(prior)
+        self.log_prior_neg_ = np.log1p(-prior)
+        self._precompute()
+
+    def _precompute(self) -> None:
+        mode = OccurrenceMode(self.occurrence_mode)
+        k = self.kept_.astype(np.float64)
+        # Log-likelihood of k = 0 (absence) and the per-occurrence slope, zero where the entry is pruned.
+        self._absent_pos = np.where(self.kept_, np.log1p(-self.p_pos_), 0.0)
+        self._absent_neg = np.where(self.kept_, np.log1p(-self.p_neg_), 0.0)
+        if mode is OccurrenceMode.POISSON:
+            self._slope_pos = k * np.log(self.lam * self.x_pos_)
+            self._slope_neg = k * np.log(self.lam * self.x_neg_)
+        else:
+            self._slope_pos = k * np.log(self.p_pos_)
+            self._slope_neg = k * np.log(self.p_neg_)
+        self._mode = mode
+        base_pos = self.log_prior_pos_ + self._absent_pos.sum(axis=1)
+        base_neg = self.log_prior_neg_ + self._absent_neg.sum(axis=1)
+        self._base_pos = base_pos
+        self._base_neg = base_neg
+        self.log_posterior_empty_ = base_pos - np.logaddexp(base_pos, base_neg)
+
+    # -- inference ---------------------------------------------------------------------------------
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "kept_"):
+            raise ModelError("this ConceptModel is not fitted; call fit() or load a model file first")
+
+    def counts(self, labels: Iterable[str]) -> NDArray[np.float64]:
+        """The count vector over ``feature_names_`` of a bag of labels."""
+        self._check_fitted()
+        x = np.zeros(len(self.feature_names_))
+        for label in labels:
+            i = self.feature_index_.get(label)
+            if i is None:
+                raise UnknownLabelError(label, "feature", nearest(label, self.feature_names_))
+            x[i] += 1.0
+        return x
+
+    def log_joint(self, X: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """log P(c=1, x) and log P(c=0, x) per class: arrays shaped (..., n_classes)."""
+        self._check_fitted()
+        k = np.asarray(X, dtype=np.float64)
+        if k.shape[-1] != len(self.feature_names_):
+            raise InputError(f"count vectors must have {len(self.feature_names_)} entries, got {k.shape}")
+        if self._mode is OccurrenceMode.PRESENCE:
+            k = (k > 0).astype(np.float64)
+        present = (k > 0).astype(np.float64)
+        # For k ≥ 1 the absence term is replaced by the occurrence term.
+        pos = self._base_pos + k @ self._slope_pos.T - present @ self._absent_pos.T
+        neg = self._base_neg + k @ self._slope_neg.T - present @ self._absent_neg.T
+        if self._mode is OccurrenceMode.POISSON:
+            # Poisson: log P(k) = k log(λx) − λx − log k!; log(1 − f(x)) = −λx is the absence term kept.
+            pos = pos + present @ self._absent_pos.T
+            neg = neg + present @ self._absent_neg.T
+        return pos, neg
+
+    def log_posterior(self, X: ArrayLike) -> NDArray[np.float64]:
+        """log P(c=1 | x) per class, by Bayes' rule in log space."""
+        pos, neg = self.log_joint(X)
+        return pos - np.logaddexp(pos, neg)
+
+    def posterior(self, X: ArrayLike) -> NDArray[np.float64]:
+        """P(c=1 | x) per class."""
+        return np.exp(self.log_posterior(X))
+
+    def decide(self, x: ArrayLike) -> Decision:
+        """Accepted classes (P(c=1|x) ≥ acceptance, best first) and the outcome for one count vector."""
+        post = self.posterior(np.asarray(x, dtype=np.float64).reshape(-1))
+        return self.decision_from_posterior(post)
+
+    def decision_from_posterior(self, post: NDArray[np.float64]) -> Decision:
+        order = np.argsort(-post, kind="stable")
+        accepted = tuple(self.classes_[k] for k in order if post[k] >= self.acceptance)
+        if len(accepted) == 1:
+            outcome, label = Outcome.CLASSIFIED, accepted[0]
+        elif accepted:
+            outcome, label = Outcome.MULTIPLE, None
+        else:
+            outcome, label = Outcome.NOT_CLASSIFIED, None
+        return Decision(outcome, accepted, label, {c: float(p) for c, p in zip(self.classes_, post, strict=True)})
+
+    def best_class(self, x: ArrayLike) -> str | None:
+        """The MAP class among those whose posterior the evidence raises above the empty-evidence one.
+
+        ``None`` when the evidence raises no class (e.g. a free-standing object's type).
+        """
+        logp = self.log_posterior(np.asarray(x, dtype=np.float64).reshape(-1))
+        raised = logp > self.log_posterior_empty_ + 1e-12
+        if not raised.any():
+            return None
+        return self.classes_[int(np.argmax(np.where(raised, logp, -np.inf)))]
+
+    # -- persistence -------------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Hyperparameters and sufficient statistics (every learned table derives from them)."""
+        self._check_fitted()
+        return {
+            "hyperparameters": self.get_params(),
+            "classes": list(self.classes_),
+            "features": list(self.feature_names_),
+            "n_pos": [int(v) for v in self.n_pos_],
+            "n_neg": [int(v) for v in self.n_neg_],
+            "count_pos": [[int(v) for v in row] for row in self.count_pos_],
+            "count_neg": [[int(v) for v in row] for row in self.count_neg_],
+        }
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, Any]) -> ConceptModel:
+        """Rebuild a fitted model from :meth:`to_dict` output (raises KeyError/ValueError on bad input)."""
+        hp = dict(doc["hyperparameters"])
+        model = cls(**hp)
+        classes = tuple(str(c) for c in doc["classes"])
+        features = tuple(str(f) for f in doc["features"])
+        count_pos = np.asarray(doc["count_pos"], dtype=np.float64)
+        count_neg = np.asarray(doc["count_neg"], dtype=np.float64)
+        n_pos = np.asarray(doc["n_pos"], dtype=np.float64)
+        n_neg = np.asarray(doc["n_neg"], dtype=np.float64)
+        shape = (len(classes), len(features))
+        if count_pos.shape != shape or count_neg.shape != shape:
+            raise ValueError(f"count tables must be {shape}, got {count_pos.shape} and {count_neg.shape}")
+        if n_pos.shape != (len(classes),) or n_neg.shape != (len(classes),):
+            raise ValueError(f"n_pos/n_neg must have {len(classes)} entries")
+        model._set_statistics(
+            classes, features, count_pos=count_pos, count_neg=count_neg, n_pos=n_pos, n_neg=n_neg
+        )
+        return model
+
+    def __repr__(self) -> str:
+        params = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"ConceptModel({params})"
