@@ -1,0 +1,283 @@
+"""Discrete factor graphs: variables with a cardinality, factors as numpy log-potential tables.
+
+A factor's table holds log-potentials (``log_potential = -energy``); a configuration's probability is
+``exp(sum of the log-potentials of its factors and unaries) / Z``. The MAP configuration minimises the total
+energy, as in the concept web's ``U = U_data + U_smooth``.
+
+:meth:`FactorGraph.compile` turns the graph into the batched layout the loopy-BP engine works on
+(:mod:`semantic_map.web.lbp`): every factor's axes are permuted into a canonical order (cardinalities
+descending), factors of one canonical shape are stacked into one ``(F, d1, ..., dk)`` array, and all
+factor-to-variable messages live in one padded ``(E, d_max)`` array, so that every message of one kind is
+computed by a handful of numpy operations whatever the number of factors.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy import sparse
+
+from ..errors import InputError
+
+__all__ = ["LOG_ZERO", "CompiledGraph", "FactorGraph", "FactorGroup", "Variable"]
+
+#: Stand-in for log(0): finite so that sums and differences of messages never produce NaN, small enough
+#: that exp() of it (and of any realistic sum with it) is exactly 0.
+LOG_ZERO = -1e30
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A discrete variable with states ``0 .. cardinality-1`` (``states`` names them, optional)."""
+
+    name: str
+    cardinality: int
+    states: tuple[str, ...] = ()
+
+
+def _as_log_table(log_potential: npt.ArrayLike, shape: tuple[int, ...], what: str) -> FloatArray:
+    table = np.array(log_potential, dtype=np.float64)
+    if table.shape != shape:
+        raise InputError(f"{what}: table shape {table.shape} does not match the variables' cardinalities {shape}")
+    if np.isnan(table).any() or np.isposinf(table).any():
+        raise InputError(f"{what}: log-potentials must be finite or -inf (for impossible states), got NaN/+inf")
+    return np.maximum(table, LOG_ZERO)
+
+
+class FactorGraph:
+    """A mutable factor graph; add variables and factors, then :meth:`compile` it for inference."""
+
+    def __init__(self) -> None:
+        self._variables: list[Variable] = []
+        self._index: dict[str, int] = {}
+        self._unary: list[FloatArray] = []
+        self._factor_vars: list[tuple[int, ...]] = []
+        self._factor_tables: list[FloatArray] = []
+        self._factor_names: list[str] = []
+
+    # -- building ---------------------------------------------------------------------------------------
+    def add_variable(
+        self,
+        name: str,
+        cardinality: int,
+        log_unary: npt.ArrayLike | None = None,
+        states: Sequence[str] = (),
+    ) -> int:
+        """Add a variable; returns its index. ``log_unary`` (length ``cardinality``) defaults to zeros."""
+        if name in self._index:
+            raise InputError(f"variable {name!r} exists already; variable names must be unique")
+        if int(cardinality) < 1:
+            raise InputError(f"variable {name!r}: cardinality must be >= 1, got {cardinality!r}")
+        card = int(cardinality)
+        if states and len(states) != card:
+            raise InputError(f"variable {name!r}: {len(states)} state names for cardinality {card}")
+        self._index[name] = len(self._variables)
+        self._variables.append(Variable(name, card, tuple(states)))
+        self._unary.append(np.zeros(card))
+        if log_unary is not None:
+            self.set_unary(len(self._variables) - 1, log_unary)
+        return len(self._variables) - 1
+
+    def set_unary(self, variable: int | str, log_unary: npt.ArrayLike) -> None:
+        """Replace a variable's unary log-potential (its data term)."""
+        v = self.variable_index(variable)
+        var = self._variables[v]
+        self._unary[v] = _as_log_table(log_unary, (var.cardinality,), f"unary of {var.name!r}")
+
+    def add_factor(self, variables: Sequence[int | str], log_potential: npt.ArrayLike, name: str = "") -> int:
+        """Add a factor over ``variables`` (distinct) with table ``log_potential``; returns its index."""
+        idx = tuple(self.variable_index(v) for v in variables)
+        if not idx:
+            raise InputError("a factor needs at least one variable; use set_unary for data terms")
+        if len(set(idx)) != len(idx):
+            raise InputError(f"factor {name!r}: variables must be distinct, got {idx}")
+        shape = tuple(self._variables[v].cardinality for v in idx)
+        self._factor_tables.append(_as_log_table(log_potential, shape, f"factor {name or len(self._factor_vars)!r}"))
+        self._factor_vars.append(idx)
+        self._factor_names.append(name or f"f{len(self._factor_vars) - 1}")
+        return len(self._factor_vars) - 1
+
+    # -- access -----------------------------------------------------------------------------------------
+    def variable_index(self, variable: int | str) -> int:
+        if isinstance(variable, str):
+            if variable not in self._index:
+                raise InputError(f"unknown variable {variable!r}; add it with add_variable first")
+            return self._index[variable]
+        v = int(variable)
+        if not 0 <= v < len(self._variables):
+            raise InputError(f"variable index {v} out of range 0..{len(self._variables) - 1}")
+        return v
+
+    @property
+    def variables(self) -> tuple[Variable, ...]:
+        return tuple(self._variables)
+
+    @property
+    def n_variables(self) -> int:
+        return len(self._variables)
+
+    @property
+    def n_factors(self) -> int:
+        return len(self._factor_vars)
+
+    def factor(self, index: int) -> tuple[tuple[int, ...], FloatArray]:
+        """The variables and the log-potential table of factor ``index``."""
+        return self._factor_vars[index], self._factor_tables[index]
+
+    def unary(self, variable: int | str) -> FloatArray:
+        return self._unary[self.variable_index(variable)].copy()
+
+    def log_score(self, assignment: Sequence[int]) -> float:
+        """Total log-potential (negative energy) of a full assignment, one state per variable."""
+        if len(assignment) != self.n_variables:
+            raise InputError(f"assignment has {len(assignment)} states for {self.n_variables} variables")
+        total = float(sum(self._unary[v][s] for v, s in enumerate(assignment)))
+        for vars_, table in zip(self._factor_vars, self._factor_tables, strict=True):
+            total += float(table[tuple(assignment[v] for v in vars_)])
+        return total
+
+    def brute_force(self) -> tuple[list[FloatArray], list[FloatArray], tuple[int, ...]]:
+        """Exact marginals, exact max-marginals and the MAP assignment by enumeration (small graphs only).
+
+        Used as the oracle of the tests; refuses graphs with more than 2**20 joint states.
+        """
+        cards = [v.cardinality for v in self._variables]
+        n_states = int(np.prod(cards, dtype=np.float64))
+        if n_states > 2**20:
+            raise InputError(f"brute force over {n_states} joint states refused (limit 2**20)")
+        grids = np.array(list(itertools.product(*[range(c) for c in cards])), dtype=np.intp).reshape(n_states, -1)
+        score = np.zeros(n_states)
+        for v in range(len(cards)):
+            score += self._unary[v][grids[:, v]]
+        for vars_, table in zip(self._factor_vars, self._factor_tables, strict=True):
+            score += table[tuple(grids[:, v] for v in vars_)]
+        prob = np.exp(score - score.max())
+        prob /= prob.sum()
+        marginals, max_marginals = [], []
+        for v, c in enumerate(cards):
+            marginals.append(np.bincount(grids[:, v], weights=prob, minlength=c))
+            mm = np.full(c, -np.inf)
+            np.maximum.at(mm, grids[:, v], score)
+            max_marginals.append(np.exp(mm - mm.max()) / np.exp(mm - mm.max()).sum())
+        best = tuple(int(s) for s in grids[int(np.argmax(score))])
+        return marginals, max_marginals, best
+
+    def compile(self) -> CompiledGraph:
+        return CompiledGraph.build(self)
+
+
+@dataclass(frozen=True)
+class FactorGroup:
+    """All factors of one canonical shape, stacked.
+
+    ``tables[f]`` is factor ``factor_ids[f]``'s table with its axes permuted by ``perms[f]`` (canonical axis
+    ``a`` is original axis ``perms[f, a]``); ``variables[f, a]`` is the variable on canonical axis ``a``;
+    the messages of slot ``a`` occupy edge rows ``edge_start[a] : edge_start[a] + F``.
+    """
+
+    shape: tuple[int, ...]
+    tables: FloatArray
+    variables: IntArray
+    factor_ids: IntArray
+    perms: IntArray
+    edge_start: tuple[int, ...]
+
+    @property
+    def n_factors(self) -> int:
+        return int(self.tables.shape[0])
+
+
+@dataclass(frozen=True)
+class CompiledGraph:
+    """The batched, immutable form of a :class:`FactorGraph` that :mod:`lbp` runs on."""
+
+    variables: tuple[Variable, ...]
+    cardinality: IntArray  # (V,)
+    d_max: int
+    unary: FloatArray  # (V, d_max) log-potentials, LOG_ZERO in the padding
+    groups: tuple[FactorGroup, ...]
+    edge_var: IntArray  # (E,) variable of each edge
+    incidence: sparse.csr_matrix  # (V, E) 0/1: sums factor-to-variable messages into beliefs
+    factor_location: tuple[tuple[int, int], ...]  # factor id -> (group, row)
+    names: Mapping[str, int]
+
+    @classmethod
+    def build(cls, graph: FactorGraph) -> CompiledGraph:
+        variables = graph.variables
+        card = np.array([v.cardinality for v in variables], dtype=np.intp)
+        d_max = int(card.max()) if len(card) else 1
+        unary = np.full((len(variables), d_max), LOG_ZERO)
+        for v in range(len(variables)):
+            unary[v, : card[v]] = graph.unary(v)
+        by_shape: dict[tuple[int, ...], list[tuple[int, tuple[int, ...]]]] = {}
+        for fid in range(graph.n_factors):
+            vars_, _ = graph.factor(fid)
+            shape = tuple(int(card[v]) for v in vars_)
+            perm = tuple(sorted(range(len(shape)), key=lambda a: -shape[a]))
+            by_shape.setdefault(tuple(shape[a] for a in perm), []).append((fid, perm))
+        groups: list[FactorGroup] = []
+        edge_vars: list[IntArray] = []
+        location: dict[int, tuple[int, int]] = {}
+        n_edges = 0
+        for shape, members in sorted(by_shape.items()):
+            perms = np.array([p for _, p in members], dtype=np.intp)
+            fids = np.array([f for f, _ in members], dtype=np.intp)
+            tables = np.stack([np.transpose(graph.factor(f)[1], p) for f, p in members])
+            gvars = np.array([[graph.factor(f)[0][a] for a in p] for f, p in members], dtype=np.intp)
+            starts = []
+            for a in range(len(shape)):
+                starts.append(n_edges)
+                edge_vars.append(gvars[:, a])
+                n_edges += len(members)
+            for row, f in enumerate(fids):
+                location[int(f)] = (len(groups), row)
+            groups.append(FactorGroup(shape, tables, gvars, fids, perms, tuple(starts)))
+        edge_var = np.concatenate(edge_vars) if edge_vars else np.zeros(0, dtype=np.intp)
+        incidence = sparse.csr_matrix(
+            (np.ones(n_edges), (edge_var, np.arange(n_edges))), shape=(len(variables), n_edges)
+        )
+        return cls(
+            variables=variables,
+            cardinality=card,
+            d_max=d_max,
+            unary=unary,
+            groups=tuple(groups),
+            edge_var=edge_var,
+            incidence=incidence,
+            factor_location=tuple(location[f] for f in range(graph.n_factors)),
+            names={v.name: i for i, v in enumerate(variables)},
+        )
+
+    @property
+    def n_variables(self) -> int:
+        return len(self.variables)
+
+    @property
+    def n_edges(self) -> int:
+        return int(self.edge_var.shape[0])
+
+    def index(self, name: str) -> int:
+        if name not in self.names:
+            raise InputError(f"unknown variable {name!r} in the compiled graph")
+        return self.names[name]
+
+    def clamped_unary(
+        self, clamps: Mapping[int, int], base: FloatArray | None = None
+    ) -> FloatArray:
+        """A copy of the unaries (or of ``base``) with each clamped variable's other states made impossible."""
+        unary = (self.unary if base is None else base).copy()
+        for v, state in clamps.items():
+            if not 0 <= state < self.cardinality[v]:
+                raise InputError(
+                    f"clamp {self.variables[v].name}={state}: state out of range 0..{self.cardinality[v] - 1}"
+                )
+            unary[v, : self.cardinality[v]] = LOG_ZERO
+            unary[v, state] = 0.0
+        return unary

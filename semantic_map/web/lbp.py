@@ -1,0 +1,228 @@
+"""Loopy belief propagation on a :class:`~semantic_map.web.factor_graph.CompiledGraph`.
+
+Two semirings, both computed in log space:
+
+- ``SUM_PRODUCT``: marginals (exact on trees, the Bethe approximation on loopy graphs);
+- ``MIN_SUM``: min-sum on energies, i.e. max-product on log-potentials: max-marginals and the MAP
+  configuration (exact on trees).
+
+The schedule is synchronous ("flooding"): every variable-to-factor message is computed from the current
+beliefs in one vectorised step, then every factor-to-variable message, one batched reduction per factor
+shape and slot. Messages are log-normalised (they sum to one in probability space). Damping mixes the new
+log-message with the previous one, ``log m <- (1 - damping) log m_new + damping log m_old`` (a geometric
+mixture, which keeps impossible states impossible), then renormalises. The run stops when the largest change
+of a factor-to-variable message in probability space falls below ``tol`` or after ``max_iter`` sweeps, and
+the result reports which.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+
+from ..errors import InputError
+from .factor_graph import LOG_ZERO, CompiledGraph, FactorGroup, FloatArray, IntArray
+
+__all__ = ["BPResult", "LoopyBP", "Method"]
+
+log = logging.getLogger("semantic_map.web.lbp")
+
+
+class Method(StrEnum):
+    """Which semiring loopy BP runs in."""
+
+    SUM_PRODUCT = "sum_product"
+    MIN_SUM = "min_sum"
+
+
+def _log_normalise(x: FloatArray, axis: int = -1) -> FloatArray:
+    m = x.max(axis=axis, keepdims=True)
+    return x - (np.log(np.exp(x - m).sum(axis=axis, keepdims=True)) + m)
+
+
+def _reduce(acc: FloatArray, axes: tuple[int, ...], method: Method) -> FloatArray:
+    if not axes:
+        return acc
+    if method is Method.MIN_SUM:
+        return np.asarray(acc.max(axis=axes))
+    m = acc.max(axis=axes, keepdims=True)
+    out = np.log(np.exp(acc - m).sum(axis=axes, keepdims=True)) + m
+    return np.asarray(out.reshape(out.shape[0], -1))
+
+
+def _broadcast(msg: FloatArray, slot: int, k: int) -> FloatArray:
+    shape = [msg.shape[0]] + [1] * k
+    shape[slot + 1] = msg.shape[1]
+    return msg.reshape(shape)
+
+
+def _group_messages(group: FactorGroup, v2f: FloatArray, method: Method) -> list[FloatArray]:
+    """New (unnormalised) log factor-to-variable messages of one group, one array per slot."""
+    k = len(group.shape)
+    n = group.n_factors
+    incoming = [
+        _broadcast(v2f[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]], a, k) for a in range(k)
+    ]
+    out = []
+    for s in range(k):
+        acc = group.tables
+        for t in range(k):
+            if t != s:
+                acc = acc + incoming[t]
+        axes = tuple(a + 1 for a in range(k) if a != s)
+        out.append(_reduce(acc, axes, method))
+    return out
+
+
+@dataclass(frozen=True)
+class BPResult:
+    """The outcome of one loopy-BP run.
+
+    ``log_beliefs[v, :card]`` is the log of variable ``v``'s normalised belief (marginal for sum-product,
+    normalised max-marginal for min-sum); ``messages`` / ``v2f`` are the final factor-to-variable and
+    variable-to-factor log-messages (``messages`` can warm-start another run).
+    """
+
+    graph: CompiledGraph
+    method: Method
+    unary: FloatArray
+    log_beliefs: FloatArray
+    messages: FloatArray
+    v2f: FloatArray
+    iterations: int
+    converged: bool
+    max_delta: float
+    message_updates: int
+
+    def marginal(self, variable: int | str) -> FloatArray:
+        v = self.graph.index(variable) if isinstance(variable, str) else int(variable)
+        return np.exp(self.log_beliefs[v, : self.graph.cardinality[v]])
+
+    def marginals(self) -> list[FloatArray]:
+        return [self.marginal(v) for v in range(self.graph.n_variables)]
+
+    def map_assignment(self) -> IntArray:
+        """Per variable the state of largest belief (the MAP configuration for min-sum on a tree)."""
+        return np.asarray(np.argmax(self.log_beliefs, axis=1), dtype=np.intp)
+
+    def group_log_beliefs(self, group: int) -> FloatArray:
+        """Normalised log factor beliefs of every factor of group ``group``, canonical axis order."""
+        g = self.graph.groups[group]
+        k, n = len(g.shape), g.n_factors
+        acc = g.tables
+        for a in range(k):
+            acc = acc + _broadcast(self.v2f[g.edge_start[a] : g.edge_start[a] + n, : g.shape[a]], a, k)
+        flat = _log_normalise(acc.reshape(n, -1))
+        return flat.reshape(acc.shape)
+
+    def factor_belief(self, factor: int) -> FloatArray:
+        """Factor ``factor``'s normalised belief table, axes in the order the factor was added."""
+        g, row = self.graph.factor_location[factor]
+        group = self.graph.groups[g]
+        k = len(group.shape)
+        acc = group.tables[row]
+        for a in range(k):
+            start = group.edge_start[a] + row
+            shape = [1] * k
+            shape[a] = group.shape[a]
+            acc = acc + self.v2f[start, : group.shape[a]].reshape(shape)
+        acc = np.exp(acc - acc.max())
+        acc /= acc.sum()
+        return np.asarray(np.transpose(acc, np.argsort(group.perms[row])))
+
+
+class LoopyBP:
+    """Loopy belief propagation with damping, a tolerance and an iteration cap.
+
+    Parameters
+    ----------
+    method : sum-product (marginals) or min-sum (MAP). Default sum-product.
+    damping : weight of the previous message in the geometric mixture, in [0, 1). Default 0.5.
+    tol : convergence threshold on the largest change of a message (probability space). Default 1e-6.
+    max_iter : iteration cap (sweeps). Default 200.
+    """
+
+    def __init__(
+        self,
+        method: Method | str = Method.SUM_PRODUCT,
+        damping: float = 0.5,
+        tol: float = 1e-6,
+        max_iter: int = 200,
+    ) -> None:
+        self.method = Method(method)
+        if not 0.0 <= damping < 1.0:
+            raise InputError(f"damping must lie in [0, 1), got {damping!r}")
+        if tol <= 0:
+            raise InputError(f"tol must be positive, got {tol!r}")
+        if max_iter < 1:
+            raise InputError(f"max_iter must be >= 1, got {max_iter!r}")
+        self.damping = float(damping)
+        self.tol = float(tol)
+        self.max_iter = int(max_iter)
+
+    def run(
+        self,
+        graph: CompiledGraph,
+        unary: FloatArray | None = None,
+        init: FloatArray | None = None,
+        clamps: Mapping[int, int] | None = None,
+    ) -> BPResult:
+        """Run to convergence (or the cap). ``unary`` overrides the graph's data terms ((V, d_max) log),
+        ``clamps`` fixes variables to states, ``init`` warm-starts from earlier factor-to-variable messages."""
+        u = graph.unary if unary is None else np.asarray(unary, dtype=np.float64)
+        if u.shape != graph.unary.shape:
+            raise InputError(f"unary must have shape {graph.unary.shape}, got {u.shape}")
+        if clamps:
+            u = graph.clamped_unary(clamps, u)
+        n_edges = graph.n_edges
+        f2v = np.zeros((n_edges, graph.d_max)) if init is None else np.array(init, dtype=np.float64)
+        if f2v.shape != (n_edges, graph.d_max):
+            raise InputError(f"init messages must have shape {(n_edges, graph.d_max)}, got {f2v.shape}")
+        lam = self.damping
+        delta = 0.0
+        iterations = 0
+        converged = n_edges == 0
+        while not converged and iterations < self.max_iter:
+            iterations += 1
+            belief = u + graph.incidence @ f2v
+            v2f = belief[graph.edge_var] - f2v
+            v2f -= v2f.max(axis=1, keepdims=True)
+            new = np.zeros_like(f2v)
+            delta = 0.0
+            for group in graph.groups:
+                n = group.n_factors
+                for a, msg in enumerate(_group_messages(group, v2f, self.method)):
+                    rows = slice(group.edge_start[a], group.edge_start[a] + n)
+                    d = group.shape[a]
+                    msg = _log_normalise(msg)
+                    if lam > 0.0 and (iterations > 1 or init is not None):
+                        msg = _log_normalise((1.0 - lam) * msg + lam * f2v[rows, :d])
+                    if iterations > 1 or init is not None:
+                        delta = max(delta, float(np.abs(np.exp(msg) - np.exp(f2v[rows, :d])).max()))
+                    else:
+                        delta = np.inf
+                    new[rows, :d] = msg
+            f2v = new
+            converged = delta < self.tol
+        belief = u + graph.incidence @ f2v
+        v2f = belief[graph.edge_var] - f2v
+        log_beliefs = _log_normalise(belief)
+        log_beliefs = np.where(np.arange(graph.d_max)[None, :] < graph.cardinality[:, None], log_beliefs, LOG_ZERO)
+        if not converged:
+            log.debug("loopy BP stopped after %d sweeps without converging (max delta %.3g)", iterations, delta)
+        return BPResult(
+            graph=graph,
+            method=self.method,
+            unary=u,
+            log_beliefs=log_beliefs,
+            messages=f2v,
+            v2f=v2f,
+            iterations=iterations,
+            converged=bool(converged),
+            max_delta=float(delta) if iterations else 0.0,
+            message_updates=2 * n_edges * iterations,
+        )
