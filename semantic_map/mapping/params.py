@@ -1,0 +1,137 @@
+"""Every parameter of the mapping layer, with its documented default, in one frozen record."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from enum import StrEnum
+from types import MappingProxyType
+
+from ..errors import InputError
+
+__all__ = ["FusionWeighting", "MapParams", "MultipleEvidence", "UnknownLabels"]
+
+
+class FusionWeighting(StrEnum):
+    """How the sightings of one object are averaged into its fused position."""
+
+    UNIFORM = "uniform"  # plain running mean: every sighting weighs 1
+    SCORE = "score"  # running mean weighted by the detector score (floored at MapParams.min_weight)
+    INVERSE_COVARIANCE = "inverse_covariance"  # information-form fusion: sum of C^-1, sum of C^-1 p
+
+
+class MultipleEvidence(StrEnum):
+    """What a group whose outcome is MULTIPLE contributes to its place's concept counts."""
+
+    EACH = "each"  # one count for every accepted concept
+    BEST = "best"  # one count for the accepted concept with the highest posterior
+    NONE = "none"  # nothing, like a NOT_CLASSIFIED group
+
+
+class UnknownLabels(StrEnum):
+    """What SemanticMap does with a label that is not an object type of the concept model."""
+
+    ERROR = "error"  # raise UnknownLabelError naming the label and the nearest vocabulary names
+    COUNT = "count"  # drop the detection and count it in SemanticMap.unknown_labels
+
+
+def _positive(name: str, value: float) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise InputError(f"MapParams.{name} must be a finite number > 0, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class MapParams:
+    """Parameters of fusion, clustering, segmentation and place classification.
+
+    Fusion
+      fusion_gate_m = 0.4: a detection fuses into the nearest map object of the same label whose fused
+        position lies within this 3-D distance; otherwise it starts a new object.
+      label_gate_m = {}: per-label overrides of ``fusion_gate_m`` (e.g. ``{"dining_table": 0.8}``; door
+        labels too).
+      fusion_weighting = SCORE: running mean weighted by the detector score; UNIFORM is the plain mean;
+        INVERSE_COVARIANCE fuses in information form (a detection without covariance counts as isotropic
+        with standard deviation ``default_sigma_m``).
+      min_weight = 1e-3: floor of a sighting's weight under SCORE weighting (a score-0 sighting still counts).
+      default_sigma_m = 0.05: standard deviation assumed for detections without covariance under
+        INVERSE_COVARIANCE.
+
+    Clustering (seed 001, section III.B)
+      join_radius_m = 1.5: a group is a candidate for an incoming object when its centroid (mean of its
+        members' fused positions) lies within this distance of the object.
+      vertical_weight = 1.0: the distance is sqrt(dx² + dy² + (vertical_weight·dz)²); 0 ignores height.
+      likely_threshold = 0.05: step (2) joins a group of concept c when P(c=1 | {object}) >= this.
+
+    Places
+      multiple_evidence = EACH: what a MULTIPLE group counts toward its place type (see MultipleEvidence).
+      door_labels = ("door",): detections with these labels (after the label map) are doors, not objects.
+      door_half_width_m = 0.45: the robot passes a door when its path comes within this xy distance of
+        the door's fused centre; a pass that changes side of the door is a crossing.
+
+    Output
+      frame = "map": the map frame name written into the JSON map.
+    """
+
+    fusion_gate_m: float = 0.4
+    label_gate_m: Mapping[str, float] = field(default_factory=dict)
+    fusion_weighting: FusionWeighting = FusionWeighting.SCORE
+    min_weight: float = 1e-3
+    default_sigma_m: float = 0.05
+    join_radius_m: float = 1.5
+    vertical_weight: float = 1.0
+    likely_threshold: float = 0.05
+    multiple_evidence: MultipleEvidence = MultipleEvidence.EACH
+    door_labels: tuple[str, ...] = ("door",)
+    door_half_width_m: float = 0.45
+    frame: str = "map"
+
+    def __post_init__(self) -> None:
+        for name in ("fusion_gate_m", "min_weight", "default_sigma_m", "join_radius_m", "door_half_width_m"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        gates = {str(k): _positive(f"label_gate_m[{k!r}]", v) for k, v in dict(self.label_gate_m).items()}
+        object.__setattr__(self, "label_gate_m", MappingProxyType(dict(sorted(gates.items()))))
+        vw = float(self.vertical_weight)
+        if not (math.isfinite(vw) and vw >= 0.0):
+            raise InputError(f"MapParams.vertical_weight must be a finite number >= 0, got {vw!r}")
+        object.__setattr__(self, "vertical_weight", vw)
+        lt = float(self.likely_threshold)
+        if not (0.0 <= lt <= 1.0):
+            raise InputError(f"MapParams.likely_threshold must lie in [0, 1], got {lt!r}")
+        object.__setattr__(self, "likely_threshold", lt)
+        try:
+            object.__setattr__(self, "fusion_weighting", FusionWeighting(self.fusion_weighting))
+            object.__setattr__(self, "multiple_evidence", MultipleEvidence(self.multiple_evidence))
+        except ValueError as exc:
+            raise InputError(f"MapParams: {exc}; expected one of the enum's values") from exc
+        if isinstance(self.door_labels, str):
+            raise InputError(f"MapParams.door_labels must be a tuple of labels, got the string {self.door_labels!r}")
+        object.__setattr__(self, "door_labels", tuple(str(d) for d in self.door_labels))
+        if not isinstance(self.frame, str) or not self.frame:
+            raise InputError(f"MapParams.frame must be a non-empty frame name, got {self.frame!r}")
+
+    def gate_m(self, label: str) -> float:
+        """The fusion gate radius of ``label``."""
+        return self.label_gate_m.get(label, self.fusion_gate_m)
+
+    def __hash__(self) -> int:
+        return hash(repr(self.to_dict()))
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready dictionary (enums as their values)."""
+        return {
+            "fusion_gate_m": self.fusion_gate_m,
+            "label_gate_m": dict(self.label_gate_m),
+            "fusion_weighting": self.fusion_weighting.value,
+            "min_weight": self.min_weight,
+            "default_sigma_m": self.default_sigma_m,
+            "join_radius_m": self.join_radius_m,
+            "vertical_weight": self.vertical_weight,
+            "likely_threshold": self.likely_threshold,
+            "multiple_evidence": self.multiple_evidence.value,
+            "door_labels": list(self.door_labels),
+            "door_half_width_m": self.door_half_width_m,
+            "frame": self.frame,
+        }
