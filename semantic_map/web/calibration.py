@@ -1,0 +1,172 @@
+"""Distances to calibrated membership probabilities: a 1-D logistic fit per concept.
+
+``P(member of c | d) = sigmoid(intercept_c + coef_c * d)``, fitted by Newton's method on the training
+instances' distances to prototype ``c`` (members 1, others 0) with a small L2 penalty on the slope so that
+separable data still give a finite fit. The concept web's unary factors are the logs of these probabilities
+(the data term ``psi_c``); a concept whose training members lie close to its prototype gets a negative slope.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import InputError, ModelError
+from .factor_graph import FloatArray
+from .prototypes import FeatureScaler, PrototypeSet
+
+__all__ = ["ConceptDetector", "LogisticCalibrator", "log_sigmoid"]
+
+
+def log_sigmoid(z: npt.ArrayLike) -> FloatArray:
+    """``log(1 / (1 + exp(-z)))`` without overflow."""
+    z = np.asarray(z, dtype=np.float64)
+    return np.asarray(-np.logaddexp(0.0, -z))
+
+
+class LogisticCalibrator:
+    """Per-concept logistic regression of membership on one scalar (the prototype distance).
+
+    Parameters
+    ----------
+    l2 : L2 penalty on the standardised slope (default 0.01); keeps separable concepts finite.
+    max_iter : Newton iterations (default 50).
+    """
+
+    def __init__(self, l2: float = 0.01, max_iter: int = 50) -> None:
+        if l2 < 0:
+            raise InputError(f"l2 must be >= 0, got {l2!r}")
+        self.l2 = float(l2)
+        self.max_iter = int(max_iter)
+
+    def fit(self, distances: npt.ArrayLike, membership: npt.ArrayLike) -> LogisticCalibrator:
+        """``distances`` (n, C), ``membership`` (n, C) booleans."""
+        d = np.asarray(distances, dtype=np.float64)
+        y = np.asarray(membership, dtype=np.float64)
+        if d.ndim != 2 or d.shape != y.shape or d.shape[0] < 2:
+            raise InputError(f"distances and membership must be equal (n >= 2, C) matrices, got {d.shape}, {y.shape}")
+        n_c = d.shape[1]
+        coef, intercept = np.zeros(n_c), np.zeros(n_c)
+        for c in range(n_c):
+            if y[:, c].min() == y[:, c].max():
+                kind = "members" if y[0, c] else "non-members"
+                raise ModelError(f"concept column {c}: all training instances are {kind}; cannot calibrate")
+            coef[c], intercept[c] = self._fit_one(d[:, c], y[:, c])
+        self.coef_: FloatArray = coef
+        self.intercept_: FloatArray = intercept
+        return self
+
+    def _fit_one(self, d: FloatArray, y: FloatArray) -> tuple[float, float]:
+        mu, sd = float(d.mean()), float(d.std()) or 1.0
+        z = (d - mu) / sd
+        X = np.stack([np.ones_like(z), z], axis=1)
+        w = np.zeros(2)
+        base = float(np.clip(y.mean(), 1e-6, 1 - 1e-6))
+        w[0] = np.log(base / (1 - base))
+        reg = np.diag([0.0, self.l2 * len(z)])
+        for _ in range(self.max_iter):
+            p = 1.0 / (1.0 + np.exp(-(X @ w)))
+            grad = X.T @ (p - y) + reg @ w
+            hess = (X * (p * (1 - p))[:, None]).T @ X + reg + np.eye(2) * 1e-9
+            step = np.linalg.solve(hess, grad)
+            w -= step
+            if np.abs(step).max() < 1e-10:
+                break
+        # back to raw distance units: w0 + w1 (d - mu) / sd
+        return float(w[1] / sd), float(w[0] - w[1] * mu / sd)
+
+    def decision(self, distances: npt.ArrayLike) -> FloatArray:
+        """The logit ``intercept + coef * d`` per concept, (n, C)."""
+        if not hasattr(self, "coef_"):
+            raise ModelError("LogisticCalibrator is not fitted; call fit(distances, membership) first")
+        d = np.atleast_2d(np.asarray(distances, dtype=np.float64))
+        if d.shape[1] != self.coef_.shape[0]:
+            raise InputError(f"distances have {d.shape[1]} concept columns, the calibrator {self.coef_.shape[0]}")
+        return np.asarray(self.intercept_ + self.coef_ * d)
+
+    def log_proba(self, distances: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(log P(member), log P(not member))`` per instance and concept."""
+        z = self.decision(distances)
+        return log_sigmoid(z), log_sigmoid(-z)
+
+    def proba(self, distances: npt.ArrayLike) -> FloatArray:
+        return np.asarray(np.exp(self.log_proba(distances)[0]))
+
+
+class ConceptDetector:
+    """Features -> calibrated membership probabilities for one family of concepts (nouns, adjectives,
+    verbs or spatial relations): :class:`FeatureScaler` -> :class:`PrototypeSet` -> :class:`LogisticCalibrator`.
+
+    Parameters
+    ----------
+    normalisation : how features are normalised on the training set (default ``"minmax"``: onto [-1, 1]).
+    mu_high, mu_low, sigma2_high, min_relevant : prototype thresholds (see :class:`PrototypeSet`).
+    l2 : calibrator slope penalty.
+    calibration_folds : the calibrator is fitted on out-of-fold distances (prototypes refitted without the
+        fold), so that the probabilities are honest for unseen instances; ``0`` or ``1`` fits on the
+        in-sample distances instead. Default 5.
+    seed : seed of the fold assignment (default 0).
+    """
+
+    def __init__(
+        self,
+        normalisation: str = "minmax",
+        mu_high: float = 0.1,
+        mu_low: float = -0.1,
+        sigma2_high: float = 0.055,
+        min_relevant: int = 1,
+        l2: float = 0.01,
+        calibration_folds: int = 5,
+        seed: int = 0,
+    ) -> None:
+        self.normalisation = normalisation
+        self.mu_high = mu_high
+        self.mu_low = mu_low
+        self.sigma2_high = sigma2_high
+        self.min_relevant = min_relevant
+        self.l2 = l2
+        self.calibration_folds = int(calibration_folds)
+        self.seed = int(seed)
+
+    def _prototypes(self) -> PrototypeSet:
+        return PrototypeSet(self.mu_high, self.mu_low, self.sigma2_high, self.min_relevant)
+
+    def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> ConceptDetector:
+        x = np.asarray(X, dtype=np.float64)
+        member = np.asarray(membership, dtype=bool)
+        self.scaler_ = FeatureScaler(self.normalisation).fit(x)
+        self.prototypes_ = self._prototypes().fit(self.scaler_.transform(x), member, concepts)
+        self.concepts_: tuple[str, ...] = tuple(concepts)
+        dist = self.prototypes_.distances(self.scaler_.transform(x))
+        if self.calibration_folds >= 2:
+            dist = self._out_of_fold(x, member, dist)
+        self.calibrator_ = LogisticCalibrator(self.l2).fit(dist, member)
+        return self
+
+    def _out_of_fold(self, x: FloatArray, member: npt.NDArray[np.bool_], full: FloatArray) -> FloatArray:
+        n = x.shape[0]
+        k = min(self.calibration_folds, n)
+        fold = np.empty(n, dtype=np.intp)
+        fold[np.random.default_rng(self.seed).permutation(n)] = np.arange(n) % k
+        out = full.copy()
+        for f in range(k):
+            test, train = fold == f, fold != f
+            if not test.any():
+                continue
+            has = member[train].any(axis=0)
+            scaler = FeatureScaler(self.normalisation).fit(x[train])
+            names = [c for c, h in zip(self.concepts_, has, strict=True) if h]
+            protos = self._prototypes().fit(scaler.transform(x[train]), member[train][:, has], names)
+            out[np.ix_(test, has)] = protos.distances(scaler.transform(x[test]))
+        return out
+
+    def distances(self, X: npt.ArrayLike) -> FloatArray:
+        if not hasattr(self, "prototypes_"):
+            raise ModelError("ConceptDetector is not fitted; call fit(features, membership, concepts) first")
+        return self.prototypes_.distances(self.scaler_.transform(np.atleast_2d(np.asarray(X, dtype=np.float64))))
+
+    def log_proba(self, X: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(log P(member), log P(not member))``, each (n, C)."""
+        return self.calibrator_.log_proba(self.distances(X))

@@ -1,0 +1,171 @@
+"""Concept prototypes (Section III.A of the concept-web paper): per dimension a mean, a variance and a symbol.
+
+Features are first normalised on the training set (:class:`FeatureScaler`). Per concept and dimension, over
+the concept's training instances: ``'*'`` when the variance exceeds ``sigma2_high`` (irrelevant: excluded
+from every comparison), else ``'+'`` when the mean exceeds ``mu_high``, ``'-'`` when it is below ``mu_low``,
+else ``'0'`` (qualitatively unchanged / similar). The distance of an instance to a concept is the Euclidean
+distance to the prototype means over the concept's relevant dimensions, normalised by their count:
+``d = sqrt(sum_relevant (x - mu)^2 / n_relevant)``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import InputError, ModelError
+from .factor_graph import FloatArray
+
+__all__ = ["FeatureScaler", "Normalisation", "Prototype", "PrototypeSet"]
+
+log = logging.getLogger("semantic_map.web.prototypes")
+
+BoolArray = npt.NDArray[np.bool_]
+
+
+class Normalisation(StrEnum):
+    """How each feature dimension is made comparable with the others (fitted on the training set)."""
+
+    MINMAX = "minmax"  # the training range maps onto [-1, 1]
+    ZSCORE = "zscore"  # zero mean, unit variance on the training set
+    NONE = "none"
+
+
+class FeatureScaler:
+    """Per-dimension affine normalisation ``(x - centre_) / scale_`` fitted on training rows.
+
+    A dimension that is constant on the training set keeps scale 1 (it is only centred).
+    """
+
+    def __init__(self, mode: Normalisation | str = Normalisation.MINMAX) -> None:
+        self.mode = Normalisation(mode)
+
+    def fit(self, X: npt.ArrayLike) -> FeatureScaler:
+        x = _matrix(X, "training features")
+        if self.mode is Normalisation.MINMAX:
+            lo, hi = x.min(axis=0), x.max(axis=0)
+            centre, scale = (lo + hi) / 2.0, (hi - lo) / 2.0
+        elif self.mode is Normalisation.ZSCORE:
+            centre, scale = x.mean(axis=0), x.std(axis=0)
+        else:
+            centre, scale = np.zeros(x.shape[1]), np.ones(x.shape[1])
+        scale = np.where(scale > 1e-12, scale, 1.0)
+        self.centre_: FloatArray = centre
+        self.scale_: FloatArray = scale
+        return self
+
+    def transform(self, X: npt.ArrayLike) -> FloatArray:
+        if not hasattr(self, "centre_"):
+            raise ModelError("FeatureScaler is not fitted; call fit(training_features) first")
+        x = np.asarray(X, dtype=np.float64)
+        if x.shape[-1] != self.centre_.shape[0]:
+            raise InputError(
+                f"features have {x.shape[-1]} dimensions, the scaler was fitted on {self.centre_.shape[0]}"
+            )
+        return np.asarray((x - self.centre_) / self.scale_)
+
+
+def _matrix(X: npt.ArrayLike, what: str) -> FloatArray:
+    x = np.asarray(X, dtype=np.float64)
+    if x.ndim != 2 or x.shape[0] == 0:
+        raise InputError(f"{what} must be a non-empty (n, d) matrix, got shape {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise InputError(f"{what} hold NaN or infinite values; clean the features first")
+    return x
+
+
+@dataclass(frozen=True)
+class Prototype:
+    """One concept's prototype: means, variances, the symbol string and the relevant dimensions."""
+
+    concept: str
+    mean: FloatArray
+    variance: FloatArray
+    symbols: str
+    relevant: BoolArray
+    n_instances: int
+
+    def distance(self, X: npt.ArrayLike) -> FloatArray:
+        """Normalised Euclidean distance of each row of ``X`` to the prototype over the relevant dimensions."""
+        x = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        diff = (x[:, self.relevant] - self.mean[self.relevant]) ** 2
+        return np.asarray(np.sqrt(diff.sum(axis=1) / max(int(self.relevant.sum()), 1)))
+
+
+class PrototypeSet:
+    """Prototypes of a set of concepts over one feature space (nouns and adjectives: entity; verbs: effect;
+    spatial relations: the 135-vector of a pair).
+
+    Parameters
+    ----------
+    mu_high, mu_low : mean thresholds for ``'+'`` and ``'-'`` (paper: 0.1 and -0.1).
+    sigma2_high : variance above which a dimension is irrelevant, ``'*'`` (paper: 0.055).
+    min_relevant : if fewer dimensions pass ``sigma2_high``, the ``min_relevant`` dimensions of smallest
+        variance are used instead, so that every concept has a distance (default 1).
+    """
+
+    def __init__(
+        self, mu_high: float = 0.1, mu_low: float = -0.1, sigma2_high: float = 0.055, min_relevant: int = 1
+    ) -> None:
+        if mu_low > mu_high:
+            raise InputError(f"mu_low ({mu_low}) must not exceed mu_high ({mu_high})")
+        if sigma2_high <= 0:
+            raise InputError(f"sigma2_high must be positive, got {sigma2_high!r}")
+        self.mu_high = float(mu_high)
+        self.mu_low = float(mu_low)
+        self.sigma2_high = float(sigma2_high)
+        self.min_relevant = int(min_relevant)
+
+    def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> PrototypeSet:
+        """``X`` (n, d) normalised features, ``membership`` (n, C) booleans: row i is an instance of concept c."""
+        x = _matrix(X, "features")
+        member = np.asarray(membership, dtype=bool)
+        if member.shape != (x.shape[0], len(concepts)):
+            raise InputError(
+                f"membership must have shape {(x.shape[0], len(concepts))} (instances x concepts), got {member.shape}"
+            )
+        protos = []
+        for c, name in enumerate(concepts):
+            rows = x[member[:, c]]
+            if rows.shape[0] == 0:
+                raise ModelError(f"concept {name!r} has no training instance; cannot build its prototype")
+            mean, var = rows.mean(axis=0), rows.var(axis=0)
+            relevant = var <= self.sigma2_high
+            if int(relevant.sum()) < self.min_relevant:
+                log.info("concept %r: < %d relevant dimensions; using the least variable", name, self.min_relevant)
+                relevant = np.zeros_like(relevant)
+                relevant[np.argsort(var, kind="stable")[: self.min_relevant]] = True
+            protos.append(Prototype(name, mean, var, self._symbols(mean, var), relevant, int(rows.shape[0])))
+        self.concepts_: tuple[str, ...] = tuple(concepts)
+        self.prototypes_: tuple[Prototype, ...] = tuple(protos)
+        self.means_: FloatArray = np.stack([p.mean for p in protos])
+        self.relevant_: BoolArray = np.stack([p.relevant for p in protos])
+        return self
+
+    def _symbols(self, mean: FloatArray, var: FloatArray) -> str:
+        sym = np.where(
+            var > self.sigma2_high, "*", np.where(mean > self.mu_high, "+", np.where(mean < self.mu_low, "-", "0"))
+        )
+        return "".join(sym.tolist())
+
+    def distances(self, X: npt.ArrayLike) -> FloatArray:
+        """(n, C) distance of every row of ``X`` to every concept (vectorised)."""
+        if not hasattr(self, "means_"):
+            raise ModelError("PrototypeSet is not fitted; call fit(features, membership, concepts) first")
+        x = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        if x.shape[1] != self.means_.shape[1]:
+            raise InputError(f"features have {x.shape[1]} dimensions, the prototypes {self.means_.shape[1]}")
+        mask = self.relevant_.astype(np.float64)
+        sq = (x[:, None, :] - self.means_[None, :, :]) ** 2
+        return np.asarray(np.sqrt((sq * mask[None]).sum(axis=2) / mask.sum(axis=1)[None, :]))
+
+    def prototype(self, concept: str) -> Prototype:
+        for p in self.prototypes_:
+            if p.concept == concept:
+                return p
+        raise InputError(f"no prototype for {concept!r}; concepts: {self.concepts_}")

@@ -1,0 +1,126 @@
+"""Prototypes ({+,-,*,0} per dimension, normalised distances) and the logistic calibration of distances."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from semantic_map.errors import InputError, ModelError
+from semantic_map.web.calibration import ConceptDetector, LogisticCalibrator
+from semantic_map.web.prototypes import FeatureScaler, PrototypeSet
+
+
+def test_symbols_follow_the_thresholds() -> None:
+    # four dimensions: high mean, low mean, near-zero mean (all tight), and a wide one
+    x = np.array([[0.5, -0.5, 0.02, -1.0], [0.6, -0.4, -0.02, 1.0], [0.55, -0.45, 0.0, 0.0]])
+    ps = PrototypeSet().fit(x, np.ones((3, 1), dtype=bool), ["c"])
+    assert ps.prototype("c").symbols == "+-0*"
+    np.testing.assert_array_equal(ps.prototype("c").relevant, [True, True, True, False])
+
+
+def test_thresholds_are_parameters() -> None:
+    x = np.array([[0.5, 0.0], [0.7, 0.0]])  # variance 0.01 on dim 0
+    ps = PrototypeSet(mu_high=0.8, sigma2_high=0.005).fit(x, np.ones((2, 1), dtype=bool), ["c"])
+    assert ps.prototype("c").symbols == "*0"
+
+
+def test_distance_is_normalised_euclidean_over_relevant_dims() -> None:
+    rng = np.random.default_rng(0)
+    x = np.concatenate([rng.normal(0.3, 0.05, size=(20, 3)), rng.normal(0, 2.0, size=(20, 2))], axis=1)
+    ps = PrototypeSet().fit(x, np.ones((20, 1), dtype=bool), ["c"])
+    p = ps.prototype("c")
+    q = np.array([0.0, 1.0, 0.5, 100.0, -100.0])
+    expected = np.sqrt(((q[:3] - x[:, :3].mean(axis=0)) ** 2).sum() / 3)
+    assert p.distance(q)[0] == pytest.approx(expected)
+    assert ps.distances(q[None])[0, 0] == pytest.approx(expected)
+    q2 = q.copy()
+    q2[3:] = 0.0  # irrelevant dimensions do not count
+    assert ps.distances(q2[None])[0, 0] == pytest.approx(expected)
+
+
+def test_fallback_keeps_least_variable_dims() -> None:
+    rng = np.random.default_rng(1)
+    x = rng.normal(0, [1.0, 3.0, 0.5], size=(50, 3))
+    ps = PrototypeSet(min_relevant=1).fit(x, np.ones((50, 1), dtype=bool), ["c"])
+    np.testing.assert_array_equal(ps.prototype("c").relevant, [False, False, True])
+
+
+def test_scaler_minmax_maps_training_range_to_unit_interval() -> None:
+    x = np.array([[0.0, 5.0, 1.0], [2.0, 7.0, 1.0], [1.0, 6.0, 1.0]])
+    s = FeatureScaler("minmax").fit(x)
+    z = s.transform(x)
+    np.testing.assert_allclose(z.min(axis=0)[:2], [-1, -1])
+    np.testing.assert_allclose(z.max(axis=0)[:2], [1, 1])
+    np.testing.assert_allclose(z[:, 2], 0.0)  # constant dimension: only centred
+    zs = FeatureScaler("zscore").fit(x).transform(x)
+    np.testing.assert_allclose(zs[:, :2].std(axis=0), 1.0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_distance_nonnegative_and_zero_at_mean(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    x = rng.normal(0, rng.uniform(0.01, 0.5, size=6), size=(15, 6))
+    ps = PrototypeSet().fit(x, np.ones((15, 1), dtype=bool), ["c"])
+    assert (ps.distances(rng.normal(size=(5, 6))) >= 0).all()
+    assert ps.distances(ps.means_)[0, 0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_calibrator_recovers_a_logistic_law() -> None:
+    rng = np.random.default_rng(2)
+    d = rng.uniform(0, 2, size=4000)
+    p = 1 / (1 + np.exp(-(3.0 - 4.0 * d)))
+    y = rng.random(4000) < p
+    cal = LogisticCalibrator(l2=0.0).fit(d[:, None], y[:, None])
+    assert cal.coef_[0] == pytest.approx(-4.0, rel=0.15)
+    assert cal.intercept_[0] == pytest.approx(3.0, rel=0.15)
+    lp, lq = cal.log_proba(np.array([[0.1], [1.9]]))
+    np.testing.assert_allclose(np.exp(lp) + np.exp(lq), 1.0)
+    assert np.exp(lp[0, 0]) > 0.9 > 0.1 > np.exp(lp[1, 0])
+
+
+def test_calibrator_finite_on_separable_data() -> None:
+    d = np.array([[0.1], [0.2], [0.3], [1.0], [1.1], [1.2]])
+    y = np.array([[1], [1], [1], [0], [0], [0]], dtype=bool)
+    cal = LogisticCalibrator(l2=0.01).fit(d, y)
+    assert np.isfinite(cal.coef_).all() and cal.coef_[0] < 0
+    pr = cal.proba(d)[:, 0]
+    assert (pr[:3] > 0.5).all() and (pr[3:] < 0.5).all()
+
+
+def test_detector_classifies_held_out_clusters() -> None:
+    rng = np.random.default_rng(3)
+    centres = np.array([[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]])
+    labels = rng.integers(0, 3, size=90)
+    x = centres[labels] + rng.normal(0, 0.2, size=(90, 3))
+    member = np.eye(3, dtype=bool)[labels]
+    det = ConceptDetector(calibration_folds=5).fit(x[:60], member[:60], ["a", "b", "c"])
+    logp, _ = det.log_proba(x[60:])
+    assert (logp.argmax(axis=1) == labels[60:]).mean() > 0.95
+
+
+def test_out_of_fold_calibration_is_less_confident_than_in_sample() -> None:
+    rng = np.random.default_rng(4)
+    labels = rng.integers(0, 2, size=40)
+    x = np.array([[0.0, 0.0], [1.0, 1.0]])[labels] + rng.normal(0, 0.45, size=(40, 2))
+    member = np.eye(2, dtype=bool)[labels]
+    ins = ConceptDetector(calibration_folds=0).fit(x, member, ["a", "b"])
+    oof = ConceptDetector(calibration_folds=5).fit(x, member, ["a", "b"])
+    assert abs(oof.calibrator_.coef_[0]) < abs(ins.calibrator_.coef_[0])
+
+
+def test_bad_inputs_named() -> None:
+    with pytest.raises(InputError, match="membership"):
+        PrototypeSet().fit(np.zeros((3, 2)), np.ones((2, 1), dtype=bool), ["c"])
+    with pytest.raises(ModelError, match="'b' has no training instance"):
+        PrototypeSet().fit(np.zeros((3, 2)), np.array([[1, 0]] * 3, dtype=bool), ["a", "b"])
+    with pytest.raises(ModelError, match="not fitted"):
+        PrototypeSet().distances(np.zeros((1, 2)))
+    with pytest.raises(InputError, match="NaN"):
+        PrototypeSet().fit(np.array([[np.nan, 0.0]]), np.ones((1, 1), dtype=bool), ["c"])
+    with pytest.raises(ModelError, match="all training instances are members"):
+        LogisticCalibrator().fit(np.zeros((3, 1)), np.ones((3, 1), dtype=bool))
+    with pytest.raises(InputError, match="dimensions"):
+        FeatureScaler().fit(np.zeros((2, 3))).transform(np.zeros((1, 2)))
