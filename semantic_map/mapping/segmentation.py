@@ -24,7 +24,7 @@ Two sources, the caller's choice (with neither, the whole map is place 0):
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from ..errors import InputError
@@ -36,6 +36,8 @@ from .spatial_index import SpatialHash
 __all__ = ["Crossing", "Door", "DoorPass", "DoorSegmentation", "PolygonSegmentation", "point_in_polygon"]
 
 XY = tuple[float, float]
+
+_MAX_CELLS_PER_POLYGON = 4096
 
 
 # --------------------------------------------------------------------------------------------- polygons
@@ -76,6 +78,21 @@ class PolygonSegmentation:
             (min(p[0] for p in poly), min(p[1] for p in poly), max(p[0] for p in poly), max(p[1] for p in poly))
             for poly in self.polygons
         ]
+        # A uniform grid over the polygons' bounding boxes (cell = median box extent), so that locating a
+        # point reads one cell instead of testing every room.
+        extents = sorted(max(b[2] - b[0], b[3] - b[1]) for b in self._bbox)
+        self._cell = max(extents[len(extents) // 2], 1e-6)
+        self._grid: dict[tuple[int, int], list[int]] = {}
+        self._big: list[int] = []  # polygons spanning too many cells are tested for every point
+        c = self._cell
+        for i, (x0, y0, x1, y1) in enumerate(self._bbox):
+            ix0, ix1, iy0, iy1 = math.floor(x0 / c), math.floor(x1 / c), math.floor(y0 / c), math.floor(y1 / c)
+            if (ix1 - ix0 + 1) * (iy1 - iy0 + 1) > _MAX_CELLS_PER_POLYGON:
+                self._big.append(i)
+                continue
+            for ix in range(ix0, ix1 + 1):
+                for iy in range(iy0, iy1 + 1):
+                    self._grid.setdefault((ix, iy), []).append(i)
 
     @staticmethod
     def _check(i: int, poly: Sequence[Sequence[float]]) -> tuple[XY, ...]:
@@ -94,17 +111,32 @@ class PolygonSegmentation:
         return list(range(len(self.polygons)))
 
     def place_of(self, x: float, y: float) -> int:
-        for i, poly in enumerate(self.polygons):
+        """The first polygon holding (x, y) (outline included), else the one with the nearest outline."""
+        cands = self._grid.get((math.floor(x / self._cell), math.floor(y / self._cell)), [])
+        for i in sorted(cands + self._big) if self._big else cands:
             x0, y0, x1, y1 = self._bbox[i]
-            if x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(x, y, poly):
+            if x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(x, y, self.polygons[i]):
                 return i
-        best, best_d2 = 0, math.inf
-        for i, poly in enumerate(self.polygons):
+        # Outside every polygon: the nearest outline. Polygons whose boxes miss the 3x3 cells around the
+        # point are at least one cell away, so a nearer one in the block settles it without a scan.
+        ix, iy = math.floor(x / self._cell), math.floor(y / self._cell)
+        block = {i for dx in (-1, 0, 1) for dy in (-1, 0, 1) for i in self._grid.get((ix + dx, iy + dy), ())}
+        best, best_d2 = self._nearest_outline(x, y, sorted(block.union(self._big)))
+        if best is not None and best_d2 < self._cell * self._cell:
+            return best
+        best, _ = self._nearest_outline(x, y, range(len(self.polygons)))
+        assert best is not None
+        return best
+
+    def _nearest_outline(self, x: float, y: float, candidates: Iterable[int]) -> tuple[int | None, float]:
+        best, best_d2 = None, math.inf
+        for i in candidates:
+            poly = self.polygons[i]
             n = len(poly)
             d2 = min(_segment_distance2(x, y, *poly[k], *poly[(k + 1) % n]) for k in range(n))
             if d2 < best_d2:
                 best, best_d2 = i, d2
-        return best
+        return best, best_d2
 
 
 # --------------------------------------------------------------------------------------------- doors
