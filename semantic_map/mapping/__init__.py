@@ -4,7 +4,7 @@ classification, and :class:`SemanticMap`, the API for a mapping stack (seed 001)
 from .clustering import Cluster, IncrementalClusterer
 from .fusion import InstanceFuser, Track
 from .params import FusionWeighting, MapParams, MultipleEvidence, UnknownLabels
-from .places import classify_place, place_evidence
+from .places import classify_place, place_concept_counts, place_evidence
 from .segmentation import Crossing, Door, DoorSegmentation, PolygonSegmentation, point_in_polygon
 from .semantic_map import SemanticMap, resolve_models
 from .serialization import MAP_FORMAT
@@ -27,6 +27,7 @@ __all__ = [
     "Track",
     "UnknownLabels",
     "classify_place",
+    "place_concept_counts",
     "place_evidence",
     "point_in_polygon",
     "resolve_models",

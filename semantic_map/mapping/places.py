@@ -10,23 +10,25 @@ Concepts the place model does not know are ignored. The place type is then ``pla
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
 from ..records import Outcome, PlaceEstimate
-from .params import MultipleEvidence
+from .params import MapParams, MultipleEvidence
 from .protocols import ConceptModelLike, DecisionLike
 
-__all__ = ["classify_place", "place_evidence"]
+__all__ = ["classify_place", "place_concept_counts", "place_evidence"]
 
 
-def place_evidence(
-    decisions: Iterable[DecisionLike], place_model: ConceptModelLike, mode: MultipleEvidence = MultipleEvidence.EACH
+def place_concept_counts(
+    decisions: Iterable[DecisionLike], feature_names: Sequence[str], params: MapParams | None = None
 ) -> np.ndarray:
-    """Concept counts of a place from its groups' decisions (see the module docstring)."""
-    index = place_model.feature_index_
-    x = np.zeros(len(place_model.feature_names_))
+    """Concept counts over ``feature_names`` (the place model's features) from groups' decisions, with
+    ``params.multiple_evidence`` deciding what a MULTIPLE group counts (see the module docstring)."""
+    mode = (params if params is not None else MapParams()).multiple_evidence
+    index = {name: k for k, name in enumerate(feature_names)}
+    x = np.zeros(len(index))
     for d in decisions:
         if d.outcome is Outcome.CLASSIFIED:
             names: tuple[str, ...] = (d.label,) if d.label is not None else ()
@@ -44,6 +46,13 @@ def place_evidence(
             if k is not None:
                 x[k] += 1.0
     return x
+
+
+def place_evidence(
+    decisions: Iterable[DecisionLike], place_model: ConceptModelLike, mode: MultipleEvidence = MultipleEvidence.EACH
+) -> np.ndarray:
+    """Concept counts of a place for ``place_model`` from its groups' decisions."""
+    return place_concept_counts(decisions, place_model.feature_names_, MapParams(multiple_evidence=mode))
 
 
 def classify_place(

@@ -123,6 +123,10 @@ def map_to_json(smap: SemanticMap) -> str:
 
 
 # ------------------------------------------------------------------------------------------------ read
+def _join(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key
+
+
 class _Reader:
     """Typed field access that raises DataFormatError naming the field."""
 
@@ -136,12 +140,12 @@ class _Reader:
         if not isinstance(d, dict):
             raise self.fail(where or "<document>", f"expected a JSON object, got {type(d).__name__}")
         if key not in d:
-            raise self.fail(f"{where}.{key}" if where else key, "missing")
+            raise self.fail(_join(where, key), "missing")
         return d[key]
 
     def num(self, d: Any, key: str, where: str) -> float:
         v = self.get(d, key, where)
-        return self.as_num(v, f"{where}.{key}")
+        return self.as_num(v, _join(where, key))
 
     def as_num(self, v: Any, field: str) -> float:
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
@@ -153,7 +157,7 @@ class _Reader:
         if v is None and nullable:
             return None
         if isinstance(v, bool) or not isinstance(v, int):
-            raise self.fail(f"{where}.{key}", f"expected an integer, got {v!r}")
+            raise self.fail(_join(where, key), f"expected an integer, got {v!r}")
         return v
 
     def str_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
@@ -161,7 +165,7 @@ class _Reader:
         if v is None and nullable:
             return None
         if not isinstance(v, str):
-            raise self.fail(f"{where}.{key}", f"expected a string, got {v!r}")
+            raise self.fail(_join(where, key), f"expected a string, got {v!r}")
         return v
 
     def list_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
@@ -169,7 +173,7 @@ class _Reader:
         if v is None and nullable:
             return None
         if not isinstance(v, list):
-            raise self.fail(f"{where}.{key}", f"expected a list, got {type(v).__name__}")
+            raise self.fail(_join(where, key), f"expected a list, got {type(v).__name__}")
         return v
 
     def vec(self, d: Any, key: str, where: str, n: int, *, nullable: bool = False) -> Any:
@@ -177,21 +181,21 @@ class _Reader:
         if v is None and nullable:
             return None
         if not isinstance(v, list) or len(v) != n:
-            raise self.fail(f"{where}.{key}", f"expected {n} numbers, got {v!r}")
-        return tuple(self.as_num(x, f"{where}.{key}[{i}]") for i, x in enumerate(v))
+            raise self.fail(_join(where, key), f"expected {n} numbers, got {v!r}")
+        return tuple(self.as_num(x, f"{_join(where, key)}[{i}]") for i, x in enumerate(v))
 
     def ints(self, d: Any, key: str, where: str) -> list[int]:
         v = self.list_(d, key, where)
         for i, x in enumerate(v):
             if isinstance(x, bool) or not isinstance(x, int):
-                raise self.fail(f"{where}.{key}[{i}]", f"expected an integer id, got {x!r}")
+                raise self.fail(f"{_join(where, key)}[{i}]", f"expected an integer id, got {x!r}")
         return list(v)
 
     def pairs(self, d: Any, key: str, where: str, n: int) -> list[list[Any]]:
         v = self.list_(d, key, where)
         for i, x in enumerate(v):
             if not isinstance(x, list) or len(x) != n:
-                raise self.fail(f"{where}.{key}[{i}]", f"expected a list of {n} values, got {x!r}")
+                raise self.fail(f"{_join(where, key)}[{i}]", f"expected a list of {n} values, got {x!r}")
         return v
 
 
