@@ -1,0 +1,284 @@
+"""The long-term concept web: concept nodes and co-occurrence cliques learned from training data.
+
+Nodes are the vocabulary's concepts (nouns, adjectives, verbs, spatial relations). An edge joins two
+concepts that co-occurred in a training instance (an object for noun/adjective/verb, a formation for a
+relation and its nouns); relation edges are directed — (first noun -> relation) and (relation -> second
+noun), the two clique nodes of a directed relation in the hybrid MRF.
+
+Clique potentials are smoothed, PMI-style log-potentials (reconstruction; the paper leaves them open):
+
+    log_potential(a, b) = log((n_ab + alpha) / (E_ab + alpha)),   E_ab = n_a * n_b / N
+
+with ``alpha`` the parameter ``smoothing``. Frequent co-occurrence raises a configuration, co-occurrence
+rarer than chance lowers it, and a pair that never co-occurred although chance expects it often (anything
+*on* a ball) is strongly suppressed. For a relation variable the "neither" state carries no clique by
+default (``neither_potential="zero"``): cliques exist only between active concepts, as in the paper's
+energy, which sums over active concepts and their cliques.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError, ModelError
+from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
+from .factor_graph import FloatArray
+
+__all__ = ["AXES", "ConceptWeb", "NeitherPotential", "TrainingFormation", "TrainingObject", "axis_states"]
+
+#: The three relation axes and their two relations: the ternary variable's states are
+#: (i REL0 j, i REL1 j = j REL0 i, neither).
+AXES: Mapping[str, tuple[str, str]] = {
+    "vertical": ("on", "below"),
+    "lateral": ("left", "right"),
+    "depth": ("in_front_of", "behind"),
+}
+NEITHER = "neither"
+
+
+def axis_states(axis: str) -> tuple[str, str, str]:
+    """The state names of an axis variable, read as "i STATE j": e.g. ("on", "below", "neither")."""
+    if axis not in AXES:
+        raise InputError(f"unknown axis {axis!r}; expected one of {tuple(AXES)}")
+    return (*AXES[axis], NEITHER)
+
+
+def relation_state(axis: str, relation: str) -> int:
+    """State index of "i RELATION j" on ``axis`` (2: neither, when the relation lies on another axis)."""
+    states = axis_states(axis)
+    return states.index(relation) if relation in states[:2] else 2
+
+
+class NeitherPotential(StrEnum):
+    """What the relation cliques say about the "neither" state of an axis variable."""
+
+    ZERO = "zero"  # no clique: log-potential 0 (default)
+    PMI = "pmi"  # smoothed PMI like the active states
+
+
+@dataclass(frozen=True)
+class TrainingObject:
+    """The labels of one training object: its noun, its five active adjectives, the verbs applied to it."""
+
+    noun: str
+    adjectives: tuple[str, ...]
+    verbs: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class TrainingFormation:
+    """The labels of one training formation: "first RELATION second" by nouns."""
+
+    first: str
+    relation: str
+    second: str
+
+
+def _pmi(joint: FloatArray, row: FloatArray, col: FloatArray, total: float, alpha: float) -> FloatArray:
+    expected = np.outer(row, col) / max(total, 1.0)
+    return np.asarray(np.log((joint + alpha) / (expected + alpha)))
+
+
+class ConceptWeb:
+    """Co-occurrence counts and clique log-potentials (sklearn-style: parameters in ``__init__``, ``fit``).
+
+    Parameters
+    ----------
+    smoothing : ``alpha`` of the smoothed PMI (pseudo-counts), default 0.5.
+    augment_inverse : count every formation also in its inverse reading ("A on B" is "B below A");
+        default True, so the two directions of a relation get consistent tables.
+    neither_potential : see :class:`NeitherPotential`; default ``"zero"``.
+    vocabulary : the tabletop vocabulary (default: the shipped one).
+    """
+
+    def __init__(
+        self,
+        smoothing: float = 0.5,
+        augment_inverse: bool = True,
+        neither_potential: NeitherPotential | str = NeitherPotential.ZERO,
+        vocabulary: TabletopVocabulary | None = None,
+    ) -> None:
+        if smoothing <= 0:
+            raise InputError(f"smoothing must be positive (pseudo-counts), got {smoothing!r}")
+        self.smoothing = float(smoothing)
+        self.augment_inverse = bool(augment_inverse)
+        self.neither_potential = NeitherPotential(neither_potential)
+        self.vocabulary = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+
+    # -- fitting ----------------------------------------------------------------------------------------
+    def fit(self, objects: Sequence[TrainingObject], formations: Sequence[TrainingFormation]) -> ConceptWeb:
+        voc = self.vocabulary
+        nouns = {n: i for i, n in enumerate(voc.nouns)}
+        adjectives = [a for pair in voc.adjective_pairs for a in pair]
+        adj = {a: i for i, a in enumerate(adjectives)}
+        verbs = {v: i for i, v in enumerate(voc.verbs)}
+        rels = {r: i for i, r in enumerate(voc.spatial_relations)}
+        if not objects or not formations:
+            raise ModelError("the concept web needs training objects and training formations")
+        na = np.zeros((len(nouns), len(adj)))
+        aa = np.zeros((len(adj), len(adj)))
+        nv = np.zeros((len(nouns), len(verbs)))
+        n_count = np.zeros(len(nouns))
+        for k, o in enumerate(objects):
+            n = self._lookup(nouns, o.noun, "noun", k)
+            a_idx = [self._lookup(adj, a, "adjective", k) for a in o.adjectives]
+            n_count[n] += 1
+            na[n, a_idx] += 1
+            aa[np.ix_(a_idx, a_idx)] += 1
+            for v in o.verbs:
+                nv[n, self._lookup(verbs, v, "verb", k)] += 1
+        observations = []
+        for k, f in enumerate(formations):
+            a, b = self._lookup(nouns, f.first, "noun", k), self._lookup(nouns, f.second, "noun", k)
+            self._lookup(rels, f.relation, "relation", k)
+            observations.append((a, f.relation, b))
+            if self.augment_inverse:
+                observations.append((b, voc.inverse_relation[f.relation], a))
+        triple = np.zeros((len(nouns), len(rels), len(nouns)))
+        axis_triple = {axis: np.zeros((len(nouns), 3, len(nouns))) for axis in AXES}
+        for a, r, b in observations:
+            triple[a, rels[r], b] += 1
+            for axis in AXES:
+                axis_triple[axis][a, relation_state(axis, r), b] += 1
+        self.nouns_: tuple[str, ...] = voc.nouns
+        self.adjectives_: tuple[str, ...] = tuple(adjectives)
+        self.verbs_: tuple[str, ...] = voc.verbs
+        self.relations_: tuple[str, ...] = voc.spatial_relations
+        self.n_objects_ = len(objects)
+        self.n_observations_ = len(observations)
+        self.noun_counts_: FloatArray = n_count
+        self.noun_adjective_counts_: FloatArray = na
+        self.adjective_adjective_counts_: FloatArray = aa
+        self.noun_verb_counts_: FloatArray = nv
+        self.relation_triple_counts_: FloatArray = triple  # [first noun, relation, second noun]
+        self.axis_triple_counts_: dict[str, FloatArray] = axis_triple  # [first noun, state, second noun]
+        return self
+
+    @staticmethod
+    def _lookup(index: Mapping[str, int], name: str, kind: str, k: int) -> int:
+        if name not in index:
+            raise InputError(f"training instance {k}: unknown {kind} {name!r}; expected one of {tuple(index)}")
+        return index[name]
+
+    def _check(self) -> None:
+        if not hasattr(self, "nouns_"):
+            raise ModelError("ConceptWeb is not fitted; call fit(objects, formations) first")
+
+    # -- clique tables ----------------------------------------------------------------------------------
+    def noun_adjective_table(self, pair: int) -> FloatArray:
+        """(6, 2) log-potentials between the noun and adjective pair ``pair`` (state 0: its first adjective)."""
+        self._check()
+        cols = [2 * pair, 2 * pair + 1]
+        joint = self.noun_adjective_counts_[:, cols]
+        return _pmi(joint, self.noun_counts_, joint.sum(axis=0), self.n_objects_, self.smoothing)
+
+    def noun_verb_table(self) -> FloatArray:
+        """(6, 13) log-potentials between the noun and the verb applied to the object."""
+        self._check()
+        joint = self.noun_verb_counts_
+        return _pmi(joint, joint.sum(axis=1), joint.sum(axis=0), float(joint.sum()), self.smoothing)
+
+    def relation_tables(self, axis: str) -> tuple[FloatArray, FloatArray]:
+        """The two clique nodes of an axis variable R_ij: (N_i, R) of shape (6, 3) and (R, N_j) of shape (3, 6).
+
+        States of R read "i STATE j" (see :func:`axis_states`); N_i is the first noun of states 0 and 1.
+        """
+        self._check()
+        t = self.axis_triple_counts_[axis]
+        total = float(t.sum())
+        first = t.sum(axis=2)  # [noun of i, state]
+        second = t.sum(axis=0)  # [state, noun of j]
+        f = _pmi(first, first.sum(axis=1), first.sum(axis=0), total, self.smoothing)
+        s = _pmi(second, second.sum(axis=1), second.sum(axis=0), total, self.smoothing)
+        if self.neither_potential is NeitherPotential.ZERO:
+            f[:, 2] = 0.0
+            s[2, :] = 0.0
+        return f, s
+
+    def relation_triple_table(self, axis: str) -> FloatArray:
+        """The single (N_i, R, N_j) clique of an axis variable, shape (6, 3, 6) (the stronger variant):
+        the smoothed PMI between the noun pair and the relation state."""
+        self._check()
+        t = self.axis_triple_counts_[axis]
+        total = float(t.sum())
+        pair, state = t.sum(axis=1), t.sum(axis=(0, 2))  # [noun i, noun j], [state]
+        expected = pair[:, None, :] * state[None, :, None] / max(total, 1.0)
+        table = np.log((t + self.smoothing) / (expected + self.smoothing))
+        if self.neither_potential is NeitherPotential.ZERO:
+            table[:, 2, :] = 0.0
+        return np.asarray(table)
+
+    # -- the web as a graph -----------------------------------------------------------------------------
+    def edges(self) -> list[dict[str, Any]]:
+        """Every co-occurrence edge: ``{"source", "target", "kind", "directed", "count", "pmi"}``.
+
+        Only pairs that co-occurred (count > 0) are edges.
+        """
+        self._check()
+        out: list[dict[str, Any]] = []
+        alpha = self.smoothing
+        na = self.noun_adjective_counts_
+        na_pmi = _pmi(na, self.noun_counts_, na.sum(axis=0), self.n_objects_, alpha)
+        for i, n in enumerate(self.nouns_):
+            for j, a in enumerate(self.adjectives_):
+                if na[i, j] > 0:
+                    out.append(_edge(n, a, "noun-adjective", False, na[i, j], na_pmi[i, j]))
+        aa = self.adjective_adjective_counts_
+        a_count = np.diag(aa)
+        aa_pmi = _pmi(aa, a_count, a_count, self.n_objects_, alpha)
+        for i in range(len(self.adjectives_)):
+            for j in range(i + 1, len(self.adjectives_)):
+                if aa[i, j] > 0:
+                    a, b = self.adjectives_[i], self.adjectives_[j]
+                    out.append(_edge(a, b, "adjective-adjective", False, aa[i, j], aa_pmi[i, j]))
+        nv, nv_pmi = self.noun_verb_counts_, self.noun_verb_table()
+        for i, n in enumerate(self.nouns_):
+            for j, v in enumerate(self.verbs_):
+                if nv[i, j] > 0:
+                    out.append(_edge(n, v, "noun-verb", False, nv[i, j], nv_pmi[i, j]))
+        t = self.relation_triple_counts_
+        total = float(t.sum())
+        first, second = t.sum(axis=2), t.sum(axis=0)  # [noun, rel], [rel, noun]
+        f_pmi = _pmi(first, first.sum(axis=1), first.sum(axis=0), total, alpha)
+        s_pmi = _pmi(second, second.sum(axis=1), second.sum(axis=0), total, alpha)
+        for r, rel in enumerate(self.relations_):
+            for i, n in enumerate(self.nouns_):
+                if first[i, r] > 0:
+                    out.append(_edge(n, rel, "first-noun", True, first[i, r], f_pmi[i, r]))
+                if second[r, i] > 0:
+                    out.append(_edge(rel, n, "second-noun", True, second[r, i], s_pmi[r, i]))
+        return out
+
+    def to_networkx(self) -> Any:
+        """The web as a ``networkx.DiGraph``: nodes carry ``kind`` and ``count``; an undirected co-occurrence
+        is stored as two arcs with ``directed=False``; relation cliques are single arcs (first noun ->
+        relation, relation -> second noun) with ``directed=True``. Edge attributes: ``kind``, ``count``,
+        ``pmi`` and ``energy`` (= -pmi)."""
+        import networkx as nx
+
+        self._check()
+        g = nx.DiGraph()
+        for i, n in enumerate(self.nouns_):
+            g.add_node(n, kind="noun", count=float(self.noun_counts_[i]))
+        for j, a in enumerate(self.adjectives_):
+            g.add_node(a, kind="adjective", count=float(self.adjective_adjective_counts_[j, j]))
+        for j, v in enumerate(self.verbs_):
+            g.add_node(v, kind="verb", count=float(self.noun_verb_counts_[:, j].sum()))
+        for r, rel in enumerate(self.relations_):
+            g.add_node(rel, kind="relation", count=float(self.relation_triple_counts_[:, r, :].sum()))
+        for e in self.edges():
+            attrs = {k: e[k] for k in ("kind", "directed", "count", "pmi")}
+            attrs["energy"] = -e["pmi"]
+            g.add_edge(e["source"], e["target"], **attrs)
+            if not e["directed"]:
+                g.add_edge(e["target"], e["source"], **attrs)
+        return g
+
+
+def _edge(a: str, b: str, kind: str, directed: bool, count: float, pmi: float) -> dict[str, Any]:
+    return {"source": a, "target": b, "kind": kind, "directed": directed, "count": float(count), "pmi": float(pmi)}

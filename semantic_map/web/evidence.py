@@ -1,0 +1,204 @@
+"""The data term of the concept web: trained concept detectors turn a scene's features into unary factors.
+
+Four detector families (:class:`~semantic_map.web.calibration.ConceptDetector`, prototypes + calibrated
+distances): nouns and adjectives on the entity vector (91), verbs on the effect vector (66), spatial
+relations on the 135-vector of an ordered pair. Each detector gives per concept a calibrated ``P(member)``;
+the unary of a variable that groups mutually exclusive concepts is the product of the binary evidences
+restricted to the consistent configurations:
+
+- noun ``N_i`` (6 states): ``log P(c) + sum_{c' != c} log(1 - P(c'))``, i.e. up to a constant the log-odds
+  (``noun_unary="odds"``, default), or ``log P(c)`` (``"proba"``);
+- adjective pair ``A_i^k`` (2 states): ``log P(a) + log(1 - P(antonym))`` per state;
+- relation axis ``R_ij`` (3 states, read "i STATE j"): the directed evidences of both orders: state
+  "i on j" collects on(x_ij), below(x_ji), not below(x_ij), not on(x_ji); "neither" collects the four
+  negatives. The two orders carry the same geometry, so each counts with weight ``pair_order_weight``
+  (default 0.5: their average).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import InputError, ModelError
+from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
+from .calibration import ConceptDetector
+from .concept_web import AXES
+from .factor_graph import FloatArray
+
+__all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "reverse_spatial"]
+
+
+def reverse_spatial(features: npt.ArrayLike, vocabulary: TabletopVocabulary | None = None) -> FloatArray:
+    """The spatial vector of the same pair read the other way: relative xyz negated, the two visual
+    blocks swapped."""
+    voc = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+    x = np.asarray(features, dtype=np.float64)
+    r0, r1 = voc.spatial_blocks["relative_xyz"]
+    a0, a1 = voc.spatial_blocks["visual_first"]
+    b0, b1 = voc.spatial_blocks["visual_second"]
+    out = x.copy()
+    out[..., r0:r1] = -x[..., r0:r1]
+    out[..., a0:a1] = x[..., b0:b1]
+    out[..., b0:b1] = x[..., a0:a1]
+    return out
+
+
+@dataclass(frozen=True)
+class SceneEvidence:
+    """The raw features of one scene.
+
+    ``entity[i]`` is object i's 91-vector; ``pair_features[i, j]`` the 135-vector with i first (diagonal
+    unused); ``effects[i]`` the 66-vector of a behaviour applied to object i, or NaNs when none was.
+    """
+
+    object_ids: tuple[int, ...]
+    entity: FloatArray
+    pair_features: FloatArray
+    effects: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        n = len(self.object_ids)
+        if len(set(self.object_ids)) != n:
+            raise InputError(f"object ids of a scene must be distinct, got {self.object_ids}")
+        if self.entity.shape[0] != n or self.pair_features.shape[:2] != (n, n):
+            raise InputError(
+                f"scene evidence for {n} objects needs entity ({n}, d) and pair_features ({n}, {n}, d); got "
+                f"{self.entity.shape} and {self.pair_features.shape}"
+            )
+        if self.effects is not None and self.effects.shape[0] != n:
+            raise InputError(f"effects must have one row per object ({n}), got {self.effects.shape}")
+
+    @property
+    def n_objects(self) -> int:
+        return len(self.object_ids)
+
+    @classmethod
+    def from_scene(cls, scene: Any, effects: dict[int, npt.ArrayLike] | None = None) -> SceneEvidence:
+        """From a :class:`semantic_map.tabletop_data.Scene` (objects with ``entity``; pairs with both orders)."""
+        ids = tuple(int(o.id) for o in scene.objects)
+        pos = {oid: k for k, oid in enumerate(ids)}
+        entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in scene.objects])
+        n = len(ids)
+        d = len(scene.pairs[0].features) if scene.pairs else load_tabletop_vocabulary().spatial_length
+        pf = np.zeros((n, n, d))
+        for p in scene.pairs:
+            i, j = pos[p.first], pos[p.second]
+            pf[i, j] = p.features
+            pf[j, i] = p.features_reversed
+        eff = None
+        if effects:
+            eff = np.full((n, load_tabletop_vocabulary().effect_length), np.nan)
+            for oid, vec in effects.items():
+                eff[pos[oid]] = vec
+        return cls(ids, entity, pf, eff)
+
+
+@dataclass(frozen=True)
+class SceneUnaries:
+    """Unary log-potentials of a scene's variables (the data term)."""
+
+    object_ids: tuple[int, ...]
+    noun: FloatArray  # (n, 6)
+    adjective: FloatArray  # (n, K, 2)
+    relation: dict[str, FloatArray]  # axis -> (n, n, 3); [i, j] read "i STATE j", used for i < j
+    verb: FloatArray | None = None  # (n, 13), rows of NaN where no behaviour was applied
+    detail: dict[str, FloatArray] = field(default_factory=dict)  # per-concept log P(member), for reports
+
+
+class ConceptDetectors:
+    """The four detector families, fitted on the training objects and formations.
+
+    Parameters
+    ----------
+    detector : keyword arguments for every :class:`ConceptDetector` (normalisation, thresholds, folds ...).
+    noun_unary : ``"odds"`` (default) or ``"proba"`` (see module docstring).
+    pair_order_weight : weight of each of the two orders of a pair in the relation unary (default 0.5).
+    augment_inverse : also train the relation prototypes on every formation read backwards (default True).
+    vocabulary : the tabletop vocabulary (default: shipped).
+    """
+
+    def __init__(
+        self,
+        detector: dict[str, Any] | None = None,
+        noun_unary: str = "odds",
+        pair_order_weight: float = 0.5,
+        augment_inverse: bool = True,
+        vocabulary: TabletopVocabulary | None = None,
+    ) -> None:
+        if noun_unary not in ("odds", "proba"):
+            raise InputError(f"noun_unary must be 'odds' or 'proba', got {noun_unary!r}")
+        self.detector = dict(detector or {})
+        self.noun_unary = noun_unary
+        self.pair_order_weight = float(pair_order_weight)
+        self.augment_inverse = bool(augment_inverse)
+        self.vocabulary = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+
+    def fit(self, objects: Sequence[Any], formations: Sequence[Any]) -> ConceptDetectors:
+        """``objects``: training :class:`~semantic_map.tabletop_data.TabletopObject` records; ``formations``:
+        :class:`~semantic_map.tabletop_data.Formation` records among them."""
+        voc = self.vocabulary
+        if not objects or not formations:
+            raise ModelError("detectors need training objects and formations; the training split is empty")
+        entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects])
+        nouns = np.array([[o.noun == n for n in voc.nouns] for o in objects])
+        adjectives = [a for pair in voc.adjective_pairs for a in pair]
+        adj = np.array([[a in o.adjective_labels for a in adjectives] for o in objects])
+        self.nouns_ = ConceptDetector(**self.detector).fit(entity, nouns, voc.nouns)
+        self.adjectives_ = ConceptDetector(**self.detector).fit(entity, adj, adjectives)
+        effects = np.stack([np.asarray(o.effects[v], dtype=np.float64) for o in objects for v in voc.verbs])
+        verb_member = np.tile(np.eye(len(voc.verbs), dtype=bool), (len(objects), 1))
+        self.verbs_ = ConceptDetector(**self.detector).fit(effects, verb_member, voc.verbs)
+        spatial = np.stack([np.asarray(f.features, dtype=np.float64) for f in formations])
+        rel = [f.relation for f in formations]
+        if self.augment_inverse:
+            spatial = np.concatenate([spatial, reverse_spatial(spatial, voc)])
+            rel = rel + [voc.inverse_relation[r] for r in rel]
+        rel_member = np.array([[r == s for s in voc.spatial_relations] for r in rel])
+        self.relations_ = ConceptDetector(**self.detector).fit(spatial, rel_member, voc.spatial_relations)
+        return self
+
+    def unaries(self, evidence: SceneEvidence) -> SceneUnaries:
+        if not hasattr(self, "relations_"):
+            raise ModelError("ConceptDetectors are not fitted; call fit(train_objects, formations) first")
+        voc = self.vocabulary
+        n = evidence.n_objects
+        lp, lq = self.nouns_.log_proba(evidence.entity)
+        noun = lp + (lq.sum(axis=1, keepdims=True) - lq) if self.noun_unary == "odds" else lp
+        ap, aq = self.adjectives_.log_proba(evidence.entity)
+        k = len(voc.adjective_pairs)
+        ap, aq = ap.reshape(n, k, 2), aq.reshape(n, k, 2)
+        adjective = np.stack([ap[:, :, 0] + aq[:, :, 1], ap[:, :, 1] + aq[:, :, 0]], axis=2)
+        flat = evidence.pair_features.reshape(n * n, -1)
+        rp, rq = self.relations_.log_proba(flat)
+        rp, rq = rp.reshape(n, n, -1), rq.reshape(n, n, -1)
+        rels = {r: i for i, r in enumerate(voc.spatial_relations)}
+        w = self.pair_order_weight
+        relation: dict[str, FloatArray] = {}
+        for axis, (r0, r1) in AXES.items():
+            a, b = rels[r0], rels[r1]
+            p0, p1, q0, q1 = rp[:, :, a], rp[:, :, b], rq[:, :, a], rq[:, :, b]
+            p0t, p1t, q0t, q1t = p0.T, p1.T, q0.T, q1.T  # the same concepts read from j's side
+            s0 = w * (p0 + q1) + w * (p1t + q0t)  # i r0 j  <=>  j r1 i
+            s1 = w * (p1 + q0) + w * (p0t + q1t)  # i r1 j  <=>  j r0 i
+            s2 = w * (q0 + q1) + w * (q0t + q1t)
+            relation[axis] = np.stack([s0, s1, s2], axis=2)
+        verb = None
+        if evidence.effects is not None:
+            verb = np.full((n, len(voc.verbs)), np.nan)
+            have = ~np.isnan(evidence.effects).any(axis=1)
+            if have.any():
+                vp, vq = self.verbs_.log_proba(evidence.effects[have])
+                verb[have] = vp + (vq.sum(axis=1, keepdims=True) - vq)
+        return SceneUnaries(
+            object_ids=evidence.object_ids,
+            noun=noun,
+            adjective=adjective,
+            relation=relation,
+            verb=verb,
+            detail={"noun_log_p": lp, "adjective_log_p": ap.reshape(n, -1), "relation_log_p": rp},
+        )

@@ -1,0 +1,183 @@
+"""The per-scene hybrid MRF: one short-term copy of the concept web per object, joined by directed relations.
+
+Variables (the design's concrete formulation):
+
+- ``N_i``: the noun of object i (6 states);
+- ``A_i^k``: adjective pair k of object i (2 states; antonyms exclusive by construction);
+- ``V_i``: the verb of a behaviour applied to object i (13 states; only when one was applied);
+- ``R_ij^axis`` for every unordered pair i < j and axis (vertical, lateral, depth): 3 states read
+  "i STATE j" — (on, below, neither), (left, right, neither), (in_front_of, behind, neither) — so inverse
+  relations are consistent by construction.
+
+Factors: the unaries (:mod:`semantic_map.web.evidence`); the short-term web ``N_i - A_i^k`` (and
+``N_i - V_i``) from the concept web's co-occurrence tables; and the directed relation cliques: per axis
+variable the two clique nodes of the hybrid MRF, (N_i, R_ij) — i as first noun — and (R_ij, N_j) — j as
+second noun — (``relation_clique="pair"``, default) or the single (N_i, R_ij, N_j) table
+(``"triple"``). ``use_web=False`` drops every web factor: the prototypes alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+
+from ..errors import InputError
+from .concept_web import AXES, ConceptWeb, axis_states
+from .evidence import SceneUnaries
+from .factor_graph import CompiledGraph, FactorGraph, FloatArray, IntArray
+from .lbp import BPResult, LoopyBP, Method
+
+__all__ = ["HybridMRF", "RelationClique", "SceneGraph"]
+
+
+class RelationClique(StrEnum):
+    """How a relation variable is tied to the nouns of its two objects."""
+
+    PAIR = "pair"  # two clique nodes (N_i, R) and (R, N_j) — the paper's hybrid MRF
+    TRIPLE = "triple"  # one (N_i, R, N_j) table — the stronger variant
+
+
+@dataclass(frozen=True)
+class SceneGraph:
+    """A scene's compiled factor graph and where each concept variable lives in it.
+
+    ``relation_var[axis][i, j]`` (i < j, scene positions) is the variable of that axis; -1 elsewhere.
+    ``verb_var[i]`` is -1 for an object without a behaviour.
+    """
+
+    object_ids: tuple[int, ...]
+    graph: CompiledGraph
+    noun_var: IntArray
+    adjective_var: IntArray
+    verb_var: IntArray
+    relation_var: Mapping[str, IntArray]
+    use_web: bool
+
+    @property
+    def n_objects(self) -> int:
+        return len(self.object_ids)
+
+    def position(self, object_id: int) -> int:
+        try:
+            return self.object_ids.index(object_id)
+        except ValueError:
+            raise InputError(f"object {object_id} is not in the scene; it holds {list(self.object_ids)}") from None
+
+    def relation_slot(self, i: int, j: int, relation: str) -> tuple[int, int]:
+        """(variable, state) of "i RELATION j" for scene positions i != j."""
+        if i == j:
+            raise InputError("a relation needs two different objects")
+        for axis, pair in AXES.items():
+            if relation in pair:
+                k = pair.index(relation)
+                if i < j:
+                    return int(self.relation_var[axis][i, j]), k
+                return int(self.relation_var[axis][j, i]), 1 - k
+        known = [r for p in AXES.values() for r in p]
+        raise InputError(f"unknown spatial relation {relation!r}; expected one of {known}")
+
+
+class HybridMRF:
+    """Builds and runs a scene's hybrid MRF.
+
+    Parameters
+    ----------
+    use_web : include the web factors (default True); False gives the prototypes-only baseline.
+    relation_clique : :class:`RelationClique` (default ``"pair"``).
+    web_weight : scale of the noun-adjective (and noun-verb) clique log-potentials (default 1.0).
+    relation_weight : scale of the relation clique log-potentials (default 1.0).
+    method, damping, tol, max_iter : loopy BP options (defaults sum-product, 0.5, 1e-6, 100).
+    """
+
+    def __init__(
+        self,
+        use_web: bool = True,
+        relation_clique: RelationClique | str = RelationClique.PAIR,
+        web_weight: float = 1.0,
+        relation_weight: float = 1.0,
+        method: Method | str = Method.SUM_PRODUCT,
+        damping: float = 0.5,
+        tol: float = 1e-6,
+        max_iter: int = 100,
+    ) -> None:
+        self.use_web = bool(use_web)
+        self.relation_clique = RelationClique(relation_clique)
+        self.web_weight = float(web_weight)
+        self.relation_weight = float(relation_weight)
+        self.bp = LoopyBP(method=method, damping=damping, tol=tol, max_iter=max_iter)
+
+    def build(self, unaries: SceneUnaries, web: ConceptWeb | None) -> SceneGraph:
+        use_web = self.use_web and web is not None
+        n = len(unaries.object_ids)
+        g = FactorGraph()
+        nouns = web.nouns_ if web is not None else tuple(f"noun{c}" for c in range(unaries.noun.shape[1]))
+        noun_var = np.array([g.add_variable(f"N{i}", len(nouns), unaries.noun[i], nouns) for i in range(n)])
+        k_pairs = unaries.adjective.shape[1]
+        adjective_var = np.array(
+            [[g.add_variable(f"A{i}.{k}", 2, unaries.adjective[i, k]) for k in range(k_pairs)] for i in range(n)]
+        ).reshape(n, k_pairs)
+        verb_var = np.full(n, -1, dtype=np.intp)
+        if unaries.verb is not None:
+            for i in range(n):
+                if not np.isnan(unaries.verb[i]).any():
+                    verb_var[i] = g.add_variable(f"V{i}", unaries.verb.shape[1], unaries.verb[i])
+        relation_var: dict[str, IntArray] = {}
+        for axis in AXES:
+            rv = np.full((n, n), -1, dtype=np.intp)
+            states = axis_states(axis)
+            for i in range(n):
+                for j in range(i + 1, n):
+                    rv[i, j] = g.add_variable(f"R{i},{j}.{axis}", 3, unaries.relation[axis][i, j], states)
+            relation_var[axis] = rv
+        if use_web:
+            assert web is not None
+            self._add_web(g, web, noun_var, adjective_var, verb_var, relation_var)
+        return SceneGraph(
+            unaries.object_ids, g.compile(), noun_var, adjective_var, verb_var, relation_var, use_web
+        )
+
+    def _add_web(
+        self,
+        g: FactorGraph,
+        web: ConceptWeb,
+        noun_var: IntArray,
+        adjective_var: IntArray,
+        verb_var: IntArray,
+        relation_var: Mapping[str, IntArray],
+    ) -> None:
+        n = len(noun_var)
+        for k in range(adjective_var.shape[1]):
+            table = self.web_weight * web.noun_adjective_table(k)
+            for i in range(n):
+                g.add_factor([int(noun_var[i]), int(adjective_var[i, k])], table, f"N{i}-A{i}.{k}")
+        if (verb_var >= 0).any():
+            nv = self.web_weight * web.noun_verb_table()
+            for iv in np.flatnonzero(verb_var >= 0):
+                g.add_factor([int(noun_var[iv]), int(verb_var[iv])], nv, f"N{iv}-V{iv}")
+        for axis, rv in relation_var.items():
+            if self.relation_clique is RelationClique.TRIPLE:
+                triple = self.relation_weight * web.relation_triple_table(axis)
+            else:
+                first, second = web.relation_tables(axis)
+                first, second = self.relation_weight * first, self.relation_weight * second
+            for i in range(n):
+                for j in range(i + 1, n):
+                    r = int(rv[i, j])
+                    if self.relation_clique is RelationClique.TRIPLE:
+                        g.add_factor([int(noun_var[i]), r, int(noun_var[j])], triple, f"N{i}-R{i},{j}.{axis}-N{j}")
+                    else:
+                        g.add_factor([int(noun_var[i]), r], first, f"N{i}-R{i},{j}.{axis}")
+                        g.add_factor([r, int(noun_var[j])], second, f"R{i},{j}.{axis}-N{j}")
+
+    def run(
+        self,
+        scene: SceneGraph,
+        clamps: Mapping[int, int] | None = None,
+        unary: FloatArray | None = None,
+        init: FloatArray | None = None,
+    ) -> BPResult:
+        """Loopy BP on the scene graph, optionally with clamped variables (language input)."""
+        return self.bp.run(scene.graph, unary=unary, init=init, clamps=clamps)

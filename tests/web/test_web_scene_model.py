@@ -1,0 +1,210 @@
+"""The hybrid MRF on synthetic unaries and a concept web from synthetic labels: structure, correction, queries."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from semantic_map.errors import InputError, ModelError
+from semantic_map.vocabulary import load_tabletop_vocabulary
+from semantic_map.web.concept_web import AXES, ConceptWeb, TrainingFormation, TrainingObject
+from semantic_map.web.evidence import SceneUnaries
+from semantic_map.web.interpret import read_interpretation
+from semantic_map.web.language import parse_query
+from semantic_map.web.queries import QueryEngine, WebQuery
+from semantic_map.web.scene_model import HybridMRF
+
+VOC = load_tabletop_vocabulary()
+NOUNS = VOC.nouns
+ADJ = {  # a plausible labelling per noun (first or second adjective of each pair)
+    "box": ("hard", "silent", "short", "thick", "edgy"),
+    "ball": ("soft", "silent", "short", "thick", "round"),
+    "cylinder": ("hard", "noisy", "tall", "thin", "round"),
+    "cup": ("hard", "silent", "tall", "thin", "round"),
+    "plate": ("hard", "silent", "short", "thin", "round"),
+    "tool": ("hard", "noisy", "short", "thin", "edgy"),
+}
+SUPPORTS = ("box", "plate", "cylinder")  # what things can stand on; never a ball
+
+
+def synthetic_web(**kwargs: object) -> ConceptWeb:
+    objects = [TrainingObject(n, ADJ[n]) for n in NOUNS for _ in range(7)]
+    forms = []
+    for a, b in itertools.product(NOUNS, NOUNS):
+        for rel in ("left", "right", "in_front_of", "behind"):
+            forms.append(TrainingFormation(a, rel, b))
+        if b in SUPPORTS and a != "plate":
+            forms += [TrainingFormation(a, "on", b)] * 2
+            forms.append(TrainingFormation(b, "below", a))
+    return ConceptWeb(**kwargs).fit(objects, forms * 4)  # type: ignore[arg-type]
+
+
+def unaries(nouns: list[str], strength: float = 4.0) -> SceneUnaries:
+    """Confident nouns and adjectives, uninformative relations (to be overwritten)."""
+    n = len(nouns)
+    noun = np.full((n, len(NOUNS)), 0.0)
+    adjective = np.zeros((n, len(VOC.adjective_pairs), 2))
+    for i, name in enumerate(nouns):
+        noun[i, NOUNS.index(name)] = strength
+        for k, pair in enumerate(VOC.adjective_pairs):
+            adjective[i, k, pair.index(ADJ[name][k])] = 1.0
+    relation = {axis: np.zeros((n, n, 3)) for axis in AXES}
+    for axis in AXES:
+        relation[axis][:, :, 2] = 2.0  # "neither" likely by default
+    return SceneUnaries(tuple(range(100, 100 + n)), noun, adjective, relation)
+
+
+def set_rel(u: SceneUnaries, i: int, j: int, axis: str, probs: tuple[float, float, float]) -> None:
+    u.relation[axis][i, j] = np.log(probs)
+
+
+def test_web_tables_follow_co_occurrence() -> None:
+    web = synthetic_web()
+    hs = web.noun_adjective_table(VOC.adjective_pairs.index(("round", "edgy")))
+    assert hs[NOUNS.index("ball"), 0] > 0 > hs[NOUNS.index("ball"), 1]  # balls are round, never edgy
+    first, second = web.relation_tables("vertical")
+    ball = NOUNS.index("ball")
+    # ball as the lower object of "on": never seen although chance expects it -> strongly suppressed
+    assert first[ball, 1] < -2.0 and second[0, ball] < -2.0
+    assert first[ball, 0] > 0.0  # balls do go on things
+    np.testing.assert_array_equal(first[:, 2], 0.0)  # no clique for "neither" by default
+    pmi_first, _ = synthetic_web(neither_potential="pmi").relation_tables("vertical")
+    assert np.abs(pmi_first[:, 2]).max() > 0
+    triple = web.relation_triple_table("vertical")
+    assert triple[NOUNS.index("cup"), 0, ball] < -2.0 < triple[NOUNS.index("cup"), 0, NOUNS.index("box")]
+
+
+def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
+    g = synthetic_web().to_networkx()
+    assert g.nodes["ball"]["kind"] == "noun" and g.nodes["on"]["kind"] == "relation"
+    assert g.has_edge("ball", "on")  # ball as first noun of "on"
+    assert not g.has_edge("on", "ball")  # nothing is ever on a ball
+    assert g.has_edge("ball", "round") and g.has_edge("round", "ball")
+    assert not g.has_edge("ball", "edgy")
+    assert g.edges["ball", "round"]["energy"] == pytest.approx(-g.edges["ball", "round"]["pmi"])
+
+
+def test_graph_structure_counts() -> None:
+    web = synthetic_web()
+    n = 5
+    pair = HybridMRF().build(unaries(["box"] * n), web)
+    n_rel = 3 * n * (n - 1) // 2
+    assert pair.graph.n_variables == n + 5 * n + n_rel
+    assert pair.graph.n_edges == 2 * 5 * n + 2 * 2 * n_rel  # two clique nodes per relation variable
+    triple = HybridMRF(relation_clique="triple").build(unaries(["box"] * n), web)
+    assert triple.graph.n_edges == 2 * 5 * n + 3 * n_rel
+    bare = HybridMRF(use_web=False).build(unaries(["box"] * n), web)
+    assert bare.graph.n_edges == 0
+
+
+def test_prototypes_only_beliefs_are_the_normalised_unaries() -> None:
+    u = unaries(["box", "cup", "ball"])
+    set_rel(u, 0, 1, "lateral", (0.6, 0.1, 0.3))
+    mrf = HybridMRF(use_web=False)
+    sg = mrf.build(u, None)
+    interp = read_interpretation(sg, mrf.run(sg))
+    np.testing.assert_allclose(list(interp.reading(100, 101, "lateral").beliefs.values()), [0.6, 0.1, 0.3])
+    nb = np.exp(u.noun[1]) / np.exp(u.noun[1]).sum()
+    np.testing.assert_allclose(list(interp.object(101).noun_beliefs.values()), nb)
+
+
+def test_relations_are_consistent_in_both_readings() -> None:
+    u = unaries(["cup", "box", "plate"])
+    set_rel(u, 0, 1, "vertical", (0.8, 0.05, 0.15))  # cup on box
+    set_rel(u, 1, 2, "lateral", (0.1, 0.8, 0.1))  # box right of plate
+    mrf = HybridMRF()
+    sg = mrf.build(u, synthetic_web())
+    interp = read_interpretation(sg, mrf.run(sg))
+    assert interp.converged
+    assert interp.value(100, "vertical", 101) == "on" and interp.value(101, "vertical", 100) == "below"
+    assert interp.holds(101, "right", 102) and interp.holds(102, "left", 101)
+    assert not interp.holds(102, "right", 101)
+    assert interp.belief(100, "on", 101) == pytest.approx(interp.belief(101, "below", 100))
+
+
+@pytest.mark.parametrize("clique", ["pair", "triple"])
+def test_correction_ball_on_ball_is_dismissed(clique: str) -> None:
+    """Table IV: ball A looks slightly more "on" ball B than not; the web dismisses it (nothing stands on a
+    ball in the training formations), while the same percept on a box stands."""
+    web = synthetic_web()
+    ambiguous = (0.45, 0.15, 0.40)  # "A on B" slightly ahead of "neither"
+    for lower, expect in (("ball", "neither"), ("box", "on")):
+        u = unaries(["ball", lower])
+        set_rel(u, 0, 1, "vertical", ambiguous)
+        alone = HybridMRF(use_web=False)
+        sg0 = alone.build(u, None)
+        before = read_interpretation(sg0, alone.run(sg0))
+        assert before.value(100, "vertical", 101) == "on"  # the prototypes alone accept the percept
+        mrf = HybridMRF(relation_clique=clique)
+        sg = mrf.build(u, web)
+        after = read_interpretation(sg, mrf.run(sg))
+        assert after.value(100, "vertical", 101) == expect
+        if lower == "ball":
+            assert after.belief(100, "on", 101) < before.belief(100, "on", 101) / 3
+            assert after.object(100).noun == after.object(101).noun == "ball"  # the nouns stand
+
+
+def scene_for_queries() -> tuple[HybridMRF, object]:
+    # left to right: 3 plate, 1 box with 0 cup on it, 2 ball ("i left j" is state 0)
+    u = unaries(["cup", "box", "ball", "plate"])
+    set_rel(u, 0, 1, "vertical", (0.9, 0.02, 0.08))
+    set_rel(u, 1, 2, "lateral", (0.9, 0.05, 0.05))
+    set_rel(u, 0, 2, "lateral", (0.9, 0.05, 0.05))
+    set_rel(u, 1, 3, "lateral", (0.05, 0.9, 0.05))
+    set_rel(u, 0, 3, "lateral", (0.05, 0.9, 0.05))
+    set_rel(u, 2, 3, "lateral", (0.05, 0.9, 0.05))
+    mrf = HybridMRF()
+    sg = mrf.build(u, synthetic_web())
+    return mrf, read_interpretation(sg, mrf.run(sg))
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Cup that is on another object?", {100}),
+        ("Box is below of what?", {100}),
+        ("Object(s) on the right of the box?", {102}),
+        ("Object(s) on the left of the box?", {103}),
+        ("Ball that is behind the box?", set()),
+        ("Ball that is on another object?", set()),
+        ("Plate is on the left of what?", {101, 100, 102}),
+        ("Cup that is on the right of the plate?", {100}),
+        ("Ball that is on the left of the cup?", set()),
+    ],
+)
+def test_queries_answer_sets(text: str, expected: set[int]) -> None:
+    mrf, interp = scene_for_queries()
+    ans = QueryEngine().answer(interp, parse_query(text), mrf)  # type: ignore[arg-type]
+    assert set(ans.objects) == expected
+    assert ans.no_such_object == (not expected)
+
+
+def test_query_clamping_uses_the_web() -> None:
+    """A noun the prototypes leave open is settled by the clamped relation's clique: the query asks for the
+    cup on another object; object 0 is cup-or-ball by appearance, and a ball cannot carry it."""
+    u = unaries(["cup", "box"])
+    u.noun[1] = 0.0
+    u.noun[1, NOUNS.index("ball")] = 2.0
+    u.noun[1, NOUNS.index("box")] = 2.0
+    set_rel(u, 0, 1, "vertical", (0.9, 0.02, 0.08))
+    mrf = HybridMRF()
+    sg = mrf.build(u, synthetic_web())
+    interp = read_interpretation(sg, mrf.run(sg))
+    assert interp.object(101).noun == "box"
+    ans = QueryEngine().answer(interp, WebQuery("cup", "on", "box"), mrf)
+    assert ans.objects == (100,) and ans.reruns >= 1
+    none = QueryEngine().answer(interp, WebQuery("cup", "on", "ball"), mrf)
+    assert none.no_such_object
+
+
+def test_bad_inputs_named() -> None:
+    with pytest.raises(InputError, match="unknown noun 'dog'"):
+        WebQuery("dog", "on", None)
+    with pytest.raises(InputError, match="unknown spatial relation 'inside'"):
+        WebQuery("cup", "inside", None)
+    with pytest.raises(ModelError, match="not fitted"):
+        ConceptWeb().relation_tables("vertical")
+    with pytest.raises(InputError, match="unknown noun 'dog'"):
+        ConceptWeb().fit([TrainingObject("dog", ADJ["box"])], [TrainingFormation("box", "on", "box")])
