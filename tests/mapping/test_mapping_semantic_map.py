@@ -1,3 +1,4 @@
+import itertools
 import json
 import subprocess
 import sys
@@ -249,3 +250,30 @@ def test_same_detections_give_identical_json_in_process():
         feed(smap, [("det", lab, (0.1 * k, 0.0, 0.5), 0.8) for k, lab in enumerate(FEATURES * 4)])
         texts.append(smap.to_json())
     assert texts[0] == texts[1]
+
+
+def _door_walk_events():
+    """Out of A by d1, back in by d3 (a new place), out by d1 again (the merge), with objects on the way."""
+    events = [("det", "door", (1.0, 5.0, 1.0), 0.9), ("det", "door", (3.0, 5.0, 1.0), 0.9)]
+    path = [(1.0, 2.0), (1.0, 6.0), (3.0, 6.0), (3.0, 3.0), (1.0, 3.0), (1.0, 6.0)]
+    for (x0, y0), (x1, y1) in itertools.pairwise(path):
+        for k in range(1, 21):
+            events.append(("pose", x0 + (x1 - x0) * k / 20, y0 + (y1 - y0) * k / 20))
+            if k % 5 == 0:
+                events.append(("det", FEATURES[k % len(FEATURES)], (x1 + 0.3, y1 - 0.2, 0.7), 0.9))
+    return events
+
+
+def test_json_round_trip_in_the_middle_of_door_crossings_and_merges():
+    events = _door_walk_events()
+    whole = build({"weighting": FusionWeighting.SCORE, "polygons": False, "gate": 0.4})
+    feed(whole, events)
+    assert [(c.from_place, c.to_place) for c in whole.crossings] == [(0, 1), (1, 2), (0, 1)]  # 2 merged into 0
+    for cut in range(5, len(events), 7):
+        smap = build({"weighting": FusionWeighting.SCORE, "polygons": False, "gate": 0.4})
+        feed(smap, events[:cut])
+        text = smap.to_json()
+        back = SemanticMap.from_json(text, MODELS)
+        assert back.to_json() == text
+        feed(back, events[cut:], t0=0.5 * cut)
+        assert back.to_json() == whole.to_json(), cut
