@@ -6,7 +6,6 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
-from types import MappingProxyType
 
 from ..errors import InputError
 
@@ -34,6 +33,21 @@ class UnknownLabels(StrEnum):
 
     ERROR = "error"  # raise UnknownLabelError naming the label and the nearest vocabulary names
     COUNT = "count"  # drop the detection and count it in SemanticMap.unknown_labels
+
+
+class FrozenGates(dict[str, float]):
+    """A read-only, hashable, picklable label -> gate radius mapping (MapParams.label_gate_m)."""
+
+    def _readonly(self, *args: object, **kwargs: object) -> None:
+        raise TypeError("MapParams.label_gate_m is read-only; build new MapParams instead")
+
+    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = __ior__ = _readonly  # type: ignore[assignment]
+
+    def __reduce__(self) -> tuple[type[FrozenGates], tuple[dict[str, float]]]:
+        return (FrozenGates, (dict(self),))
+
+    def __hash__(self) -> int:  # type: ignore[override]
+        return hash(tuple(sorted(self.items())))
 
 
 def _positive(name: str, value: float) -> float:
@@ -92,7 +106,7 @@ class MapParams:
         for name in ("fusion_gate_m", "min_weight", "default_sigma_m", "join_radius_m", "door_half_width_m"):
             object.__setattr__(self, name, _positive(name, getattr(self, name)))
         gates = {str(k): _positive(f"label_gate_m[{k!r}]", v) for k, v in dict(self.label_gate_m).items()}
-        object.__setattr__(self, "label_gate_m", MappingProxyType(dict(sorted(gates.items()))))
+        object.__setattr__(self, "label_gate_m", FrozenGates(sorted(gates.items())))
         vw = float(self.vertical_weight)
         if not (math.isfinite(vw) and vw >= 0.0):
             raise InputError(f"MapParams.vertical_weight must be a finite number >= 0, got {vw!r}")
@@ -115,9 +129,6 @@ class MapParams:
     def gate_m(self, label: str) -> float:
         """The fusion gate radius of ``label``."""
         return self.label_gate_m.get(label, self.fusion_gate_m)
-
-    def __hash__(self) -> int:
-        return hash(repr(self.to_dict()))
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dictionary (enums as their values)."""

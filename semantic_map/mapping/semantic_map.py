@@ -156,9 +156,14 @@ class SemanticMap:
                 for gid in self._clusterer.relabel_place(old, new):
                     self._dirty_groups.add(gid)
             self._groups = None
-        if len(self._doorseg.crossings) != n_before:
+        crossed = self._doorseg.crossings[n_before:]
+        if crossed:
             self._places = None
-        return self._doorseg.crossings[n_before:]
+            for c in crossed:
+                log.debug("t=%.3f: door %d, place %d -> %d", c.stamp, c.door, c.from_place, c.to_place)
+            for old, new in merges:
+                log.debug("place %d is place %d: merged", old, new)
+        return crossed
 
     # ------------------------------------------------------------------------------------ queries
     @property
