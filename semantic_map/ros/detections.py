@@ -1,0 +1,98 @@
+"""``vision_msgs/Detection3DArray`` -> detections in their sensor frame, whatever the vision_msgs layout.
+
+Layouts seen in bags:
+- ROS 2 Humble and later: ``results[i].hypothesis.class_id`` (string) and ``.hypothesis.score``;
+- ROS 1 Noetic (int64) and ROS 2 Foxy/Galactic (string): ``results[i].id`` and ``results[i].score``.
+The best hypothesis (highest score; the first on ties) gives the class and score. The position is
+``bbox.center.position`` when the box has a size, else the best hypothesis's ``pose.pose.position``
+(:class:`PositionSource` overrides). Frame and stamp come from the detection's own header when set,
+else from the array's header.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
+
+__all__ = ["PositionSource", "SensorDetection", "best_hypothesis", "detections_from_array", "stamp_ns"]
+
+
+class PositionSource(StrEnum):
+    """Where a detection's position is read from."""
+
+    AUTO = "auto"  # the box centre when the box has a size, else the hypothesis pose
+    BBOX = "bbox"
+    HYPOTHESIS = "hypothesis"
+
+
+@dataclass(frozen=True, slots=True)
+class SensorDetection:
+    """One detection in its sensor frame: raw class id (as text), score, position (m), frame, stamp (ns)."""
+
+    class_id: str
+    score: float
+    position_m: tuple[float, float, float]
+    frame_id: str
+    stamp_ns: int
+
+    @property
+    def finite(self) -> bool:
+        return all(math.isfinite(v) for v in self.position_m) and math.isfinite(self.score)
+
+
+def stamp_ns(stamp: Any) -> int:
+    """``builtin_interfaces/Time`` (ROS 1 times are normalised to it by rosbags) in nanoseconds."""
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def best_hypothesis(det: Any) -> tuple[str, float, Any] | None:
+    """(class id text, score, hypothesis pose or None) of the highest-scoring result; None if no results."""
+    best: tuple[str, float, Any] | None = None
+    for res in det.results:
+        hyp = getattr(res, "hypothesis", None)
+        if hyp is not None:
+            cid, score = hyp.class_id, hyp.score
+        else:
+            cid, score = res.id, res.score
+        score = float(score)
+        if best is None or score > best[1] or (math.isnan(best[1]) and not math.isnan(score)):
+            best = (str(cid), score, getattr(res, "pose", None))
+    return best
+
+
+def _position(det: Any, hyp_pose: Any, source: PositionSource) -> tuple[float, float, float]:
+    if source is not PositionSource.HYPOTHESIS:
+        bbox = getattr(det, "bbox", None)
+        if bbox is not None:
+            s = bbox.size
+            if source is PositionSource.BBOX or s.x != 0.0 or s.y != 0.0 or s.z != 0.0:
+                p = bbox.center.position
+                return (float(p.x), float(p.y), float(p.z))
+    if hyp_pose is not None:
+        p = hyp_pose.pose.position
+        return (float(p.x), float(p.y), float(p.z))
+    return (math.nan, math.nan, math.nan)
+
+
+def detections_from_array(
+    msg: Any, source: PositionSource = PositionSource.AUTO
+) -> tuple[list[SensorDetection], int]:
+    """The detections of one array message, and how many of its entries had no hypothesis."""
+    header = msg.header
+    frame = header.frame_id
+    t_ns = stamp_ns(header.stamp)
+    out: list[SensorDetection] = []
+    empty = 0
+    for det in msg.detections:
+        best = best_hypothesis(det)
+        if best is None:
+            empty += 1
+            continue
+        cid, score, pose = best
+        dh = getattr(det, "header", None)
+        d_frame = dh.frame_id if dh is not None and dh.frame_id else frame
+        d_ns = stamp_ns(dh.stamp) if dh is not None and (dh.stamp.sec or dh.stamp.nanosec) else t_ns
+        out.append(SensorDetection(cid, score, _position(det, pose, source), d_frame, d_ns))
+    return out, empty

@@ -1,0 +1,335 @@
+"""The replay stream: one pass over a bag's TF and detection topics -> map-frame detections and robot poses.
+
+Per message, in log-time order:
+- ``/tf`` and ``/tf_static`` (``tf2_msgs/TFMessage`` or ROS 1 ``tf/tfMessage``) go into a
+  :class:`~semantic_map.ros.tf_buffer.TfBuffer`;
+- a ``Detection3DArray`` is filtered (hypothesis, finite values, score, label map) and queued;
+- after each message the queue is drained: an entry whose transform ``map <- sensor`` at its stamp is
+  known leaves as map-frame :class:`~semantic_map.records.Detection` records; one whose stamp lies before
+  the oldest transform kept is dropped (``tf_past``); one still waiting ``tf_wait_s`` after its arrival
+  is dropped (``tf_timeout``); at the end of the bag the rest are dropped (``end_of_bag``) — all counted.
+- robot poses ``map <- base_frame`` are sampled every ``pose_period_s`` of stamp time as soon as TF
+  covers them.
+Detections and poses that become ready together leave in stamp order, so a map sees the path and the
+detections in time order. Memory: the TF cache window, the wait queue (bounded by ``tf_wait_s``) and
+nothing else — the bag is never loaded.
+
+The map frame: ``options.map_frame`` (default ``map``) must appear in the TF tree of the first
+``frame_probe_s`` seconds of TF; when it is the default and absent, ``odom`` is used with a warning.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any
+
+from ..errors import BagError, InputError
+from ..progress import Progress
+from ..records import Detection
+from .detections import PositionSource, detections_from_array
+from .label_map import LabelMap, load_label_map
+from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD
+from .reader import BagReader
+from .summary import DropReason, ReplayStats
+from .tf_buffer import TfBuffer, TfStatus, normalise_frame
+
+__all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_options"]
+
+log = logging.getLogger("semantic_map.ros")
+
+TF_TYPES = (TF_MESSAGE, TF_MESSAGE_ROS1_OLD)
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    """Every choice of a replay, with its default.
+
+    detections_topic: the Detection3DArray topic; None finds it by type (the one with most messages).
+    label_map: class ids -> vocabulary types: a LabelMap, a shipped name (``coco80``, ``coco80-index``,
+      ``vocabulary``) or a YAML/JSON file; None is ``coco80``.
+    min_score: detections whose best hypothesis scores below this are dropped (``low_score``).
+    map_frame: the frame of the map; ``map`` falls back to ``odom`` (warning) when the bag has no ``map``.
+    base_frame: the robot frame whose origin makes the trajectory.
+    tf_wait_s: how long (bag time, after a detection message arrives) it may wait for its transform.
+    tf_cache_s: dynamic TF history kept per edge (tf2's default is 10 s).
+    pose_period_s: the trajectory is sampled every this many seconds of stamp time.
+    frame_probe_s: how many seconds of TF at the start are scanned to find the map frame.
+    position_source: where a detection's position is read (box centre or hypothesis pose).
+    """
+
+    detections_topic: str | None = None
+    label_map: LabelMap | str | Path | None = None
+    min_score: float = 0.0
+    map_frame: str = "map"
+    base_frame: str = "base_link"
+    tf_wait_s: float = 0.5
+    tf_cache_s: float = 10.0
+    pose_period_s: float = 0.2
+    frame_probe_s: float = 5.0
+    position_source: PositionSource = PositionSource.AUTO
+
+    def __post_init__(self) -> None:
+        for name in ("tf_wait_s", "tf_cache_s", "pose_period_s", "frame_probe_s"):
+            v = float(getattr(self, name))
+            if not (math.isfinite(v) and v > 0):
+                raise InputError(f"{name} must be a positive number of seconds, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, v)
+        ms = float(self.min_score)
+        if not (0.0 <= ms <= 1.0):
+            raise InputError(f"min_score must lie in [0, 1], got {self.min_score!r}")
+        object.__setattr__(self, "min_score", ms)
+        object.__setattr__(self, "position_source", PositionSource(self.position_source))
+        if not self.map_frame or not self.base_frame:
+            raise InputError("map_frame and base_frame must be non-empty frame names")
+
+
+def resolve_options(options: ReplayOptions | None, overrides: dict[str, Any]) -> ReplayOptions:
+    """``options`` (or the defaults) with keyword overrides; unknown keys raise InputError."""
+    base = options or ReplayOptions()
+    names = {f.name for f in fields(ReplayOptions)}
+    if bad := sorted(set(overrides) - names):
+        raise InputError(f"unknown replay option(s) {bad}; the options are {sorted(names)}")
+    return replace(base, **overrides) if overrides else base
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """A robot pose sample: stamp (s) and the base frame's origin in the map frame (m)."""
+
+    stamp: float
+    position: tuple[float, float, float]
+
+
+@dataclass
+class _Pending:
+    stamp_ns: int
+    frame: str
+    deadline_ns: int
+    items: list[tuple[str, tuple[float, float, float], float]]  # label, sensor-frame position, score
+
+
+def _find_detection_topic(bag: BagReader, wanted: str | None) -> str:
+    topics = bag.topics
+    if wanted is not None:
+        match = [t for t in topics if t.name == wanted]
+        if not match:
+            raise BagError(
+                f"bag {str(bag.path)!r} has no topic {wanted!r}; its topics are: {bag.describe_topics()}"
+            )
+        if match[0].msgtype != DETECTION3D_ARRAY:
+            raise BagError(
+                f"topic {wanted!r} carries {match[0].msgtype}, not {DETECTION3D_ARRAY}; "
+                f"the bag's topics are: {bag.describe_topics()}"
+            )
+        return wanted
+    found = [t for t in topics if t.msgtype == DETECTION3D_ARRAY]
+    if not found:
+        raise BagError(
+            f"bag {str(bag.path)!r} has no {DETECTION3D_ARRAY} topic; its topics are: {bag.describe_topics()}. "
+            "Record the detector's output, or name a topic with --detections"
+        )
+    found.sort(key=lambda t: (-t.count, t.name))
+    if len(found) > 1:
+        log.warning(
+            "several detection topics (%s); using %s (most messages) — choose with --detections",
+            ", ".join(t.name for t in found),
+            found[0].name,
+        )
+    return found[0].name
+
+
+def _probe_frames(bag: BagReader, tf_topics: list[str], probe_s: float) -> set[str]:
+    frames: set[str] = set()
+    if not tf_topics:
+        return frames
+    stop = bag.start_ns + int(probe_s * 1e9)
+    for m in bag.messages(tf_topics, stop_ns=stop):
+        for tr in m.msg.transforms:
+            frames.add(normalise_frame(tr.header.frame_id))
+            frames.add(normalise_frame(tr.child_frame_id))
+    return frames
+
+
+def _choose_map_frame(wanted: str, frames: set[str], has_tf: bool) -> str:
+    wanted = normalise_frame(wanted)
+    if not has_tf:
+        log.warning("the bag has no TF topics; only detections already in frame %r are used", wanted)
+        return wanted
+    if wanted in frames:
+        return wanted
+    if wanted == "map" and "odom" in frames:
+        log.warning("the bag's TF tree has no 'map' frame; using 'odom' as the map frame (drift is not corrected)")
+        return "odom"
+    raise BagError(
+        f"frame {wanted!r} is not in the bag's TF tree (frames seen: {', '.join(sorted(frames)) or 'none'}); "
+        "choose the map frame with --map-frame"
+    )
+
+
+class _Stream:
+    def __init__(self, bag: BagReader, opts: ReplayOptions, stats: ReplayStats) -> None:
+        self.bag = bag
+        self.opts = opts
+        self.stats = stats
+        self.labels = load_label_map(opts.label_map)
+        self.det_topic = _find_detection_topic(bag, opts.detections_topic)
+        self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
+        self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
+        frames = _probe_frames(bag, self.tf_topics, opts.frame_probe_s)
+        self.map_frame = _choose_map_frame(opts.map_frame, frames, bool(self.tf_topics))
+        self.base_frame = normalise_frame(opts.base_frame)
+        stats.detections_topic = self.det_topic
+        stats.map_frame = self.map_frame
+        self.tf = TfBuffer(opts.tf_cache_s)
+        self.pending: list[_Pending] = []
+        self.wait_ns = int(opts.tf_wait_s * 1e9)
+        self.period_ns = round(opts.pose_period_s * 1e9)
+        self.next_pose_ns: int | None = None
+
+    # ------------------------------------------------------------------ detections in
+    def _queue(self, msg: Any, log_ns: int) -> None:
+        st = self.stats
+        st.detection_messages += 1
+        dets, no_hyp = detections_from_array(msg, self.opts.position_source)
+        st.detections_seen += len(dets) + no_hyp
+        if no_hyp:
+            st.dropped[DropReason.NO_HYPOTHESIS] += no_hyp
+        if not dets and not no_hyp:
+            st.empty_arrays += 1
+            return
+        groups: dict[tuple[str, int], _Pending] = {}
+        min_score = self.opts.min_score
+        for d in dets:
+            if not d.finite:
+                st.dropped[DropReason.NON_FINITE] += 1
+                continue
+            if not (0.0 <= d.score <= 1.0):
+                st.dropped[DropReason.BAD_SCORE] += 1
+                continue
+            if d.score < min_score:
+                st.dropped[DropReason.LOW_SCORE] += 1
+                continue
+            label = self.labels.resolve(d.class_id)
+            if label is None:
+                st.dropped[DropReason.UNMAPPED] += 1
+                st.unmapped_classes[d.class_id] += 1
+                continue
+            key = (normalise_frame(d.frame_id), d.stamp_ns)
+            entry = groups.get(key)
+            if entry is None:
+                entry = groups[key] = _Pending(d.stamp_ns, key[0], log_ns + self.wait_ns, [])
+            entry.items.append((label, d.position_m, d.score))
+        self.pending.extend(groups.values())
+
+    def _release(self, entry: _Pending, transform: Any, out: list[tuple[int, int, Any]]) -> None:
+        import numpy as np
+
+        pts = transform.apply(np.array([p for _, p, _ in entry.items], dtype=float))
+        stamp = entry.stamp_ns / 1e9
+        for (label, _p, score), q in zip(entry.items, pts.tolist(), strict=True):
+            if not all(math.isfinite(v) for v in q):
+                self.stats.dropped[DropReason.NON_FINITE] += 1
+                continue
+            out.append((entry.stamp_ns, 1, Detection(label, (q[0], q[1], q[2]), score, stamp)))
+
+    def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]]) -> None:
+        """Release or drop queued detections; ``now_ns`` None means the bag has ended."""
+        if not self.pending:
+            return
+        keep: list[_Pending] = []
+        for entry in self.pending:
+            res = self.tf.lookup(self.map_frame, entry.frame, entry.stamp_ns)
+            if res.status is TfStatus.OK:
+                self._release(entry, res.transform, out)
+                continue
+            if res.status is TfStatus.PAST:
+                self.stats.dropped[DropReason.TF_PAST] += len(entry.items)
+            elif now_ns is None:
+                self.stats.dropped[DropReason.END_OF_BAG] += len(entry.items)
+            elif now_ns > entry.deadline_ns:
+                self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                log.debug("dropping %d detections at %d: %s", len(entry.items), entry.stamp_ns, res.detail)
+            else:
+                keep.append(entry)
+        self.pending = keep
+
+    # ------------------------------------------------------------------ poses
+    def _poses(self, out: list[tuple[int, int, Any]]) -> None:
+        if self.next_pose_ns is None:
+            return
+        tf, period = self.tf, self.period_ns
+        while True:
+            t = self.next_pose_ns
+            res = tf.lookup(self.map_frame, self.base_frame, t)
+            if res.status is TfStatus.WAIT:
+                return
+            self.next_pose_ns = t + period
+            if res.status is TfStatus.OK and res.transform is not None:
+                x, y, z = res.transform.translation_m
+                out.append((t, 0, Pose(t / 1e9, (x, y, z))))
+                self.stats.poses += 1
+
+    def _tf(self, msg: Any, static: bool) -> None:
+        self.stats.tf_messages += 1
+        before = self.tf.rejected
+        self.tf.add_tf_message(msg, static=static)
+        self.stats.tf_rejected += self.tf.rejected - before
+        if self.next_pose_ns is None and not static:
+            stamps = [int(tr.header.stamp.sec) * 1_000_000_000 + int(tr.header.stamp.nanosec) for tr in msg.transforms]
+            if stamps:
+                first = min(stamps)
+                self.next_pose_ns = -(-first // self.period_ns) * self.period_ns  # first grid point >= first
+
+    # ------------------------------------------------------------------ the loop
+    def events(self, progress: bool) -> Iterator[Detection | Pose]:
+        topics = {self.det_topic, *self.tf_topics}
+        total = self.bag.count(topics)
+        out: list[tuple[int, int, Any]] = []
+        with Progress(total, "replay", unit="msg", enabled=progress) as bar:
+            pending_updates = 0
+            for m in self.bag.messages(topics):
+                self.stats.messages_read += 1
+                if m.topic == self.det_topic:
+                    self._queue(m.msg, m.log_time_ns)
+                else:
+                    self._tf(m.msg, m.topic in self.static_topics)
+                    self._poses(out)
+                self._drain(m.log_time_ns, out)
+                if out:
+                    out.sort(key=lambda e: (e[0], e[1]))
+                    for item in out:
+                        yield item[2]
+                    out.clear()
+                pending_updates += 1
+                if pending_updates >= 256:
+                    bar.update(pending_updates)
+                    pending_updates = 0
+            bar.update(pending_updates)
+            self._drain(None, out)
+            out.sort(key=lambda e: (e[0], e[1]))
+            for item in out:
+                yield item[2]
+        self.stats.undecodable.update(self.bag.undecodable)
+        if self.stats.poses == 0 and self.tf_topics:
+            log.warning("no robot trajectory: frame %r never connected to %r", self.base_frame, self.map_frame)
+
+
+@contextlib.contextmanager
+def open_stream(path: str | Path, options: ReplayOptions, stats: ReplayStats) -> Iterator[_Stream]:
+    """Open the bag and set the stream up (detection topic, map frame): bad bags fail here, before any
+    message is read. ``stream.events(progress)`` then yields the detections and poses."""
+    with BagReader(path) as bag:
+        yield _Stream(bag, options, stats)
+
+
+def iter_events(
+    path: str | Path, options: ReplayOptions, stats: ReplayStats, *, progress: bool = False
+) -> Iterator[Detection | Pose]:
+    """Map-frame detections and robot poses of the bag at ``path``, in time order (see module doc)."""
+    with open_stream(path, options, stats) as stream:
+        yield from stream.events(progress)
