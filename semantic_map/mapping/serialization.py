@@ -279,6 +279,10 @@ def map_from_json(text: str, models: ModelsArg = None, *, source: str = "<map>")
         _restore_doors(r, doc, state, smap, weighting)
     except InputError as exc:  # duplicate ids and the like
         raise r.fail("objects", str(exc)) from exc
+    valid_places = set(smap.place_ids())
+    for i, g in enumerate(doc["groups"]):
+        if g["place"] not in valid_places:
+            raise r.fail(f"groups[{i}].place", f"place {g['place']} is not a place of the map {sorted(valid_places)}")
     for i, p in enumerate(r.pairs(doc, "trajectory", "", 4)):
         smap._trajectory.append(tuple(r.as_num(v, f"trajectory[{i}]") for v in p))  # type: ignore[arg-type]
     unknown = r.get(doc, "unknown_labels", "")

@@ -31,6 +31,15 @@ def test_step1_same_concept_wins_over_a_nearer_group():
     assert c.state(g_work).concept == "work"
 
 
+def test_step1_precedes_a_nearer_acceptably_likely_group():
+    c = clusterer()
+    g_work = c.add(0, "desk", (0.5, 0.0, 0.0))
+    g_meet = c.add(1, "chair", (-1.2, 0.0, 0.0))
+    assert g_work != g_meet
+    # the work group is nearer and acceptably likely for a chair (step 2), but step 1 comes first
+    assert c.add(2, "chair", (0.0, 0.0, 0.0)) == g_meet
+
+
 def test_step1_picks_the_nearest_group_of_the_best_concept():
     c = clusterer()
     far = c.add(0, "desk", (-1.0, 0.0, 0.0))

@@ -191,6 +191,8 @@ def _mutations():
         (drop(["doors", 0, "normal"]), "doors[0].normal"),
         (put(["trajectory"], [[0.0, 1.0]]), "trajectory[0]"),
         (drop(["state", "segmentation"]), "state.segmentation"),
+        (put(["groups", 0, "place"], 7), "groups[0].place"),
+        (put(["state", "unknown"], "ignore"), "state"),
     ]
 
 
