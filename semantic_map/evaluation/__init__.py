@@ -1,0 +1,19 @@
+"""The papers' evaluation protocols: office/kitchen Tables I–IV (seed 001)."""
+
+from .protocol import PlaceResult, PlacesReport, evaluate_place, evaluate_places
+from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, true_groups
+from .tables import PAPER, format_tables
+
+__all__ = [
+    "PAPER",
+    "ClusterCase",
+    "ConceptCase",
+    "PlaceResult",
+    "PlacesReport",
+    "cluster_cases",
+    "concept_case",
+    "evaluate_place",
+    "evaluate_places",
+    "format_tables",
+    "true_groups",
+]

@@ -1,0 +1,128 @@
+"""The office/kitchen protocol of seed 001 (Tables I–IV) over a place dataset and a model file.
+
+Each place's objects are fed one by one, in their recorded order, to the incremental clusterer (with the
+clustering variant's concept layer); every predicted group is then classified by both variants' concept
+layers, and every place by both variants' place layers from its predicted group concepts. Every object
+counts once.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
+from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
+from ..progress import Progress
+from ..records import LabelledPlace
+from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases
+
+__all__ = ["PlaceResult", "PlacesReport", "evaluate_place", "evaluate_places"]
+
+log = logging.getLogger("semantic_map.evaluation")
+
+CLUSTER_KEYS = [c.value for c in ClusterCase]
+CONCEPT_KEYS = [c.value for c in ConceptCase]
+
+
+@dataclass(frozen=True)
+class PlaceResult:
+    """One place: predicted groups, each group's decision per variant, the place decision per variant."""
+
+    place: LabelledPlace
+    assignment: dict[int, int]  # object id -> predicted group id
+    group_decisions: dict[str, dict[int, Decision]]  # variant -> group id -> decision
+    place_decisions: dict[str, Decision]  # variant -> decision
+    cluster_cases: dict[int, ClusterCase]
+    concept_cases: dict[str, dict[int, ConceptCase]]  # variant -> object id -> case
+
+
+@dataclass(frozen=True)
+class PlacesReport:
+    """Tables I–IV as numbers, and the per-place results behind them."""
+
+    clustering: dict[str, int]
+    conceptualization: dict[str, dict[str, int]]
+    places: dict[str, dict[str, list[int]]]
+    results: tuple[PlaceResult, ...] = field(repr=False)
+    cluster_variant: str = "constrained"
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "clustering": self.clustering,
+            "conceptualization": self.conceptualization,
+            "places": self.places,
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2, sort_keys=False) + "\n"
+
+
+def _cluster(place: LabelledPlace, bundle: ModelBundle, params: MapParams) -> dict[int, int]:
+    clusterer = IncrementalClusterer(bundle.concepts, params)
+    for obj in place.objects:
+        clusterer.add(obj.id, obj.label, obj.position)
+    return clusterer.assignments()
+
+
+def evaluate_place(
+    place: LabelledPlace, models: ModelSet, *, cluster_variant: str = "constrained", params: MapParams | None = None
+) -> PlaceResult:
+    """Cluster one place with ``cluster_variant`` and classify its groups and itself with every variant."""
+    params = params or MapParams()
+    assignment = _cluster(place, models.bundle(cluster_variant), params)
+    members: dict[int, list[str]] = {}
+    for obj in place.objects:
+        members.setdefault(assignment[obj.id], []).append(obj.label)
+    group_decisions: dict[str, dict[int, Decision]] = {}
+    place_decisions: dict[str, Decision] = {}
+    concept_cases: dict[str, dict[int, ConceptCase]] = {}
+    for variant in VARIANTS:
+        bundle = models.bundle(variant)
+        decisions = {g: bundle.concepts.decide(bundle.concepts.counts(labels)) for g, labels in members.items()}
+        group_decisions[variant] = decisions
+        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, params)
+        place_decisions[variant] = bundle.places.decide(counts)
+        concept_cases[variant] = {o.id: concept_case(decisions[assignment[o.id]], o.concept) for o in place.objects}
+    return PlaceResult(
+        place=place,
+        assignment=assignment,
+        group_decisions=group_decisions,
+        place_decisions=place_decisions,
+        cluster_cases=cluster_cases(place, assignment),
+        concept_cases=concept_cases,
+    )
+
+
+def evaluate_places(
+    places: Sequence[LabelledPlace],
+    models: ModelSet,
+    *,
+    cluster_variant: str = "constrained",
+    params: MapParams | None = None,
+    progress: bool = False,
+) -> PlacesReport:
+    """Tables I–IV over ``places`` (every object counts once)."""
+    results = []
+    with Progress(len(places), "evaluate", unit="places", enabled=progress) as bar:
+        for place in places:
+            results.append(evaluate_place(place, models, cluster_variant=cluster_variant, params=params))
+            bar.update(1)
+    all_cluster = [case for r in results for case in r.cluster_cases.values()]
+    clustering = count_cases(all_cluster, CLUSTER_KEYS)
+    clustering["total"] = len(all_cluster)
+    conceptualization = {
+        v: count_cases([case for r in results for case in r.concept_cases[v].values()], CONCEPT_KEYS)
+        for v in VARIANTS
+    }
+    place_types = sorted({r.place.place_type for r in results}, key=lambda t: (t != "office", t))
+    table4: dict[str, dict[str, list[int]]] = {}
+    for v in VARIANTS:
+        table4[v] = {}
+        for t in place_types:
+            rs = [r for r in results if r.place.place_type == t]
+            ok = sum(1 for r in rs if r.place_decisions[v].label == t)
+            table4[v][t] = [ok, len(rs)]
+    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant)
