@@ -92,8 +92,9 @@ class SemanticMap:
         self._doorseg = DoorSegmentation(self.params)
         self._trajectory: list[tuple[float, float, float, float]] = []
         self._unknown = Counter[str]()
-        self._object_cache: dict[int, MapObject] = {}
-        self._group_cache: dict[int, Group] = {}
+        # Records by id (object and group ids are dense, counting from 0); only changed ones are rebuilt.
+        self._object_cache: list[MapObject] = []
+        self._group_cache: list[Group] = []
         self._dirty_objects: set[int] = set()
         self._dirty_groups: set[int] = set()
         self._objects: tuple[MapObject, ...] | None = ()
@@ -177,14 +178,19 @@ class SemanticMap:
             cache = self._object_cache
             tracks = self._fuser.tracks
             group_of = self._clusterer.group_of
-            for oid in self._dirty_objects:
+            for oid in sorted(self._dirty_objects):
                 t = tracks[oid]
-                cache[oid] = MapObject(
+                record = MapObject(
                     id=oid, label=t.label, position=(t.x, t.y, t.z), sightings=t.sightings,
                     score=t.mean_score, first_stamp=t.first_stamp, last_stamp=t.last_stamp, group=group_of(oid),
                 )  # fmt: skip
+                if oid < len(cache):
+                    cache[oid] = record
+                else:
+                    assert oid == len(cache), "object ids are dense"
+                    cache.append(record)
             self._dirty_objects.clear()
-            self._objects = tuple(cache[k] for k in sorted(cache))
+            self._objects = tuple(cache)
         return self._objects
 
     @property
@@ -192,10 +198,15 @@ class SemanticMap:
         """Every group (id order) with its decision: ``concept`` is the accepted concept when CLASSIFIED."""
         if self._groups is None:
             cache = self._group_cache
-            for gid in self._dirty_groups:
-                cache[gid] = self._clusterer.group_record(gid)
+            for gid in sorted(self._dirty_groups):
+                record = self._clusterer.group_record(gid)
+                if gid < len(cache):
+                    cache[gid] = record
+                else:
+                    assert gid == len(cache), "group ids are dense"
+                    cache.append(record)
             self._dirty_groups.clear()
-            self._groups = tuple(cache[k] for k in sorted(cache))
+            self._groups = tuple(cache)
         return self._groups
 
     def place_ids(self) -> list[int]:

@@ -304,6 +304,8 @@ def _restore_objects(r: _Reader, doc: Any, smap: SemanticMap, weighting: FusionW
     for i, o in enumerate(r.list_(doc, "objects", "")):
         where = f"objects[{i}]"
         track = _read_track(r, o, where, weighting)
+        if track.id != i:
+            raise r.fail(f"{where}.id", f"expected {i}: object ids count from 0 in list order, got {track.id}")
         if track.label not in smap._known:
             raise r.fail(f"{where}.label", f"{track.label!r} is not an object type of the models")
         smap._fuser.restore(track)
@@ -314,6 +316,8 @@ def _restore_objects(r: _Reader, doc: Any, smap: SemanticMap, weighting: FusionW
     for i, g in enumerate(r.list_(doc, "groups", "")):
         where = f"groups[{i}]"
         gid = r.int_(g, "id", where)
+        if gid != i:
+            raise r.fail(f"{where}.id", f"expected {i}: group ids count from 0 in list order, got {gid}")
         members = r.ints(g, "objects", where)
         if not members:
             raise r.fail(f"{where}.objects", "a group has at least one object")

@@ -192,6 +192,7 @@ def _mutations():
         (put(["trajectory"], [[0.0, 1.0]]), "trajectory[0]"),
         (drop(["state", "segmentation"]), "state.segmentation"),
         (put(["groups", 0, "place"], 7), "groups[0].place"),
+        (put(["objects", 0, "id"], 3), "objects[0].id"),
         (put(["state", "unknown"], "ignore"), "state"),
     ]
 
