@@ -13,6 +13,7 @@ computed by a handful of numpy operations whatever the number of factors.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -52,15 +53,19 @@ def _as_log_table(log_potential: npt.ArrayLike, shape: tuple[int, ...], what: st
 
 
 class FactorGraph:
-    """A mutable factor graph; add variables and factors, then :meth:`compile` it for inference."""
+    """A mutable factor graph; add variables and factors, then :meth:`compile` it for inference.
+
+    Factors are stored in blocks of one shape (:meth:`add_factors` adds many at once, vectorised);
+    factor indices run over all blocks in the order of addition.
+    """
 
     def __init__(self) -> None:
         self._variables: list[Variable] = []
         self._index: dict[str, int] = {}
         self._unary: list[FloatArray] = []
-        self._factor_vars: list[tuple[int, ...]] = []
-        self._factor_tables: list[FloatArray] = []
-        self._factor_names: list[str] = []
+        self._blocks: list[tuple[IntArray, FloatArray]] = []  # (F, k) variables, (F, *shape) tables
+        self._block_start: list[int] = []
+        self._n_factors = 0
 
     # -- building ---------------------------------------------------------------------------------------
     def add_variable(
@@ -85,6 +90,23 @@ class FactorGraph:
             self.set_unary(len(self._variables) - 1, log_unary)
         return len(self._variables) - 1
 
+    def add_variables(
+        self,
+        names: Sequence[str],
+        cardinality: int,
+        log_unary: npt.ArrayLike | None = None,
+        states: Sequence[str] = (),
+    ) -> IntArray:
+        """Add several variables of one cardinality; ``log_unary`` is (len(names), cardinality)."""
+        m, card = len(names), int(cardinality)
+        unary = np.zeros((m, card)) if log_unary is None else np.asarray(log_unary, dtype=np.float64)
+        unary = _as_log_table(unary, (m, card), f"unaries of {names[0] if m else 'variables'!r}...")
+        first = len(self._variables)
+        for k, name in enumerate(names):
+            self.add_variable(name, card, None, states)
+            self._unary[first + k] = unary[k]
+        return np.arange(first, first + m, dtype=np.intp)
+
     def set_unary(self, variable: int | str, log_unary: npt.ArrayLike) -> None:
         """Replace a variable's unary log-potential (its data term)."""
         v = self.variable_index(variable)
@@ -93,16 +115,37 @@ class FactorGraph:
 
     def add_factor(self, variables: Sequence[int | str], log_potential: npt.ArrayLike, name: str = "") -> int:
         """Add a factor over ``variables`` (distinct) with table ``log_potential``; returns its index."""
-        idx = tuple(self.variable_index(v) for v in variables)
+        idx = [self.variable_index(v) for v in variables]
         if not idx:
             raise InputError("a factor needs at least one variable; use set_unary for data terms")
-        if len(set(idx)) != len(idx):
-            raise InputError(f"factor {name!r}: variables must be distinct, got {idx}")
-        shape = tuple(self._variables[v].cardinality for v in idx)
-        self._factor_tables.append(_as_log_table(log_potential, shape, f"factor {name or len(self._factor_vars)!r}"))
-        self._factor_vars.append(idx)
-        self._factor_names.append(name or f"f{len(self._factor_vars) - 1}")
-        return len(self._factor_vars) - 1
+        table = np.asarray(log_potential, dtype=np.float64)[None]
+        return int(self.add_factors(np.array([idx], dtype=np.intp), table, name or f"f{self._n_factors}")[0])
+
+    def add_factors(self, variables: npt.ArrayLike, log_potential: npt.ArrayLike, name: str = "") -> IntArray:
+        """Add F factors of one shape at once: ``variables`` (F, k) indices, ``log_potential`` one table of
+        the shape (shared) or (F, *shape) tables. Returns the F new factor indices."""
+        vars_ = np.asarray(variables, dtype=np.intp)
+        if vars_.ndim != 2 or vars_.shape[1] == 0:
+            raise InputError(f"factor variables must be an (F, k) index array, got shape {vars_.shape}")
+        if vars_.size and (vars_.min() < 0 or vars_.max() >= len(self._variables)):
+            raise InputError(f"factor {name!r}: variable index out of range 0..{len(self._variables) - 1}")
+        k = vars_.shape[1]
+        if k > 1 and (np.sort(vars_, axis=1)[:, 1:] == np.sort(vars_, axis=1)[:, :-1]).any():
+            raise InputError(f"factor {name!r}: variables must be distinct within a factor")
+        cards = np.array([v.cardinality for v in self._variables], dtype=np.intp)[vars_]
+        if len(vars_) and (cards != cards[0]).any():
+            raise InputError(f"factor block {name!r}: all factors of a block must have the same shape")
+        shape = tuple(int(c) for c in cards[0]) if len(vars_) else ()
+        table = np.asarray(log_potential, dtype=np.float64)
+        if table.shape == shape:
+            table = np.broadcast_to(table, (len(vars_), *shape))
+        table = _as_log_table(table, (len(vars_), *shape), f"factor {name or self._n_factors!r}")
+        ids = np.arange(self._n_factors, self._n_factors + len(vars_), dtype=np.intp)
+        if len(vars_):
+            self._blocks.append((vars_, table))
+            self._block_start.append(self._n_factors)
+            self._n_factors += len(vars_)
+        return ids
 
     # -- access -----------------------------------------------------------------------------------------
     def variable_index(self, variable: int | str) -> int:
@@ -125,11 +168,16 @@ class FactorGraph:
 
     @property
     def n_factors(self) -> int:
-        return len(self._factor_vars)
+        return self._n_factors
 
     def factor(self, index: int) -> tuple[tuple[int, ...], FloatArray]:
         """The variables and the log-potential table of factor ``index``."""
-        return self._factor_vars[index], self._factor_tables[index]
+        if not 0 <= index < self._n_factors:
+            raise InputError(f"factor index {index} out of range 0..{self._n_factors - 1}")
+        b = bisect.bisect_right(self._block_start, index) - 1
+        vars_, tables = self._blocks[b]
+        row = index - self._block_start[b]
+        return tuple(int(v) for v in vars_[row]), tables[row]
 
     def unary(self, variable: int | str) -> FloatArray:
         return self._unary[self.variable_index(variable)].copy()
@@ -139,8 +187,9 @@ class FactorGraph:
         if len(assignment) != self.n_variables:
             raise InputError(f"assignment has {len(assignment)} states for {self.n_variables} variables")
         total = float(sum(self._unary[v][s] for v, s in enumerate(assignment)))
-        for vars_, table in zip(self._factor_vars, self._factor_tables, strict=True):
-            total += float(table[tuple(assignment[v] for v in vars_)])
+        states = np.asarray(assignment, dtype=np.intp)
+        for vars_, tables in self._blocks:
+            total += float(tables[(np.arange(len(vars_)), *states[vars_].T)].sum())
         return total
 
     def brute_force(self) -> tuple[list[FloatArray], list[FloatArray], tuple[int, ...]]:
@@ -156,18 +205,23 @@ class FactorGraph:
         score = np.zeros(n_states)
         for v in range(len(cards)):
             score += self._unary[v][grids[:, v]]
-        for vars_, table in zip(self._factor_vars, self._factor_tables, strict=True):
-            score += table[tuple(grids[:, v] for v in vars_)]
+        for vars_, tables in self._blocks:
+            for row in range(len(vars_)):
+                score += tables[row][tuple(grids[:, v] for v in vars_[row])]
         prob = np.exp(score - score.max())
         prob /= prob.sum()
         marginals, max_marginals = [], []
         for v, c in enumerate(cards):
-            marginals.append(np.bincount(grids[:, v], weights=prob, minlength=c))
+            marginals.append(np.bincount(grids[:, v], weights=prob, minlength=c).astype(np.float64))
             mm = np.full(c, -np.inf)
             np.maximum.at(mm, grids[:, v], score)
             max_marginals.append(np.exp(mm - mm.max()) / np.exp(mm - mm.max()).sum())
         best = tuple(int(s) for s in grids[int(np.argmax(score))])
         return marginals, max_marginals, best
+
+    def blocks(self) -> list[tuple[int, IntArray, FloatArray]]:
+        """The factor blocks: (first factor index, (F, k) variables, (F, *shape) tables)."""
+        return [(start, v, t) for start, (v, t) in zip(self._block_start, self._blocks, strict=True)]
 
     def compile(self) -> CompiledGraph:
         return CompiledGraph.build(self)
@@ -179,7 +233,8 @@ class FactorGroup:
 
     ``tables[f]`` is factor ``factor_ids[f]``'s table with its axes permuted by ``perms[f]`` (canonical axis
     ``a`` is original axis ``perms[f, a]``); ``variables[f, a]`` is the variable on canonical axis ``a``;
-    the messages of slot ``a`` occupy edge rows ``edge_start[a] : edge_start[a] + F``.
+    the messages of slot ``a`` occupy edge rows ``edge_start[a] : edge_start[a] + F``. ``potentials`` is
+    ``exp(tables)`` scaled per factor so that its largest entry is 1 (for probability-space sum-product).
     """
 
     shape: tuple[int, ...]
@@ -188,6 +243,7 @@ class FactorGroup:
     factor_ids: IntArray
     perms: IntArray
     edge_start: tuple[int, ...]
+    potentials: FloatArray
 
     @property
     def n_factors(self) -> int:
@@ -216,29 +272,32 @@ class CompiledGraph:
         unary = np.full((len(variables), d_max), LOG_ZERO)
         for v in range(len(variables)):
             unary[v, : card[v]] = graph.unary(v)
-        by_shape: dict[tuple[int, ...], list[tuple[int, tuple[int, ...]]]] = {}
-        for fid in range(graph.n_factors):
-            vars_, _ = graph.factor(fid)
-            shape = tuple(int(card[v]) for v in vars_)
+        by_shape: dict[tuple[int, ...], list[tuple[IntArray, IntArray, FloatArray, tuple[int, ...]]]] = {}
+        for start, vars_, tables in graph.blocks():
+            shape = tables.shape[1:]
             perm = tuple(sorted(range(len(shape)), key=lambda a: -shape[a]))
-            by_shape.setdefault(tuple(shape[a] for a in perm), []).append((fid, perm))
+            ids = np.arange(start, start + len(vars_), dtype=np.intp)
+            canon = np.transpose(tables, (0, *(a + 1 for a in perm)))
+            by_shape.setdefault(tuple(shape[a] for a in perm), []).append((ids, vars_[:, perm], canon, perm))
         groups: list[FactorGroup] = []
         edge_vars: list[IntArray] = []
-        location: dict[int, tuple[int, int]] = {}
+        location = np.zeros((graph.n_factors, 2), dtype=np.intp)
         n_edges = 0
         for shape, members in sorted(by_shape.items()):
-            perms = np.array([p for _, p in members], dtype=np.intp)
-            fids = np.array([f for f, _ in members], dtype=np.intp)
-            tables = np.stack([np.transpose(graph.factor(f)[1], p) for f, p in members])
-            gvars = np.array([[graph.factor(f)[0][a] for a in p] for f, p in members], dtype=np.intp)
+            fids = np.concatenate([m[0] for m in members])
+            gvars = np.concatenate([m[1] for m in members])
+            tables = np.ascontiguousarray(np.concatenate([m[2] for m in members]))
+            perms = np.concatenate([np.tile(np.array(m[3], dtype=np.intp), (len(m[0]), 1)) for m in members])
             starts = []
             for a in range(len(shape)):
                 starts.append(n_edges)
                 edge_vars.append(gvars[:, a])
-                n_edges += len(members)
-            for row, f in enumerate(fids):
-                location[int(f)] = (len(groups), row)
-            groups.append(FactorGroup(shape, tables, gvars, fids, perms, tuple(starts)))
+                n_edges += len(fids)
+            location[fids, 0] = len(groups)
+            location[fids, 1] = np.arange(len(fids))
+            peak = tables.reshape(len(fids), -1).max(axis=1).reshape((-1,) + (1,) * len(shape))
+            potentials = np.exp(tables - peak)
+            groups.append(FactorGroup(shape, tables, gvars, fids, perms, tuple(starts), potentials))
         edge_var = np.concatenate(edge_vars) if edge_vars else np.zeros(0, dtype=np.intp)
         incidence = sparse.csr_matrix(
             (np.ones(n_edges), (edge_var, np.arange(n_edges))), shape=(len(variables), n_edges)
@@ -251,7 +310,7 @@ class CompiledGraph:
             groups=tuple(groups),
             edge_var=edge_var,
             incidence=incidence,
-            factor_location=tuple(location[f] for f in range(graph.n_factors)),
+            factor_location=tuple((int(g), int(r)) for g, r in location),
             names={v.name: i for i, v in enumerate(variables)},
         )
 
@@ -268,9 +327,7 @@ class CompiledGraph:
             raise InputError(f"unknown variable {name!r} in the compiled graph")
         return self.names[name]
 
-    def clamped_unary(
-        self, clamps: Mapping[int, int], base: FloatArray | None = None
-    ) -> FloatArray:
+    def clamped_unary(self, clamps: Mapping[int, int], base: FloatArray | None = None) -> FloatArray:
         """A copy of the unaries (or of ``base``) with each clamped variable's other states made impossible."""
         unary = (self.unary if base is None else base).copy()
         for v, state in clamps.items():

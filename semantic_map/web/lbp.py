@@ -60,10 +60,31 @@ def _broadcast(msg: FloatArray, slot: int, k: int) -> FloatArray:
     return msg.reshape(shape)
 
 
-def _group_messages(group: FactorGroup, v2f: FloatArray, method: Method) -> list[FloatArray]:
-    """New (unnormalised) log factor-to-variable messages of one group, one array per slot."""
+_LETTERS = "abcdefghijklmnopqrstuvwxy"
+TINY = 1e-300  # floor of a probability-space message before its log
+
+
+def _einsum_spec(k: int, s: int) -> str:
+    axes = _LETTERS[:k]
+    ins = ",".join(f"z{axes[t]}" for t in range(k) if t != s)
+    return f"z{axes}," + ins + f"->z{axes[s]}" if ins else f"z{axes}->z{axes[s]}"
+
+
+def _group_messages(group: FactorGroup, v2f: FloatArray, method: Method, prob: FloatArray) -> list[FloatArray]:
+    """New (unnormalised) log factor-to-variable messages of one group, one array per slot.
+
+    Sum-product contracts the factor potentials with the incoming messages in probability space (one
+    einsum per slot; ``prob = exp(v2f)``, every row's largest entry 1); min-sum maximises in log space.
+    """
     k = len(group.shape)
     n = group.n_factors
+    if method is Method.SUM_PRODUCT:
+        incoming_p = [prob[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]] for a in range(k)]
+        out_p = []
+        for s in range(k):
+            ops = [incoming_p[t] for t in range(k) if t != s]
+            out_p.append(np.log(np.maximum(np.einsum(_einsum_spec(k, s), group.potentials, *ops), TINY)))
+        return out_p
     incoming = [
         _broadcast(v2f[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]], a, k) for a in range(k)
     ]
@@ -179,9 +200,11 @@ class LoopyBP:
         if clamps:
             u = graph.clamped_unary(clamps, u)
         n_edges = graph.n_edges
+        pad = np.arange(graph.d_max)[None, :] >= graph.cardinality[graph.edge_var][:, None]
         f2v = np.zeros((n_edges, graph.d_max)) if init is None else np.array(init, dtype=np.float64)
         if f2v.shape != (n_edges, graph.d_max):
             raise InputError(f"init messages must have shape {(n_edges, graph.d_max)}, got {f2v.shape}")
+        f2v[pad] = LOG_ZERO  # padding states of narrower variables: impossible, and never mixed in
         lam = self.damping
         delta = 0.0
         iterations = 0
@@ -191,21 +214,18 @@ class LoopyBP:
             belief = u + graph.incidence @ f2v
             v2f = belief[graph.edge_var] - f2v
             v2f -= v2f.max(axis=1, keepdims=True)
-            new = np.zeros_like(f2v)
-            delta = 0.0
+            prob = np.exp(v2f) if self.method is Method.SUM_PRODUCT else v2f
+            new = np.full_like(f2v, LOG_ZERO)
             for group in graph.groups:
                 n = group.n_factors
-                for a, msg in enumerate(_group_messages(group, v2f, self.method)):
-                    rows = slice(group.edge_start[a], group.edge_start[a] + n)
-                    d = group.shape[a]
-                    msg = _log_normalise(msg)
-                    if lam > 0.0 and (iterations > 1 or init is not None):
-                        msg = _log_normalise((1.0 - lam) * msg + lam * f2v[rows, :d])
-                    if iterations > 1 or init is not None:
-                        delta = max(delta, float(np.abs(np.exp(msg) - np.exp(f2v[rows, :d])).max()))
-                    else:
-                        delta = np.inf
-                    new[rows, :d] = msg
+                for a, msg in enumerate(_group_messages(group, v2f, self.method, prob)):
+                    new[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]] = msg
+            new = _log_normalise(new)
+            warm = iterations > 1 or init is not None
+            if lam > 0.0 and warm:
+                new = _log_normalise((1.0 - lam) * new + lam * f2v)
+            new[pad] = LOG_ZERO
+            delta = float(np.abs(np.exp(new) - np.exp(f2v)).max()) if warm else np.inf
             f2v = new
             converged = delta < self.tol
         belief = u + graph.incidence @ f2v

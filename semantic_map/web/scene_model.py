@@ -125,19 +125,16 @@ class HybridMRF:
                 if not np.isnan(unaries.verb[i]).any():
                     verb_var[i] = g.add_variable(f"V{i}", unaries.verb.shape[1], unaries.verb[i])
         relation_var: dict[str, IntArray] = {}
+        iu = np.triu_indices(n, 1)
         for axis in AXES:
             rv = np.full((n, n), -1, dtype=np.intp)
-            states = axis_states(axis)
-            for i in range(n):
-                for j in range(i + 1, n):
-                    rv[i, j] = g.add_variable(f"R{i},{j}.{axis}", 3, unaries.relation[axis][i, j], states)
+            names = [f"R{i},{j}.{axis}" for i, j in zip(*iu, strict=True)]
+            rv[iu] = g.add_variables(names, 3, unaries.relation[axis][iu], axis_states(axis))
             relation_var[axis] = rv
         if use_web:
             assert web is not None
             self._add_web(g, web, noun_var, adjective_var, verb_var, relation_var)
-        return SceneGraph(
-            unaries.object_ids, g.compile(), noun_var, adjective_var, verb_var, relation_var, use_web
-        )
+        return SceneGraph(unaries.object_ids, g.compile(), noun_var, adjective_var, verb_var, relation_var, use_web)
 
     def _add_web(
         self,
@@ -151,26 +148,21 @@ class HybridMRF:
         n = len(noun_var)
         for k in range(adjective_var.shape[1]):
             table = self.web_weight * web.noun_adjective_table(k)
-            for i in range(n):
-                g.add_factor([int(noun_var[i]), int(adjective_var[i, k])], table, f"N{i}-A{i}.{k}")
+            g.add_factors(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
         if (verb_var >= 0).any():
             nv = self.web_weight * web.noun_verb_table()
             for iv in np.flatnonzero(verb_var >= 0):
                 g.add_factor([int(noun_var[iv]), int(verb_var[iv])], nv, f"N{iv}-V{iv}")
+        iu = np.triu_indices(n, 1)
         for axis, rv in relation_var.items():
+            r, ni, nj = rv[iu], noun_var[iu[0]], noun_var[iu[1]]
             if self.relation_clique is RelationClique.TRIPLE:
                 triple = self.relation_weight * web.relation_triple_table(axis)
+                g.add_factors(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")
             else:
                 first, second = web.relation_tables(axis)
-                first, second = self.relation_weight * first, self.relation_weight * second
-            for i in range(n):
-                for j in range(i + 1, n):
-                    r = int(rv[i, j])
-                    if self.relation_clique is RelationClique.TRIPLE:
-                        g.add_factor([int(noun_var[i]), r, int(noun_var[j])], triple, f"N{i}-R{i},{j}.{axis}-N{j}")
-                    else:
-                        g.add_factor([int(noun_var[i]), r], first, f"N{i}-R{i},{j}.{axis}")
-                        g.add_factor([r, int(noun_var[j])], second, f"R{i},{j}.{axis}-N{j}")
+                g.add_factors(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
+                g.add_factors(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
 
     def run(
         self,

@@ -1,0 +1,131 @@
+"""``evaluate tabletop`` (the concept-web protocol) and ``query`` (a spatial question about a tabletop scene)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from ..errors import DataFormatError, InputError
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    e = groups["evaluate"].add_parser(
+        "tabletop", help="noun, relation and query rates of the concept web, with and without the web"
+    )
+    e.add_argument("--data", type=Path, help="tabletop dataset folder (default: datasets/tabletop of the source tree)")
+    e.add_argument("--seed", type=int, help="generate fresh test scenes and queries through the MuJoCo tabletop world")
+    e.add_argument(
+        "--scenes", type=int, help="number of scenes: fresh ones with --seed (default 5), else the dataset's first N"
+    )
+    e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=_evaluate)
+
+    q = top.add_parser("query", help='answer a spatial query on a tabletop scene: "Cup that is on another object?"')
+    q.add_argument("text", help="the query, in a Table V form (e.g. 'Object(s) on the right of the box?')")
+    q.add_argument("--scene", type=Path, required=True, help="scene JSON: one scene record, or a list as scenes.json")
+    q.add_argument("--scene-id", help="the scene to use when --scene holds several")
+    q.add_argument("--data", type=Path, help="training dataset folder (default: datasets/tabletop of the source tree)")
+    q.add_argument("--png", type=Path, help="write a figure of the scene's web (objects, concepts, relations)")
+    q.add_argument("--no-web", action="store_true", help="answer from the prototypes alone")
+    q.set_defaults(func=_query)
+
+
+def _dataset(data: Path | None) -> Any:
+    from ..tabletop_data import default_dataset_dir, load_tabletop_dataset
+
+    d = data if data is not None else default_dataset_dir()
+    if not (d / "manifest.json").is_file():
+        raise InputError(
+            f"no tabletop dataset in {str(d)!r} (manifest.json missing); pass --data DIR or generate it with "
+            "'semantic-map simulate tabletop --seed 0 --out datasets/tabletop'"
+        )
+    return load_tabletop_dataset(d)
+
+
+def _model(ds: Any) -> Any:
+    from ..web import TabletopWebModel
+
+    return TabletopWebModel.from_dataset(ds)
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from ..atomic import atomic_write_text
+    from ..web import evaluate_tabletop
+
+    if args.scenes is not None and args.scenes < 1:
+        raise InputError(f"--scenes must be >= 1, got {args.scenes}")
+    ds = _dataset(args.data)
+    model = _model(ds)
+    if args.seed is not None:
+        import importlib
+
+        sim = importlib.import_module("semantic_map.sim.tabletop")  # mujoco: imported only here
+        scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5)
+        source = f"fresh scenes from seed {args.seed}"
+    else:
+        scenes = ds.scenes[: args.scenes] if args.scenes else ds.scenes
+        ids = {s.id for s in scenes}
+        queries = tuple(q for q in ds.queries if q.scene in ids)
+        source = "the committed dataset"
+    report = evaluate_tabletop(model, scenes, queries, show_progress=not args.quiet)
+    print(f"{report.format_table()}\n(scenes: {source})")
+    if args.json is not None:
+        doc = report.to_json_dict()
+        doc["source"] = {"seed": args.seed, "data": str(args.data) if args.data else None}
+        atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
+    return 0
+
+
+def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise DataFormatError(str(path), "<document>", f"not JSON: {exc}") from exc
+    if isinstance(doc, dict):
+        return doc
+    if not isinstance(doc, list) or not doc:
+        raise DataFormatError(str(path), "<document>", "expected a scene object or a non-empty list of scenes")
+    if scene_id is None:
+        if len(doc) == 1:
+            return dict(doc[0])
+        ids = [s.get("id") for s in doc if isinstance(s, dict)]
+        raise InputError(f"{path} holds {len(doc)} scenes; pick one with --scene-id (ids: {', '.join(map(str, ids))})")
+    for s in doc:
+        if isinstance(s, dict) and str(s.get("id")) == scene_id:
+            return s
+    raise InputError(f"no scene {scene_id!r} in {path}")
+
+
+def _query(args: argparse.Namespace) -> int:
+    from ..web import QueryEngine, evidence_from_json, parse_query
+
+    query = parse_query(args.text)  # fail fast on a bad sentence, before training
+    scene = _read_scene(args.scene, args.scene_id)
+    evidence = evidence_from_json(scene, str(args.scene))
+    model = _model(_dataset(args.data))
+    use_web = not args.no_web
+    interp = model.interpret(evidence, use_web=use_web)
+    answer = QueryEngine().answer(interp, query, model.mrf_for(use_web))
+    nouns = interp.nouns
+    print(
+        f"query: {args.text}  ->  {query.form}: first={query.first or 'any'} relation={query.relation} "
+        f"second={query.second or 'any'} asked={query.asked}"
+    )
+    print(
+        "scene:",
+        ", ".join(
+            f"{oid} {o.noun} ({o.noun_beliefs[o.noun]:.2f})"
+            for oid, o in zip(interp.object_ids, interp.objects, strict=True)
+        ),
+    )
+    print("answer:", answer.describe(nouns))
+    if args.png is not None:
+        from ..viz.web_figure import draw_scene_web
+
+        positions = {int(o["id"]): o.get("position") or o["entity"][:3] for o in scene["objects"]}
+        draw_scene_web(interp, positions, args.png, answer=answer, title=args.text)
+        print(f"wrote {args.png}")
+    return 0
