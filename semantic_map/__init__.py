@@ -1,1 +1,82 @@
-"""semantic_map."""
+"""semantic_map: semantic maps for mobile robots.
+
+Detections are fused into object instances, clustered incrementally into functional groups, classified
+with naive-Bayes concept models, and rooms are typed from their groups (Vasudevan & Siegwart, IROS 2007).
+A tabletop concept web (Çelikkanat, Şahin & Kalkan, 2015) lives in :mod:`semantic_map.web`; rosbag I/O in
+:mod:`semantic_map.ros`; MuJoCo worlds in :mod:`semantic_map.sim`. Importing this package loads none of
+rosbags, mujoco, open3d or matplotlib.
+
+>>> from semantic_map import SemanticMap, Detection
+>>> smap = SemanticMap()
+>>> smap.add(Detection(label="monitor", position=(1.0, 2.0, 0.9), score=0.9, stamp=0.0))
+0
+"""
+
+from ._version import __version__
+from .concepts import (
+    ConceptModel,
+    Decision,
+    ModelBundle,
+    ModelSet,
+    OccurrenceMode,
+    TrainParams,
+    load_model_set,
+    load_models,
+    train_model_set,
+)
+from .errors import (
+    BagError,
+    DataFormatError,
+    InputError,
+    ModelError,
+    SemanticMapError,
+    SimulationError,
+    UnknownLabelError,
+    VocabularyError,
+)
+from .evaluation import PlacesReport, evaluate_places, format_tables
+from .mapping import IncrementalClusterer, MapParams, SemanticMap
+from .places_dataset import load_place, load_places, save_place
+from .records import Detection, Group, LabelledObject, LabelledPlace, MapObject, Outcome, PlaceEstimate
+from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabulary, load_tabletop_vocabulary
+
+__all__ = [
+    "BagError",
+    "ConceptModel",
+    "DataFormatError",
+    "Decision",
+    "Detection",
+    "Group",
+    "IncrementalClusterer",
+    "InputError",
+    "LabelledObject",
+    "LabelledPlace",
+    "MapObject",
+    "MapParams",
+    "ModelBundle",
+    "ModelError",
+    "ModelSet",
+    "OccurrenceMode",
+    "Outcome",
+    "PlaceEstimate",
+    "PlacesReport",
+    "PlacesVocabulary",
+    "SemanticMap",
+    "SemanticMapError",
+    "SimulationError",
+    "TabletopVocabulary",
+    "TrainParams",
+    "UnknownLabelError",
+    "VocabularyError",
+    "__version__",
+    "evaluate_places",
+    "format_tables",
+    "load_model_set",
+    "load_models",
+    "load_place",
+    "load_places",
+    "load_places_vocabulary",
+    "load_tabletop_vocabulary",
+    "save_place",
+    "train_model_set",
+]
