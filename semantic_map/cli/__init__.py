@@ -22,7 +22,11 @@ from ..errors import SemanticMapError
 
 __all__ = ["build_parser", "main"]
 
-COMMAND_MODULES: tuple[str, ...] = ("semantic_map.cli.places",)
+COMMAND_MODULES: tuple[str, ...] = (
+    "semantic_map.cli.places",
+    "semantic_map.cli.replay",
+    "semantic_map.cli.tabletop",
+)
 GROUPS: dict[str, str] = {
     "train": "train a model from a dataset",
     "evaluate": "evaluate on a dataset or protocol",
