@@ -158,6 +158,12 @@ class ConceptDetectors:
     noun_unary : ``"odds"`` (default) or ``"proba"`` (see module docstring).
     pair_order_weight : weight of each of the two orders of a pair in the relation unary (default 0.5).
     augment_inverse : also train the relation prototypes on every formation read backwards (default True).
+    exclude_position : leave the absolute position dimensions (entity ``position_xyz``; the position inside
+        both visual blocks of a spatial vector) out of the noun, adjective and relation prototypes (default
+        True). What an object is, and how two objects stand to each other, does not depend on where on the
+        table they are; the dataset measures training objects at one place and scenes anywhere, which would
+        make position spuriously "relevant". The relative xyz of a pair is kept; verbs keep everything
+        (a push changes the position).
     vocabulary : the tabletop vocabulary (default: shipped).
     """
 
@@ -167,6 +173,7 @@ class ConceptDetectors:
         noun_unary: str = "odds",
         pair_order_weight: float = 0.5,
         augment_inverse: bool = True,
+        exclude_position: bool = True,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
         if noun_unary not in ("odds", "proba"):
@@ -175,7 +182,21 @@ class ConceptDetectors:
         self.noun_unary = noun_unary
         self.pair_order_weight = float(pair_order_weight)
         self.augment_inverse = bool(augment_inverse)
+        self.exclude_position = bool(exclude_position)
         self.vocabulary = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+
+    def _columns(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+        """The entity and spatial dimensions the prototypes use."""
+        voc = self.vocabulary
+        ent = np.ones(voc.entity_length, dtype=bool)
+        spa = np.ones(voc.spatial_length, dtype=bool)
+        if self.exclude_position:
+            p0, p1 = voc.entity_blocks["position_xyz"]
+            ent[p0:p1] = False
+            for block in ("visual_first", "visual_second"):
+                start = voc.spatial_blocks[block][0]
+                spa[start + p0 : start + p1] = False
+        return np.flatnonzero(ent), np.flatnonzero(spa)
 
     def fit(self, objects: Sequence[Any], formations: Sequence[Any]) -> ConceptDetectors:
         """``objects``: training :class:`~semantic_map.tabletop_data.TabletopObject` records; ``formations``:
@@ -183,7 +204,8 @@ class ConceptDetectors:
         voc = self.vocabulary
         if not objects or not formations:
             raise ModelError("detectors need training objects and formations; the training split is empty")
-        entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects])
+        self.entity_columns_, self.spatial_columns_ = self._columns()
+        entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects])[:, self.entity_columns_]
         nouns = np.array([[o.noun == n for n in voc.nouns] for o in objects])
         adjectives = [a for pair in voc.adjective_pairs for a in pair]
         adj = np.array([[a in o.adjective_labels for a in adjectives] for o in objects])
@@ -198,7 +220,9 @@ class ConceptDetectors:
             spatial = np.concatenate([spatial, reverse_spatial(spatial, voc)])
             rel = rel + [voc.inverse_relation[r] for r in rel]
         rel_member = np.array([[r == s for s in voc.spatial_relations] for r in rel])
-        self.relations_ = ConceptDetector(**self.detector).fit(spatial, rel_member, voc.spatial_relations)
+        self.relations_ = ConceptDetector(**self.detector).fit(
+            spatial[:, self.spatial_columns_], rel_member, voc.spatial_relations
+        )
         return self
 
     def unaries(self, evidence: SceneEvidence) -> SceneUnaries:
@@ -206,13 +230,14 @@ class ConceptDetectors:
             raise ModelError("ConceptDetectors are not fitted; call fit(train_objects, formations) first")
         voc = self.vocabulary
         n = evidence.n_objects
-        lp, lq = self.nouns_.log_proba(evidence.entity)
+        entity = evidence.entity[:, self.entity_columns_]
+        lp, lq = self.nouns_.log_proba(entity)
         noun = lp + (lq.sum(axis=1, keepdims=True) - lq) if self.noun_unary == "odds" else lp
-        ap, aq = self.adjectives_.log_proba(evidence.entity)
+        ap, aq = self.adjectives_.log_proba(entity)
         k = len(voc.adjective_pairs)
         ap, aq = ap.reshape(n, k, 2), aq.reshape(n, k, 2)
         adjective = np.stack([ap[:, :, 0] + aq[:, :, 1], ap[:, :, 1] + aq[:, :, 0]], axis=2)
-        flat = evidence.pair_features.reshape(n * n, -1)
+        flat = evidence.pair_features.reshape(n * n, -1)[:, self.spatial_columns_]
         rp, rq = self.relations_.log_proba(flat)
         rp, rq = rp.reshape(n, n, -1), rq.reshape(n, n, -1)
         rels = {r: i for i, r in enumerate(voc.spatial_relations)}
