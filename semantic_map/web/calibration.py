@@ -102,7 +102,7 @@ class ConceptDetector:
     Parameters
     ----------
     normalisation : how features are normalised on the training set (default ``"minmax"``: onto [-1, 1]).
-    mu_high, mu_low, sigma2_high, min_relevant : prototype thresholds (see :class:`PrototypeSet`).
+    mu_high, mu_low, sigma2_high, min_relevant, one_sided : prototype options (see :class:`PrototypeSet`).
     l2 : calibrator slope penalty.
     calibration_folds : the calibrator is fitted on out-of-fold distances (prototypes refitted without the
         fold), so that the probabilities are honest for unseen instances; ``0`` or ``1`` fits on the
@@ -117,6 +117,7 @@ class ConceptDetector:
         mu_low: float = -0.1,
         sigma2_high: float = 0.055,
         min_relevant: int = 1,
+        one_sided: bool = False,
         l2: float = 0.01,
         calibration_folds: int = 5,
         seed: int = 0,
@@ -126,12 +127,13 @@ class ConceptDetector:
         self.mu_low = mu_low
         self.sigma2_high = sigma2_high
         self.min_relevant = min_relevant
+        self.one_sided = one_sided
         self.l2 = l2
         self.calibration_folds = int(calibration_folds)
         self.seed = int(seed)
 
     def _prototypes(self) -> PrototypeSet:
-        return PrototypeSet(self.mu_high, self.mu_low, self.sigma2_high, self.min_relevant)
+        return PrototypeSet(self.mu_high, self.mu_low, self.sigma2_high, self.min_relevant, self.one_sided)
 
     def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> ConceptDetector:
         x = np.asarray(X, dtype=np.float64)

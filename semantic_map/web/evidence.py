@@ -155,6 +155,7 @@ class ConceptDetectors:
     Parameters
     ----------
     detector : keyword arguments for every :class:`ConceptDetector` (normalisation, thresholds, folds ...).
+    relation_detector : extra keyword arguments for the spatial-relation detector only (default none).
     noun_unary : ``"odds"`` (default) or ``"proba"`` (see module docstring).
     pair_order_weight : weight of each of the two orders of a pair in the relation unary (default 0.5).
     augment_inverse : also train the relation prototypes on every formation read backwards (default True).
@@ -170,6 +171,7 @@ class ConceptDetectors:
     def __init__(
         self,
         detector: dict[str, Any] | None = None,
+        relation_detector: dict[str, Any] | None = None,
         noun_unary: str = "odds",
         pair_order_weight: float = 0.5,
         augment_inverse: bool = True,
@@ -179,6 +181,7 @@ class ConceptDetectors:
         if noun_unary not in ("odds", "proba"):
             raise InputError(f"noun_unary must be 'odds' or 'proba', got {noun_unary!r}")
         self.detector = dict(detector or {})
+        self.relation_detector = dict(relation_detector or {})
         self.noun_unary = noun_unary
         self.pair_order_weight = float(pair_order_weight)
         self.augment_inverse = bool(augment_inverse)
@@ -220,7 +223,7 @@ class ConceptDetectors:
             spatial = np.concatenate([spatial, reverse_spatial(spatial, voc)])
             rel = rel + [voc.inverse_relation[r] for r in rel]
         rel_member = np.array([[r == s for s in voc.spatial_relations] for r in rel])
-        self.relations_ = ConceptDetector(**self.detector).fit(
+        self.relations_ = ConceptDetector(**{**self.detector, **self.relation_detector}).fit(
             spatial[:, self.spatial_columns_], rel_member, voc.spatial_relations
         )
         return self

@@ -91,7 +91,7 @@ class Prototype:
     n_instances: int
 
     def distance(self, X: npt.ArrayLike) -> FloatArray:
-        """Normalised Euclidean distance of each row of ``X`` to the prototype over the relevant dimensions."""
+        """Normalised (two-sided) Euclidean distance of each row of ``X`` over the relevant dimensions."""
         x = np.atleast_2d(np.asarray(X, dtype=np.float64))
         diff = (x[:, self.relevant] - self.mean[self.relevant]) ** 2
         return np.asarray(np.sqrt(diff.sum(axis=1) / max(int(self.relevant.sum()), 1)))
@@ -107,10 +107,18 @@ class PrototypeSet:
     sigma2_high : variance above which a dimension is irrelevant, ``'*'`` (paper: 0.055).
     min_relevant : if fewer dimensions pass ``sigma2_high``, the ``min_relevant`` dimensions of smallest
         variance are used instead, so that every concept has a distance (default 1).
+    one_sided : read ``'+'`` as "at least the mean" and ``'-'`` as "at most the mean": an instance beyond
+        the mean on the prototype's side is not farther from the concept (default False: the paper's
+        two-sided Euclidean distance). ``'0'`` dimensions stay two-sided.
     """
 
     def __init__(
-        self, mu_high: float = 0.1, mu_low: float = -0.1, sigma2_high: float = 0.055, min_relevant: int = 1
+        self,
+        mu_high: float = 0.1,
+        mu_low: float = -0.1,
+        sigma2_high: float = 0.055,
+        min_relevant: int = 1,
+        one_sided: bool = False,
     ) -> None:
         if mu_low > mu_high:
             raise InputError(f"mu_low ({mu_low}) must not exceed mu_high ({mu_high})")
@@ -120,6 +128,7 @@ class PrototypeSet:
         self.mu_low = float(mu_low)
         self.sigma2_high = float(sigma2_high)
         self.min_relevant = int(min_relevant)
+        self.one_sided = bool(one_sided)
 
     def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> PrototypeSet:
         """``X`` (n, d) normalised features, ``membership`` (n, C) booleans: row i is an instance of concept c."""
@@ -145,6 +154,8 @@ class PrototypeSet:
         self.prototypes_: tuple[Prototype, ...] = tuple(protos)
         self.means_: FloatArray = np.stack([p.mean for p in protos])
         self.relevant_: BoolArray = np.stack([p.relevant for p in protos])
+        codes = np.array([[{"+": 1, "-": -1}.get(c, 0) for c in p.symbols] for p in protos], dtype=np.int8)
+        self.sign_: npt.NDArray[np.int8] = codes if self.one_sided else np.zeros_like(codes)
         return self
 
     def _symbols(self, mean: FloatArray, var: FloatArray) -> str:
@@ -161,7 +172,11 @@ class PrototypeSet:
         if x.shape[1] != self.means_.shape[1]:
             raise InputError(f"features have {x.shape[1]} dimensions, the prototypes {self.means_.shape[1]}")
         mask = self.relevant_.astype(np.float64)
-        sq = (x[:, None, :] - self.means_[None, :, :]) ** 2
+        diff = x[:, None, :] - self.means_[None, :, :]
+        if self.one_sided:
+            sign = self.sign_[None]
+            diff = np.where(sign > 0, np.minimum(diff, 0.0), np.where(sign < 0, np.maximum(diff, 0.0), diff))
+        sq = diff**2
         return np.asarray(np.sqrt((sq * mask[None]).sum(axis=2) / mask.sum(axis=1)[None, :]))
 
     def prototype(self, concept: str) -> Prototype:

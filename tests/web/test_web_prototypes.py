@@ -124,3 +124,17 @@ def test_bad_inputs_named() -> None:
         LogisticCalibrator().fit(np.zeros((3, 1)), np.ones((3, 1), dtype=bool))
     with pytest.raises(InputError, match="dimensions"):
         FeatureScaler().fit(np.zeros((2, 3))).transform(np.zeros((1, 2)))
+
+
+def test_one_sided_distance_does_not_penalise_beyond_the_mean() -> None:
+    x = np.array([[0.5, -0.5, 0.0], [0.6, -0.4, 0.02], [0.55, -0.45, -0.02]])  # symbols "+-0"
+    member = np.ones((3, 1), dtype=bool)
+    two = PrototypeSet().fit(x, member, ["c"])
+    one = PrototypeSet(one_sided=True).fit(x, member, ["c"])
+    beyond = np.array([[2.0, -2.0, 0.0]])  # further on the prototype's side of '+' and '-'
+    short = np.array([[0.0, 0.0, 0.0]])  # short of both
+    assert one.distances(beyond)[0, 0] == pytest.approx(0.0)
+    assert two.distances(beyond)[0, 0] > 1.0
+    assert one.distances(short)[0, 0] == pytest.approx(two.distances(short)[0, 0])
+    off = np.array([[0.55, -0.45, 0.5]])  # '0' dimensions stay two-sided
+    assert one.distances(off)[0, 0] == pytest.approx(two.distances(off)[0, 0]) and one.distances(off)[0, 0] > 0.2
