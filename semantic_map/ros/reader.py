@@ -36,6 +36,12 @@ __all__ = ["BagMessage", "BagReader", "TopicSummary", "bag_kind"]
 log = logging.getLogger("semantic_map.ros")
 
 _STORAGE_SUFFIXES = (".db3", ".mcap")
+_REPAIR_HINT = {
+    "ros1": "a ROS 1 recording that was cut off may be repaired with `rosbag reindex`",
+    "ros2-dir": "a cut-off ROS 2 recording may be repaired with `ros2 bag reindex`",
+    "ros2-db3": "a cut-off ROS 2 recording may be repaired with `ros2 bag reindex`",
+    "ros2-mcap": "a cut-off mcap file may be repaired with `mcap recover`",
+}
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,7 +137,7 @@ class BagReader:
         except Exception as exc:
             raise BagError(
                 f"cannot open bag {str(self.path)!r}: {exc}; the file is truncated, corrupt or not a bag "
-                "(a ROS 1 bag that was not closed needs `rosbag reindex`; a ROS 2 bag needs `ros2 bag reindex`)"
+                f"({_REPAIR_HINT[self.kind]})"
             ) from None
         return reader
 
@@ -271,7 +277,7 @@ class BagReader:
             except Exception as exc:
                 raise BagError(
                     f"bag {str(self.path)!r} is damaged after {count} messages: {exc}; "
-                    "the file is truncated or corrupt (re-record, or reindex it with the ROS bag tools)"
+                    f"the file is truncated or corrupt ({_REPAIR_HINT[self.kind]})"
                 ) from None
             count += 1
             yield item
