@@ -1,0 +1,11 @@
+"""Perception for the tabletop world: depth -> point cloud -> Table I features of the concept-web paper.
+
+- :mod:`.pointcloud`: back-projection with camera intrinsics, table-plane removal (open3d RANSAC),
+  segmentation (instance labels or open3d DBSCAN), normals (open3d);
+- :mod:`.shape_index`: signed principal curvatures from local quadric fits -> shape index;
+- :mod:`.visual`: the 66 visual features and the whole frame pipeline;
+- :mod:`.audio`: MFCC (numpy/scipy) and the 13 max−min audio features;
+- :mod:`.haptic`: the six statistics of a haptic or proprioceptive trace.
+
+open3d is imported lazily, inside the functions that need it.
+"""

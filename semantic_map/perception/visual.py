@@ -1,0 +1,122 @@
+"""The 66 visual features of Table I from one object's segment, and the whole depth-frame pipeline.
+
+Layout (the vocabulary's ``entity_features.blocks``):
+
+- position xyz [0, 3): centre of the segment's axis-aligned bounding box, robot frame (m);
+- dimensions w h d [3, 6): bounding-box extents along y (width), z (height) and x (depth), m;
+- normal zenith histogram [6, 26): angle between normal and +z, 20 bins over [0, π];
+- normal azimuth histogram [26, 46): atan2(n_y, n_x), 20 bins over [−π, π];
+- shape index histogram [46, 66): 20 bins over [−1, 1] (see :mod:`semantic_map.perception.shape_index`).
+
+Each histogram is normalised to sum 1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .pointcloud import (
+    CameraIntrinsics,
+    PerceptionConfig,
+    Segment,
+    depth_to_points,
+    estimate_normals,
+    height_above_plane,
+    remove_plane,
+    segment_cloud,
+    voxel_downsample,
+)
+from .shape_index import shape_index
+
+__all__ = ["VISUAL_LENGTH", "FramePerception", "histogram", "perceive_frame", "visual_features"]
+
+VISUAL_LENGTH = 66
+
+
+def histogram(values: np.ndarray, lo: float, hi: float, bins: int) -> np.ndarray:
+    """Normalised histogram (sums to 1; all zeros for no values). Values at ``hi`` fall in the last bin."""
+    v = np.asarray(values, dtype=np.float64)
+    if v.size == 0:
+        return np.zeros(bins)
+    k = np.clip(((v - lo) / (hi - lo) * bins).astype(np.int64), 0, bins - 1)
+    h = np.bincount(k, minlength=bins).astype(np.float64)
+    return h / h.sum()
+
+
+def visual_features(segment: Segment, config: PerceptionConfig | None = None) -> np.ndarray:
+    """The 66-vector of one segment (points and camera-oriented normals in the robot frame)."""
+    cfg = config or PerceptionConfig()
+    pts, nrm = segment.points, segment.normals
+    if len(pts) < 6:
+        raise InputError(f"segment {segment.label} has {len(pts)} points; at least 6 are needed for features")
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    ext = hi - lo
+    dims_whd = np.array([ext[1], ext[2], ext[0]])
+    zen = np.arccos(np.clip(nrm[:, 2], -1.0, 1.0))
+    azi = np.arctan2(nrm[:, 1], nrm[:, 0])
+    stride = max(1, int(np.ceil(len(pts) / cfg.max_shape_points)))
+    query = np.arange(0, len(pts), stride)
+    si = shape_index(pts, nrm, cfg.quadric_neighbours, cfg.flat_curvedness_per_m, query=query)
+    b = cfg.histogram_bins
+    return np.concatenate(
+        [
+            centre,
+            dims_whd,
+            histogram(zen, 0.0, np.pi, b),
+            histogram(azi, -np.pi, np.pi, b),
+            histogram(si, -1.0, 1.0, b),
+        ]
+    )
+
+
+@dataclass(frozen=True)
+class FramePerception:
+    """What one depth frame yields: the table plane, segments and their visual features."""
+
+    plane: np.ndarray  # (a, b, c, d), normal up
+    segments: dict[int, Segment]
+    features: dict[int, np.ndarray]
+
+
+def perceive_frame(
+    depth_m: np.ndarray,
+    intrinsics: CameraIntrinsics,
+    T_robot_from_optical: np.ndarray,
+    instance_labels: np.ndarray | None = None,
+    config: PerceptionConfig | None = None,
+    only: set[int] | None = None,
+) -> FramePerception:
+    """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
+
+    ``instance_labels`` (H, W) gives an instance id per pixel (-1: none): the simulated instance segmentation
+    used where objects touch (stacks). Without it, segments are DBSCAN clusters (labels 0, 1, ...).
+    ``only`` restricts feature extraction to these labels.
+    """
+    cfg = config or PerceptionConfig()
+    fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
+    plane = remove_plane(fit_pts, cfg)
+    mask = height_above_plane(depth_m, intrinsics, T_robot_from_optical, plane) > cfg.plane_distance_m
+    if instance_labels is not None:
+        lab_img = np.asarray(instance_labels)
+        mask &= np.isin(lab_img, list(only)) if only is not None else lab_img >= 0
+    pts, flat = depth_to_points(depth_m, intrinsics, T_robot_from_optical, mask=mask)
+    labels = None if instance_labels is None else np.asarray(instance_labels).ravel()[flat]
+    parts = segment_cloud(pts, labels, cfg)
+    cam = T_robot_from_optical[:3, 3]
+    segments: dict[int, Segment] = {}
+    features: dict[int, np.ndarray] = {}
+    for label, idx in parts.items():
+        if only is not None and label not in only:
+            continue
+        p = voxel_downsample(pts[idx], cfg.voxel_m)
+        if len(p) < 6:
+            continue
+        n = estimate_normals(p, cam, cfg)
+        seg = Segment(label, p, n)
+        segments[label] = seg
+        features[label] = visual_features(seg, cfg)
+    return FramePerception(plane, segments, features)

@@ -1,0 +1,1 @@
+"""The MuJoCo tabletop world of the concept web (seed 000)."""

@@ -1,0 +1,12 @@
+"""Import mujoco with ``MUJOCO_GL=egl`` (CPU offscreen rendering) unless the caller chose a backend."""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
+
+import mujoco  # noqa: E402
+
+__all__ = ["mujoco"]
