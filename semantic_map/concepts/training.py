@@ -32,7 +32,8 @@ class TrainParams:
     kappa: distinctiveness threshold of the concept layer (the paper's value is not given).
     place_kappa: distinctiveness threshold of the place layer.
     occurrence_mode: how k occurrences enter the likelihood (see OccurrenceMode).
-    prior: P(c=1) of every class, or None for the smoothed exemplar frequency.
+    prior: P(c=1) of every concept, or None for the smoothed exemplar frequency.
+    place_prior: P(type=1) of every place type, or None for the smoothed exemplar frequency.
     acceptance: a concept is accepted when P(c=1 | objects) ≥ acceptance.
     place_acceptance: a place type is accepted when P(type=1 | concepts) ≥ place_acceptance.
     free_standing_negatives: free-standing objects are negative exemplars of every concept.
@@ -45,6 +46,7 @@ class TrainParams:
     place_kappa: float = 0.05
     occurrence_mode: str = OccurrenceMode.REPEAT.value
     prior: float | None = None
+    place_prior: float | None = None
     acceptance: float = 0.5
     place_acceptance: float = 0.5
     free_standing_negatives: bool = True
@@ -132,7 +134,7 @@ def train_layers(
         kappa=params.place_kappa,
         constrained=constrained,
         occurrence_mode=params.occurrence_mode,
-        prior=params.prior,
+        prior=params.place_prior,
         acceptance=params.place_acceptance,
     ).fit(Xp, yp, classes=vocab.place_types, feature_names=vocab.concepts)
     return concepts, place_model
