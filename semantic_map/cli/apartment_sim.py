@@ -1,0 +1,76 @@
+"""``semantic-map simulate apartment``: a MuJoCo apartment explored by a robot, recorded as a rosbag."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+
+__all__ = ["register", "run_simulate_apartment"]
+
+_DESCRIPTION = """\
+Generate the apartment of --seed (a corridor with doors to offices and kitchens furnished by the layout
+model), drive a robot with an RGB-D camera (640x480, 60 deg) through every room, detect objects and doors
+in depth + segmentation renders, and record Detection3DArray (camera optical frame) and TF
+(map -> odom -> base_link -> camera) into --out (.mcap default; .db3: ROS 2 sqlite3; .bag: ROS 1).
+Replay it with: semantic-map replay run.mcap --label-map vocabulary --min-score 0.5"""
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid seed {text!r}: expected a non-negative integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"invalid seed {value}: expected a non-negative integer")
+    return value
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    del top
+    p = groups["simulate"].add_parser("apartment", help="simulate a robot exploring an apartment into a rosbag",
+                                      description=_DESCRIPTION,
+                                      formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("--seed", type=_seed, required=True, help="apartment seed (non-negative integer)")
+    p.add_argument("--out", type=Path, required=True, metavar="RUN.mcap", help="the bag to write")
+    p.add_argument("--truth", type=Path, metavar="TRUTH.json",
+                   help="also write the true rooms as place files: a .json list file, or a folder")
+    p.add_argument("--frames", type=int, metavar="K", help="render K frames spread over the whole path "
+                   "(default: 4 per second of driving)")  # fmt: skip
+    p.add_argument("--small", action="store_true", help="two small offices and two small kitchens (quick runs)")
+    p.add_argument("--pointcloud", action="store_true", help="also record sensor_msgs/PointCloud2 of the depth")
+    p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run_simulate_apartment)
+
+
+def run_simulate_apartment(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from ..sim.apartment.params import small_apartment
+    from ..sim.apartment.simulate import SimulationSettings, simulate_apartment
+
+    if args.frames is not None and args.frames <= 0:
+        raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
+    settings = SimulationSettings()
+    if args.small:
+        settings = replace(settings, apartment=small_apartment())
+    if args.pointcloud or args.drift:
+        settings = replace(settings, record=replace(settings.record, pointcloud=args.pointcloud,
+                                                    odometry_drift=args.drift))  # fmt: skip
+    run = simulate_apartment(args.seed, args.out, truth=args.truth, frames=args.frames, settings=settings,
+                             progress=not args.quiet)  # fmt: skip
+    r = run.record
+    rooms = ", ".join(f"{room.name} ({room.place_type})" for room in run.apartment.rooms)
+    sys.stdout.write(
+        f"apartment {args.seed}: {rooms}; {len(run.apartment.objects)} objects, {len(run.apartment.doors)} doors\n"
+        f"recorded {r.frames} frames over {r.duration_s:.1f} s ({run.route.trajectory.length_m:.1f} m): "
+        f"{r.detections} detections ({r.door_detections} doors, {r.false_positives} false positives, "
+        f"{r.confused} confused), {len(r.detected_objects)} of {len(run.apartment.objects)} objects seen; "
+        f"real-time factor {r.real_time_factor:.1f}; wrote {args.out}"
+        + (f" and {args.truth}" if args.truth else "") + "\n"
+    )
+    return 0
