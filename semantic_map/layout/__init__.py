@@ -7,12 +7,14 @@ sees them. ``generate_dataset(seed)`` makes the 11 offices / 8 kitchens / 991 ob
 Every quantity of the model is a field of :class:`LayoutParams`.
 """
 
+from .dataset import DEFAULT_SEED, generate_dataset, plan_dataset
 from .params import LayoutParams
 from .plan import GROUP_CONCEPTS, plan_room
 from .records import Door, Fixture, PlacedObject, RoomKind, RoomLayout, RoomPlan
 from .room import generate_room
 
 __all__ = [
+    "DEFAULT_SEED",
     "GROUP_CONCEPTS",
     "Door",
     "Fixture",
@@ -21,6 +23,8 @@ __all__ = [
     "RoomKind",
     "RoomLayout",
     "RoomPlan",
+    "generate_dataset",
     "generate_room",
+    "plan_dataset",
     "plan_room",
 ]

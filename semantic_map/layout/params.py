@@ -19,6 +19,13 @@ Range = tuple[float, float]
 IntRange = tuple[int, int]
 
 
+def _is_range(value: object) -> bool:
+    if not (isinstance(value, tuple) and len(value) == 2 and all(isinstance(v, int | float) for v in value)):
+        return False
+    lo, hi = value
+    return math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi
+
+
 @dataclass(frozen=True)
 class LayoutParams:
     """Parameters of the seeded room-layout model (see ``semantic_map.layout``)."""
@@ -136,13 +143,19 @@ class LayoutParams:
             if f.name.endswith("_probability") or f.name in ("free_standing_fraction",):
                 if not (isinstance(value, int | float) and 0.0 <= value <= 1.0):
                     raise InputError(f"LayoutParams.{f.name} must be a probability in [0, 1], got {value!r}")
+            elif f.name.endswith("_size_m"):
+                if not (isinstance(value, tuple) and len(value) == 2 and all(_is_range(r) for r in value)
+                        and value[0][0] > 0):
+                    raise InputError(f"LayoutParams.{f.name} must be ((width low, high), (length low, high)) in "
+                                     f"metres, got {value!r}")
             elif isinstance(value, tuple) and len(value) == 2 and all(isinstance(v, int | float) for v in value):
-                lo, hi = value
-                if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
+                if not _is_range(value):
                     raise InputError(f"LayoutParams.{f.name} must be a range (low, high), 0 <= low <= high, "
                                      f"got {value!r}")
             elif isinstance(value, float) and not (math.isfinite(value) and value >= 0):
                 raise InputError(f"LayoutParams.{f.name} must be finite and >= 0, got {value!r}")
+        if not (isinstance(self.position_decimals, int) and 0 <= self.position_decimals <= 9):
+            raise InputError(f"LayoutParams.position_decimals must be an integer 0-9, got {self.position_decimals!r}")
         if self.free_standing_fraction >= 1.0:
             raise InputError("LayoutParams.free_standing_fraction must be below 1")
         if self.group_size[0] < 2:
