@@ -25,7 +25,7 @@ from .furnish import (
 )
 from .geometry import WALL_YAW, Box, Surface, box_at, footprint_half_extents, keep_out
 from .records import RoomKind
-from .tables import CHAIR_ROOM_M, place_table, seat_item
+from .tables import place_table, seat_item
 
 __all__ = ["furnish_office"]
 
@@ -67,6 +67,7 @@ def _row_offsets(draft: RoomDraft, n: int, w: float) -> tuple[list[float], float
 def _try_row(draft: RoomDraft, n: int) -> list[tuple[tuple[float, float], float, float, float, float]]:
     """A row of n desks against a wall; returns [(centre, yaw, w, d, pull)] or [] when it does not fit."""
     w, d, pull, seat = _desk_geometry(draft)
+    room = draft.params.chair_room_m
     offsets, total = _row_offsets(draft, n, w)
     H = draft.params.desk_height_m
     door_walls = {dr.wall for dr in draft.doors}
@@ -77,7 +78,7 @@ def _try_row(draft: RoomDraft, n: int) -> list[tuple[tuple[float, float], float,
         for o in offsets:
             out.append(wall_box(draft, k, uc + o, w, 0.02, 0.02 + d, 0.0, H + DESK_HEADROOM_M))
             out.append(wall_box(draft, k, uc + o, w, 0.02 + d, 0.02 + d + seat, 0.0, 1.1))
-            out.append(keep_out(wall_box(draft, k, uc + o, w, 0.02 + d + seat, 0.02 + d + seat + CHAIR_ROOM_M,
+            out.append(keep_out(wall_box(draft, k, uc + o, w, 0.02 + d + seat, 0.02 + d + seat + room,
                                          0.0, 1.1)))
         return out
 
@@ -95,6 +96,7 @@ def _try_island(draft: RoomDraft, per_row: int) -> list[tuple[tuple[float, float
     """A back-to-back island of 2 x per_row desks standing free in the room."""
     P, rng, geo = draft.params, draft.rng, draft.geo
     w, d, pull, seat = _desk_geometry(draft)
+    room = P.chair_room_m
     offsets, _ = _row_offsets(draft, per_row, w)
     back = float(rng.uniform(*P.island_back_gap_m))
     H = P.desk_height_m
@@ -108,8 +110,8 @@ def _try_island(draft: RoomDraft, per_row: int) -> list[tuple[tuple[float, float
             out.append(box_at(cx + dx, cy + dy, 0.0, w, d, H + DESK_HEADROOM_M, yaw))
             zx, zy = _rot(yaw, u, s * (back / 2 + d + seat / 2))
             out.append(box_at(cx + zx, cy + zy, 0.0, w, seat, 1.1, yaw))
-            rx, ry = _rot(yaw, u, s * (back / 2 + d + seat + CHAIR_ROOM_M / 2))
-            out.append(keep_out(box_at(cx + rx, cy + ry, 0.0, w, CHAIR_ROOM_M, 1.1, yaw)))
+            rx, ry = _rot(yaw, u, s * (back / 2 + d + seat + room / 2))
+            out.append(keep_out(box_at(cx + rx, cy + ry, 0.0, w, room, 1.1, yaw)))
         return out
 
     cands = []

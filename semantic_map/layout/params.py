@@ -62,8 +62,8 @@ class LayoutParams:
     """Gap between the two rows of a back-to-back desk island."""
     chair_pullout_m: Range = (0.35, 0.6)
     """Distance from a desk's or table's front edge to the centre of its chair."""
-    aisle_m: float = 0.8
-    """Free walkway kept around desk islands, tables and chairs."""
+    chair_room_m: float = 0.3
+    """Free floor kept behind a pulled-out chair (a keep-out zone a walkway may share)."""
 
     # --- storage and meeting ---
     single_office_storage_spaces: IntRange = (1, 1)

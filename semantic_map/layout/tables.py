@@ -18,7 +18,6 @@ __all__ = ["SeatItems", "place_table"]
 
 SEAT_PITCH_M = 0.6
 SEAT_LANE_M = 0.3
-CHAIR_ROOM_M = 0.3  # free floor behind a chair
 SEAT_YAW_SCALE = 0.2  # place settings are laid out square to the table edge
 
 # Called per seat with (draft, group, surface, side lane index, seat u, side sign); adds the seat's items.
@@ -39,15 +38,16 @@ def place_table(draft: RoomDraft, group: int, anchor: str, size: tuple[float, fl
     chair_w, chair_d, chair_h = draft.jitter_size("chair")
     half_chair = max(chair_w, chair_d) / 2
     pull = max(float(rng.uniform(*P.chair_pullout_m)), half_chair + 0.02)
-    seat = pull + half_chair  # the strip the chairs stand in; CHAIR_ROOM_M of free floor behind it
+    seat = pull + half_chair  # the strip the chairs stand in; chair_room_m of free floor behind it
+    room = P.chair_room_m
 
     def boxes(cx: float, cy: float, yaw: float, sides: tuple[int, ...]) -> list[Box]:
         out = [box_at(cx, cy, 0.0, L, D, H + 0.45, yaw)]
         for s in sides:
             ox, oy = _rot(yaw, 0.0, s * (D / 2 + seat / 2))
             out.append(box_at(cx + ox, cy + oy, 0.0, L, seat, 1.0, yaw))
-            rx, ry = _rot(yaw, 0.0, s * (D / 2 + seat + CHAIR_ROOM_M / 2))
-            out.append(keep_out(box_at(cx + rx, cy + ry, 0.0, L, CHAIR_ROOM_M, 1.0, yaw)))
+            rx, ry = _rot(yaw, 0.0, s * (D / 2 + seat + room / 2))
+            out.append(keep_out(box_at(cx + rx, cy + ry, 0.0, L, room, 1.0, yaw)))
         return out
 
     # free-standing: chairs on both long sides
