@@ -1,0 +1,80 @@
+"""Subprocess tests of ``evaluate tabletop`` and ``query`` (semantic_map.cli.tabletop)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from semantic_map.tabletop_data import default_dataset_dir
+
+# Runs the real entry point with this command module registered (whether or not the lead has added it yet).
+SHIM = (
+    "import sys; import semantic_map.cli as c; "
+    "c.COMMAND_MODULES = tuple(dict.fromkeys(c.COMMAND_MODULES + ('semantic_map.cli.tabletop',))); "
+    "sys.exit(c.main(sys.argv[1:]))"
+)
+DATA = default_dataset_dir()
+needs_data = pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+
+
+def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-c", SHIM, *args], capture_output=True, text=True, timeout=300, cwd=cwd, check=False
+    )
+
+
+def test_bad_query_text_fails_with_a_message(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text("{}")
+    r = run("query", "Dog that is on the box?", "--scene", str(scene))
+    assert r.returncode == 2
+    assert "error:" in r.stderr and "'dog' is not a noun" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_bad_scene_file_fails_with_a_message(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text('{"objects": [{"id": 1}], "pairs": []}')
+    r = run("query", "Cup that is on another object?", "--scene", str(scene), "--data", str(DATA))
+    assert r.returncode == 2 and "error:" in r.stderr and "entity" in r.stderr
+    r = run("query", "Cup that is on another object?", "--scene", str(tmp_path / "missing.json"))
+    assert r.returncode == 2 and "missing.json" in r.stderr
+
+
+def test_missing_dataset_is_explained(tmp_path: Path) -> None:
+    r = run("evaluate", "tabletop", "--data", str(tmp_path))
+    assert r.returncode == 2 and "no tabletop dataset" in r.stderr and "simulate tabletop" in r.stderr
+
+
+@needs_data
+def test_evaluate_writes_the_json_contract(tmp_path: Path) -> None:
+    out = tmp_path / "eval.json"
+    r = run("evaluate", "tabletop", "--scenes", "2", "--json", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "95.2%" in r.stdout and "prototypes" in r.stdout
+    doc = json.loads(out.read_text())
+    assert doc["scenes"] == 2
+    for key in ("noun_rate", "relation_rate", "query_accuracy"):
+        assert 0.0 <= doc[key] <= 1.0 and 0.0 <= doc["prototypes_only"][key] <= 1.0
+
+
+@needs_data
+def test_query_on_a_dataset_scene_with_png(tmp_path: Path) -> None:
+    scenes = json.loads((DATA / "scenes.json").read_text())
+    one = tmp_path / "one.json"
+    one.write_text(json.dumps(scenes[0]))
+    png = tmp_path / "web.png"
+    r = run("query", "Object(s) on the right of the box?", "--scene", str(one), "--png", str(png))
+    assert r.returncode == 0, r.stderr
+    assert "answer:" in r.stdout
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    many = run("query", "Cup that is on another object?", "--scene", str(DATA / "scenes.json"))
+    assert many.returncode == 2 and "--scene-id" in many.stderr
+    pick = run(
+        "query", "Cup that is on another object?", "--scene", str(DATA / "scenes.json"), "--scene-id", scenes[1]["id"]
+    )
+    assert pick.returncode == 0, pick.stderr
