@@ -92,6 +92,7 @@ def write_walk_bag(
     camera: CameraModel = CameraModel(),
     *,
     storage: str = "mcap",
+    compress: bool = False,
 ) -> WalkRecord:
     """Simulate the walk through ``scene`` and write it to ``path`` (form from the suffix, see BagWriter)."""
     traj = walk_trajectory(scene, params)
@@ -118,7 +119,7 @@ def write_walk_bag(
         assert a[0] != b[0], "log times must be unique"
     n_msgs = n_frames = n_dets = 0
     seen: set[int] = set()
-    with BagWriter(path, storage=storage) as w:
+    with BagWriter(path, storage=storage, compress=compress) as w:
         st = w.store
         ros1 = w.ros_version == 1
         c_static = w.add_topic("/tf_static", TF_MESSAGE, latched=True)

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import logging
 from collections import Counter
-from collections.abc import Collection, Iterator
+from collections.abc import Callable, Collection, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
@@ -124,6 +124,7 @@ class BagReader:
         self._reader: Any = None
         self._use_shipped: set[str] = set()
         self._failed_bag_def: set[str] = set()
+        self._fast: dict[str, Any] = {}
 
     # -- opening -------------------------------------------------------------------------------------
     def _open_any(self, paths: list[Path]) -> Any:
@@ -281,6 +282,16 @@ class BagReader:
                 ) from None
             count += 1
             yield item
+
+    def fast_decoder(self, msgtype: str) -> Callable[[bytes | memoryview], Any] | None:
+        """A direct decoder of ``msgtype`` (see :mod:`semantic_map.ros.fastdecode`) when the bag's layout of
+        it is the shipped one, else None."""
+        if msgtype not in self._fast:
+            from .fastdecode import decoder_for
+
+            self._fast[msgtype] = decoder_for(self._require_open().typestore, msgtype, self.ros_version)
+        decoder: Callable[[bytes | memoryview], Any] | None = self._fast[msgtype]
+        return decoder
 
     def deserialize(self, conn: Any, raw: bytes) -> Any | None:
         """The message object, or None (counted in :attr:`undecodable`) when no definition decodes it."""

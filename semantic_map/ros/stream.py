@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import math
+import struct
 from collections.abc import Iterator
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -31,12 +32,12 @@ from typing import Any
 from ..errors import BagError, InputError
 from ..progress import Progress
 from ..records import Detection
-from .detections import PositionSource, detections_from_array
+from .detections import PositionSource, SensorDetection, detections_from_array
 from .label_map import LabelMap, load_label_map
 from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD
 from .reader import BagReader
 from .summary import DropReason, ReplayStats
-from .tf_buffer import TfBuffer, TfStatus, normalise_frame
+from .tf_buffer import TfBuffer, TfStatus, Transform, normalise_frame, transforms_of
 
 __all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_options"]
 
@@ -152,6 +153,7 @@ def _probe_frames(bag: BagReader, tf_topics: list[str], probe_s: float) -> set[s
         for tr in m.msg.transforms:
             frames.add(normalise_frame(tr.header.frame_id))
             frames.add(normalise_frame(tr.child_frame_id))
+    bag.undecodable.clear()  # the main pass counts them
     return frames
 
 
@@ -177,6 +179,7 @@ class _Stream:
         self.opts = opts
         self.stats = stats
         self.labels = load_label_map(opts.label_map)
+        self._label_cache: dict[str, str | None] = {}
         self.det_topic = _find_detection_topic(bag, opts.detections_topic)
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
@@ -190,12 +193,13 @@ class _Stream:
         self.wait_ns = int(opts.tf_wait_s * 1e9)
         self.period_ns = round(opts.pose_period_s * 1e9)
         self.next_pose_ns: int | None = None
+        self._fast_detections = opts.position_source is PositionSource.AUTO  # what the direct decoder reads
 
     # ------------------------------------------------------------------ detections in
-    def _queue(self, msg: Any, log_ns: int) -> None:
+    def _queue(self, decoded: tuple[list[SensorDetection], int], log_ns: int) -> None:
         st = self.stats
         st.detection_messages += 1
-        dets, no_hyp = detections_from_array(msg, self.opts.position_source)
+        dets, no_hyp = decoded
         st.detections_seen += len(dets) + no_hyp
         if no_hyp:
             st.dropped[DropReason.NO_HYPOTHESIS] += no_hyp
@@ -214,7 +218,11 @@ class _Stream:
             if d.score < min_score:
                 st.dropped[DropReason.LOW_SCORE] += 1
                 continue
-            label = self.labels.resolve(d.class_id)
+            cid = d.class_id
+            if cid in self._label_cache:
+                label = self._label_cache[cid]
+            else:
+                label = self._label_cache[cid] = self.labels.resolve(cid)
             if label is None:
                 st.dropped[DropReason.UNMAPPED] += 1
                 st.unmapped_classes[d.class_id] += 1
@@ -274,16 +282,30 @@ class _Stream:
                 out.append((t, 0, Pose(t / 1e9, (x, y, z))))
                 self.stats.poses += 1
 
-    def _tf(self, msg: Any, static: bool) -> None:
+    def _tf(self, transforms: list[Transform], static: bool) -> None:
         self.stats.tf_messages += 1
         before = self.tf.rejected
-        self.tf.add_tf_message(msg, static=static)
+        self.tf.add_transforms(transforms, static=static)
         self.stats.tf_rejected += self.tf.rejected - before
-        if self.next_pose_ns is None and not static:
-            stamps = [int(tr.header.stamp.sec) * 1_000_000_000 + int(tr.header.stamp.nanosec) for tr in msg.transforms]
-            if stamps:
-                first = min(stamps)
-                self.next_pose_ns = -(-first // self.period_ns) * self.period_ns  # first grid point >= first
+        if self.next_pose_ns is None and not static and transforms:
+            first = min(tr[2] for tr in transforms)
+            self.next_pose_ns = -(-first // self.period_ns) * self.period_ns  # first grid point >= first
+
+    def _decode(self, conn: Any, raw: bytes, is_det: bool) -> Any:
+        """Detections (list, no-hypothesis count) or transforms of one raw message; None if undecodable.
+
+        The direct decoder serves the shipped layouts; anything else (or a message it cannot parse) goes
+        through rosbags."""
+        fast = self.bag.fast_decoder(conn.msgtype) if (not is_det or self._fast_detections) else None
+        if fast is not None:
+            try:
+                return fast(raw)
+            except (struct.error, ValueError, UnicodeDecodeError, IndexError):
+                pass
+        msg = self.bag.deserialize(conn, raw)
+        if msg is None:
+            return None
+        return detections_from_array(msg, self.opts.position_source) if is_det else transforms_of(msg)
 
     # ------------------------------------------------------------------ the loop
     def events(self, progress: bool) -> Iterator[Detection | Pose]:
@@ -292,14 +314,18 @@ class _Stream:
         out: list[tuple[int, int, Any]] = []
         with Progress(total, "replay", unit="msg", enabled=progress) as bar:
             pending_updates = 0
-            for m in self.bag.messages(topics):
+            det_topic, static_topics = self.det_topic, self.static_topics
+            for conn, log_ns, raw in self.bag.raw_messages(topics):
                 self.stats.messages_read += 1
-                if m.topic == self.det_topic:
-                    self._queue(m.msg, m.log_time_ns)
-                else:
-                    self._tf(m.msg, m.topic in self.static_topics)
-                    self._poses(out)
-                self._drain(m.log_time_ns, out)
+                is_det = conn.topic == det_topic
+                decoded = self._decode(conn, raw, is_det)
+                if decoded is not None:
+                    if is_det:
+                        self._queue(decoded, log_ns)
+                    else:
+                        self._tf(decoded, conn.topic in static_topics)
+                        self._poses(out)
+                self._drain(log_ns, out)
                 if out:
                     out.sort(key=lambda e: (e[0], e[1]))
                     for item in out:

@@ -12,8 +12,9 @@ Visibility: an object is seen when its centre lies in the camera's field of view
 between ``min_range_m`` and ``max_range_m``, and in the room the robot stands in (walls occlude; a door is
 seen from both of its rooms). While the robot passes a doorway (its base within ``doorway_m`` of a door)
 it sees doors only, so every object is first seen from inside its own room: the mapping layer fixes an
-object's place by the room the robot is in when the object is first seen. Seen objects are missed with ``miss_probability``, and measured with
-Gaussian noise of standard deviation ``noise_m + noise_per_m * range`` per axis in the optical frame.
+object's place by the room the robot is in when the object is first seen. Seen objects are missed with
+``miss_probability``, and measured with Gaussian noise of standard deviation
+``noise_m + noise_per_m * range`` per axis in the optical frame.
 """
 
 from __future__ import annotations

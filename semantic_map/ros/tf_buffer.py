@@ -24,7 +24,8 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["RigidTransform", "TfBuffer", "TfLookup", "TfStatus", "normalise_frame", "slerp_xyzw"]
+__all__ = ["RigidTransform", "TfBuffer", "TfLookup", "TfStatus", "Transform", "normalise_frame", "slerp_xyzw",
+           "transforms_of"]
 
 log = logging.getLogger("semantic_map.ros")
 
@@ -108,6 +109,21 @@ class RigidTransform:
         """Map an (N, 3) array of source-frame points into the target frame."""
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         return pts @ self.rotation_matrix.T + np.asarray(self.translation_m)
+
+
+Transform = tuple[str, str, int, tuple[float, float, float], tuple[float, float, float, float]]
+
+
+def transforms_of(msg: Any) -> list[Transform]:
+    """(parent, child, stamp ns, translation, quat_xyzw) of each transform of a TFMessage object."""
+    out: list[Transform] = []
+    for tr in msg.transforms:
+        stamp = tr.header.stamp
+        t, r = tr.transform.translation, tr.transform.rotation
+        stamp_ns = int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+        out.append((tr.header.frame_id, tr.child_frame_id, stamp_ns, (float(t.x), float(t.y), float(t.z)),
+                    (float(r.x), float(r.y), float(r.z), float(r.w))))  # fmt: skip
+    return out
 
 
 class TfStatus(StrEnum):
@@ -231,18 +247,13 @@ class TfBuffer:
 
     def add_tf_message(self, msg: Any, *, static: bool) -> int:
         """Load a ``tf2_msgs/TFMessage`` (or ROS 1 ``tf/tfMessage``) object; returns how many were kept."""
+        return self.add_transforms(transforms_of(msg), static=static)
+
+    def add_transforms(self, transforms: list[Transform], *, static: bool) -> int:
+        """Load (parent, child, stamp ns, translation, quat_xyzw) entries; returns how many were kept."""
         kept = 0
-        for tr in msg.transforms:
-            stamp = tr.header.stamp
-            t, r = tr.transform.translation, tr.transform.rotation
-            kept += self.set_transform(
-                tr.header.frame_id,
-                tr.child_frame_id,
-                int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec),
-                (t.x, t.y, t.z),
-                (r.x, r.y, r.z, r.w),
-                static=static,
-            )
+        for parent, child, stamp_ns, t, q in transforms:
+            kept += self.set_transform(parent, child, stamp_ns, t, q, static=static)
         return kept
 
     def _chain(self, frame: str) -> list[str]:

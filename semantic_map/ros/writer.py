@@ -116,16 +116,20 @@ class BagWriter:
 
     ``store`` defaults to the shipped store of the form's ROS version (:func:`shipped_typestore`).
     ``overwrite`` replaces an existing target; otherwise an existing target is a BagError.
+    ``compress``: lz4 chunks (ROS 1), zstd chunks (mcap), zstd messages (sqlite3 folders; a bare .db3 is
+    never compressed, since only a folder's metadata can say so).
     """
 
     def __init__(
-        self, path: str | Path, *, storage: str = "mcap", store: Any = None, overwrite: bool = True
+        self, path: str | Path, *, storage: str = "mcap", store: Any = None, overwrite: bool = True,
+        compress: bool = False,
     ) -> None:
         self.path = Path(path)
         self.form, self.bare = form_for_path(self.path, storage)
         self.ros_version: RosVersion = 1 if self.form is BagForm.ROS1 else 2
         self.store = store if store is not None else shipped_typestore(self.ros_version)
         self.overwrite = overwrite
+        self.compress = compress
         self._staging: Path | None = None
         self._tmp: Path | None = None
         self._writer: Any = None
@@ -143,12 +147,18 @@ class BagWriter:
                 from rosbags.rosbag1 import Writer as Writer1
 
                 self._writer = Writer1(self._tmp)
+                if self.compress:
+                    self._writer.set_compression(Writer1.CompressionFormat.LZ4)
             else:
-                from rosbags.rosbag2 import StoragePlugin
+                from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin
                 from rosbags.rosbag2 import Writer as Writer2
 
                 plugin = StoragePlugin.MCAP if self.form is BagForm.MCAP else StoragePlugin.SQLITE3
                 self._writer = Writer2(self._tmp, version=9, storage_plugin=plugin)
+                if self.compress and self.form is BagForm.MCAP:
+                    self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+                elif self.compress and not self.bare:
+                    self._writer.set_compression(CompressionMode.MESSAGE, CompressionFormat.ZSTD)
             self._writer.open()
         except Exception as exc:
             shutil.rmtree(self._staging, ignore_errors=True)

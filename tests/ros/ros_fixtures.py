@@ -141,7 +141,8 @@ def simple_bag(path: Path, *, frames: int = 20, det_before_tf: int = 0, nan_tf_a
                 msgs.append(("/detections", DETECTION3D_ARRAY, t + 30, lambda s, t=t: det_array(s, t, "camera", [])))
             else:
                 dets = [(lb, 0.9, (2, 0, 0)) for lb in labels]
-                msgs.append(("/detections", DETECTION3D_ARRAY, t + 30, lambda s, t=t, d=dets: det_array(s, t, "camera", d)))
+                msgs.append(("/detections", DETECTION3D_ARRAY, t + 30,
+                             lambda s, t=t, d=dets: det_array(s, t, "camera", d)))  # fmt: skip
     msgs.sort(key=lambda m: m[2])
     return write_bag(path, msgs, storage)
 

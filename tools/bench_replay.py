@@ -1,0 +1,208 @@
+"""Benchmark of ``semantic_map.ros.replay``: wall time against rosbags' own read + deserialise of the same
+bag, and peak memory for two bag lengths.
+
+    .venv/bin/python tools/bench_replay.py [--lengths 60 240] [--repeats 3] [--form mcap] [--keep DIR]
+
+Each bag: detections at 30 Hz with 20 objects a frame (``vision_msgs/Detection3DArray``), TF at 100 Hz
+(``odom -> base_link``) and 20 Hz (``map -> odom``), a static camera chain, and a
+``sensor_msgs/PointCloud2`` topic (10 Hz, 20 000 points of 16 bytes) beside them. The robot drives back
+and forth along a row of 120 objects and sees the 20 nearest each frame.
+
+Reported per length (medians over ``--repeats`` runs, each in a fresh process so peak RSS is its own):
+- ``raw``: AnyReader over every message, deserialising each (what any replay must at least pay);
+- ``replay``: ``semantic_map.ros.replay`` of the same bag (TF buffer, wait queue, SemanticMap);
+- ``ratio`` = replay / raw (target <= 1.5), and the peak RSS of each (target: independent of length).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROW = 120  # objects on the row
+SEEN = 20  # objects detected per frame
+LABELS = ("desk", "office_chair", "monitor", "keyboard", "mouse", "bookcase", "cupboard", "stove", "sink",
+          "kettle", "dining_table", "chair", "fridge", "plate", "bottle", "mug", "trash_can", "pot_plant")  # fmt: skip
+
+
+def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
+    """Write the benchmark bag; returns its message count."""
+    from semantic_map.ros.example_bag import _pointcloud, _transform_msg
+    from semantic_map.ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE
+    from semantic_map.ros.synth import CameraModel, WalkParams, camera_transform, odom_drift
+    from semantic_map.ros.tf_buffer import RigidTransform
+    from semantic_map.ros.writer import BagWriter, make_header, make_message
+
+    rng = np.random.default_rng(seed)
+    objects = np.column_stack([np.arange(ROW) * 0.5, np.full(ROW, 1.5), rng.uniform(0.3, 1.5, ROW)])
+    labels = [LABELS[i % len(LABELS)] for i in range(ROW)]
+    wp = WalkParams(seed=seed)
+    T_base_link, T_link_opt = camera_transform(CameraModel())
+    T_base_opt = T_base_link.compose(T_link_opt)
+    t0 = 1_700_000_000 * 10**9
+    events: list[tuple[int, int, int]] = []
+    for kind, hz, lat in ((0, 100.0, 500_000), (1, 20.0, 2_000_000), (2, 30.0, 40_000_000), (3, 10.0, 30_000_000)):
+        for k in range(int(length_s * hz) + 1):
+            stamp = t0 + round(k * 1e9 / hz)
+            events.append((stamp + lat + kind, kind, stamp))
+    events.sort()
+    speed = 1.0  # m/s: the whole row is seen in the first minute, so the map stops growing
+    span = (ROW - 1) * 0.5
+    n = 0
+    with BagWriter(path) as w:
+        st = w.store
+        c_static = w.add_topic("/tf_static", TF_MESSAGE, latched=True)
+        c_tf = w.add_topic("/tf", TF_MESSAGE)
+        c_det = w.add_topic("/detections", DETECTION3D_ARRAY)
+        c_pc = w.add_topic("/camera/depth/points", POINTCLOUD2)
+        static = [_transform_msg(st, "base_link", "camera_link", t0, T_base_link),
+                  _transform_msg(st, "camera_link", "camera_optical_frame", t0, T_link_opt)]  # fmt: skip
+        w.write(c_static, t0 - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
+        for log_ns, kind, stamp in events:
+            t = (stamp - t0) / 1e9
+            phase = (t * speed) % (2 * span)
+            x = phase if phase <= span else 2 * span - phase
+            yaw = 0.0 if phase <= span else math.pi
+            T_map_base = RigidTransform((x, 0.0, 0.0), (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))
+            T_map_odom = odom_drift(t, wp)
+            if kind == 0:
+                tr = _transform_msg(st, "odom", "base_link", stamp, T_map_odom.inverse().compose(T_map_base))
+                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+            elif kind == 1:
+                tr = _transform_msg(st, "map", "odom", stamp, T_map_odom)
+                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+            elif kind == 2:
+                T_map_opt = T_map_base.compose(T_base_opt)
+                near = np.argsort(np.abs(objects[:, 0] - x), kind="stable")[:SEEN]
+                p_opt = T_map_opt.inverse().apply(objects[near]) + rng.normal(0, 0.02, (SEEN, 3))
+                dets = []
+                for i, p in zip(near, p_opt, strict=True):
+                    inner = make_message(st, "vision_msgs/msg/ObjectHypothesis", class_id=labels[i], score=0.9)
+                    hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
+                    d = make_message(st, "vision_msgs/msg/Detection3D",
+                                     header=make_header(st, stamp, "camera_optical_frame"), results=[hyp])  # fmt: skip
+                    d.bbox.center.position.x, d.bbox.center.position.y, d.bbox.center.position.z = (float(v) for v in p)
+                    d.bbox.size.x = d.bbox.size.y = d.bbox.size.z = 0.3
+                    dets.append(d)
+                arr = make_message(st, DETECTION3D_ARRAY, header=make_header(st, stamp, "camera_optical_frame"),
+                                   detections=dets)  # fmt: skip
+                w.write(c_det, log_ns, arr)
+            else:
+                w.write(c_pc, log_ns, _pointcloud(st, stamp, "camera_optical_frame", 20_000, rng))
+            n += 1
+    return n + 1
+
+
+def _models_arg() -> str | None:
+    """The shipped models if present, else a model file trained from datasets/places into a temp file."""
+    from semantic_map.concepts.bundle import shipped_models_path
+
+    if shipped_models_path().is_file():
+        return None
+    from semantic_map.concepts import train_model_set
+    from semantic_map.places_dataset import load_places
+
+    out = Path(tempfile.gettempdir()) / "bench_replay_models.json"
+    if not out.is_file():
+        root = Path(__file__).resolve().parents[1] / "datasets" / "places"
+        train_model_set(load_places(root)).save(out)
+    return str(out)
+
+
+def child(mode: str, bag: str, models: str | None) -> dict[str, Any]:
+    """Run one measurement in this process; returns seconds and peak RSS (MiB)."""
+    import resource
+
+    if mode == "raw":
+        from rosbags.highlevel import AnyReader
+
+        from semantic_map.ros.msgdefs import shipped_typestore
+
+        t = time.perf_counter()
+        n = 0
+        with AnyReader([Path(bag)], default_typestore=shipped_typestore(2)) as reader:
+            for conn, _t, raw in reader.messages():
+                reader.deserialize(raw, conn.msgtype)
+                n += 1
+        secs = time.perf_counter() - t
+        extra: dict[str, Any] = {"messages": n}
+    else:
+        from semantic_map.ros import ReplayStats, replay
+
+        st = ReplayStats()
+        t = time.perf_counter()
+        smap = replay(bag, models=models, stats=st, label_map="vocabulary")
+        secs = time.perf_counter() - t
+        extra = {"objects": len(smap.objects), "used": st.detections_used, "dropped": st.dropped_total}
+    rss_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return {"seconds": secs, "rss_mib": rss_mib, **extra}
+
+
+def measure(mode: str, bag: Path, models: str | None) -> dict[str, Any]:
+    cmd = [sys.executable, __file__, "--child", mode, str(bag), "--models", models or ""]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, env={**os.environ, "PYTHONHASHSEED": "0"})
+    return dict(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lengths", type=float, nargs="+", default=[60.0, 240.0], help="bag lengths (s)")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--form", default="mcap", choices=["mcap", "bag", "db3"], help="bag form")
+    ap.add_argument("--keep", help="write the bags into this folder (kept) instead of a temporary one")
+    ap.add_argument("--child", nargs=2, metavar=("MODE", "BAG"), help=argparse.SUPPRESS)
+    ap.add_argument("--models", default="", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        print(json.dumps(child(args.child[0], args.child[1], args.models or None)))
+        return 0
+    models = _models_arg()
+    folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench_replay_"))
+    folder.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for length in args.lengths:
+        bag = folder / f"bench_{int(length)}s.{args.form}"
+        if not bag.exists():
+            t = time.perf_counter()
+            n = make_bag(bag, length)
+            size = bag.stat().st_size / 2**20
+            print(f"wrote {bag} ({n} messages, {size:.0f} MiB) in {time.perf_counter() - t:.0f} s", flush=True)
+        raw = [measure("raw", bag, models) for _ in range(args.repeats)]
+        rep = [measure("replay", bag, models) for _ in range(args.repeats)]
+        r_s = statistics.median(x["seconds"] for x in raw)
+        p_s = statistics.median(x["seconds"] for x in rep)
+        row = {"length_s": length, "size_mib": bag.stat().st_size / 2**20, "messages": raw[0]["messages"],
+               "raw_s": r_s, "replay_s": p_s, "ratio": p_s / r_s,
+               "raw_rss_mib": statistics.median(x["rss_mib"] for x in raw),
+               "replay_rss_mib": statistics.median(x["rss_mib"] for x in rep),
+               "objects": rep[0]["objects"], "used": rep[0]["used"], "dropped": rep[0]["dropped"]}  # fmt: skip
+        rows.append(row)
+        print(f"{length:6.0f} s bag ({row['size_mib']:.0f} MiB, {row['messages']} msgs): raw read+deserialise "
+              f"{r_s:.2f} s, replay {p_s:.2f} s, ratio {row['ratio']:.2f} (target <= 1.5); peak RSS raw "
+              f"{row['raw_rss_mib']:.0f} MiB, replay {row['replay_rss_mib']:.0f} MiB; {row['objects']} objects, "
+              f"{row['used']} detections used, {row['dropped']} dropped", flush=True)  # fmt: skip
+    if len(rows) >= 2:
+        a, b = rows[0], rows[-1]
+        print(f"replay peak RSS {a['replay_rss_mib']:.0f} MiB at {a['length_s']:.0f} s vs "
+              f"{b['replay_rss_mib']:.0f} MiB at {b['length_s']:.0f} s ({b['length_s'] / a['length_s']:.0f}x longer): "
+              f"{b['replay_rss_mib'] / a['replay_rss_mib']:.2f}x")  # fmt: skip
+    if not args.keep:
+        import shutil
+
+        shutil.rmtree(folder)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
