@@ -11,6 +11,13 @@ from pathlib import Path
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text"]
 
 
+def _umask_mode() -> int:
+    """The mode a plain ``open(..., "w")`` would give a new file (0o666 less the umask)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 @contextlib.contextmanager
 def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path beside ``target``; on success rename it to ``target``, else remove it.
@@ -26,6 +33,8 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
     tmp.unlink()  # writers such as rosbags refuse an existing path
     try:
         yield tmp
+        if tmp.is_file():
+            os.chmod(tmp, _umask_mode())
         os.replace(tmp, target)
     finally:
         if tmp.exists():
@@ -42,6 +51,7 @@ def _write(target: str | os.PathLike[str], data: bytes) -> None:
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
+        os.fchmod(fd, _umask_mode())  # mkstemp makes 0600 files; give the file the usual permissions
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()

@@ -68,9 +68,9 @@ class ConceptModel:
         *,
         lam: float = DEFAULT_LAMBDA,
         delta: float = DEFAULT_DELTA,
-        kappa: float = 0.05,
+        kappa: float = 0.1,
         constrained: bool = True,
-        occurrence_mode: OccurrenceMode | str = OccurrenceMode.REPEAT,
+        occurrence_mode: OccurrenceMode | str = OccurrenceMode.POISSON,
         prior: float | None = None,
         acceptance: float = 0.5,
     ) -> None:

@@ -29,7 +29,8 @@ class TrainParams:
     """Every training choice, with its default.
 
     lam, delta: the likelihood f(x) = 1 − exp(−λx), x = (n + δ)/(N + 2δ) (paper: ln 4, 0.001).
-    kappa: distinctiveness threshold of the concept layer (the paper's value is not given).
+    kappa: distinctiveness threshold of the concept layer (the paper's value is not given; 0.1 chosen on the
+        train split of datasets/places, see place_models/README.md).
     place_kappa: distinctiveness threshold of the place layer.
     occurrence_mode: how k occurrences enter the likelihood (see OccurrenceMode).
     prior: P(c=1) of every concept, or None for the smoothed exemplar frequency.
@@ -42,9 +43,9 @@ class TrainParams:
 
     lam: float = DEFAULT_LAMBDA
     delta: float = DEFAULT_DELTA
-    kappa: float = 0.05
+    kappa: float = 0.1
     place_kappa: float = 0.05
-    occurrence_mode: str = OccurrenceMode.REPEAT.value
+    occurrence_mode: str = OccurrenceMode.POISSON.value
     prior: float | None = None
     place_prior: float | None = None
     acceptance: float = 0.5
