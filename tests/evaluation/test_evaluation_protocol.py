@@ -1,0 +1,48 @@
+"""The protocol on the committed dataset with the shipped models: the paper's figures are the floor."""
+
+from pathlib import Path
+
+import pytest
+
+from semantic_map.concepts import load_model_set
+from semantic_map.evaluation import evaluate_places, format_tables
+from semantic_map.places_dataset import load_places
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def report():
+    return evaluate_places(load_places(ROOT / "datasets" / "places"), load_model_set())
+
+
+def test_every_object_counts_once(report):
+    assert report.clustering["total"] == 991
+    assert sum(report.clustering[k] for k in ("singleton", "fused_or_broken", "correct")) == 991
+    for table in report.conceptualization.values():
+        assert sum(table.values()) == 991
+
+
+def test_clustering_floor(report):
+    assert report.clustering["correct"] / 991 >= 0.705
+
+
+def test_constrained_conceptualization_floor(report):
+    t = report.conceptualization["constrained"]
+    assert t["correct"] / (t["correct"] + t["incorrect"]) >= 0.915
+    assert t["correct"] / 991 >= 0.551
+
+
+def test_places_all_typed_with_the_constrained_model(report):
+    assert report.places["constrained"] == {"office": [11, 11], "kitchen": [8, 8]}
+
+
+def test_the_constraint_removes_errors(report):
+    c = report.conceptualization
+    assert c["constrained"]["incorrect"] <= c["distinctiveness"]["incorrect"]
+
+
+def test_tables_print_ours_beside_the_paper(report):
+    text = format_tables(report)
+    assert "TABLE I " in text and "TABLE II " in text and "TABLE III " in text and "TABLE IV " in text
+    assert "699" in text and "546" in text  # the paper's correct counts stand beside ours
