@@ -46,3 +46,12 @@ def test_tables_print_ours_beside_the_paper(report):
     text = format_tables(report)
     assert "TABLE I " in text and "TABLE II " in text and "TABLE III " in text and "TABLE IV " in text
     assert "699" in text and "546" in text  # the paper's correct counts stand beside ours
+
+
+def test_place_types_hold_on_layouts_never_seen():
+    from semantic_map.layout import generate_dataset
+
+    places = [room.place for room in generate_dataset(11)]
+    rep = evaluate_places(places, load_model_set())
+    assert rep.places["constrained"]["office"][0] == rep.places["constrained"]["office"][1]
+    assert rep.places["constrained"]["kitchen"][0] == rep.places["constrained"]["kitchen"][1]
