@@ -9,7 +9,7 @@ from typing import Any
 
 from ..errors import InputError
 
-__all__ = ["register", "run_simulate_apartment"]
+__all__ = ["parse_seeds", "register", "run_evaluate_apartment", "run_simulate_apartment"]
 
 _DESCRIPTION = """\
 Generate the apartment of --seed (a corridor with doors to offices and kitchens furnished by the layout
@@ -29,8 +29,41 @@ def _seed(text: str) -> int:
     return value
 
 
+def parse_seeds(text: str) -> list[int]:
+    """``"0-9"``, ``"3,5,11"`` or a mix (``"0-4,10"``) -> the seeds, in order, without repeats."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part[1:]:
+                a, b = part.split("-", 1)
+                lo, hi = int(a), int(b)
+                if lo > hi:
+                    raise ValueError
+                values = list(range(lo, hi + 1))
+            else:
+                values = [int(part)]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"invalid seeds {text!r}: expected e.g. 0-9 or 3,5,11") from None
+        if any(v < 0 for v in values):
+            raise argparse.ArgumentTypeError(f"invalid seeds {text!r}: seeds are non-negative integers")
+        seeds += [v for v in values if v not in seeds]
+    return seeds
+
+
 def register(top: Any, groups: dict[str, Any]) -> None:
     del top
+    e = groups["evaluate"].add_parser(
+        "apartment", help="simulate, replay and score apartments (rooms typed, fused rooms, group concepts)",
+        description="For each seed: simulate the apartment, replay its bag (vocabulary label map, min score "
+        "0.5) and score the map against the truth (see semantic_map.sim.apartment.evaluate).")  # fmt: skip
+    e.add_argument("--seeds", type=parse_seeds, required=True, help="seeds, e.g. 0-9 or 3,5,11")
+    e.add_argument("--frames", type=int, metavar="K", help="frames per apartment (default: 4 per second of driving)")
+    e.add_argument("--small", action="store_true", help="small apartments")
+    e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
+    e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=run_evaluate_apartment)
     p = groups["simulate"].add_parser("apartment", help="simulate a robot exploring an apartment into a rosbag",
                                       description=_DESCRIPTION,
                                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
@@ -48,13 +81,13 @@ def register(top: Any, groups: dict[str, Any]) -> None:
 
 
 def run_simulate_apartment(args: argparse.Namespace) -> int:
+    if args.frames is not None and args.frames <= 0:
+        raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
     from dataclasses import replace
 
     from ..sim.apartment.params import small_apartment
     from ..sim.apartment.simulate import SimulationSettings, simulate_apartment
 
-    if args.frames is not None and args.frames <= 0:
-        raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
     settings = SimulationSettings()
     if args.small:
         settings = replace(settings, apartment=small_apartment())
@@ -73,4 +106,33 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
         f"real-time factor {r.real_time_factor:.1f}; wrote {args.out}"
         + (f" and {args.truth}" if args.truth else "") + "\n"
     )
+    return 0
+
+
+def run_evaluate_apartment(args: argparse.Namespace) -> int:
+    import json
+    from dataclasses import replace
+
+    from ..atomic import atomic_write_text
+    from ..progress import Progress
+    from ..sim.apartment.evaluate import evaluate_apartment, fleet_totals, format_fleet
+    from ..sim.apartment.params import small_apartment
+    from ..sim.apartment.simulate import SimulationSettings
+
+    if args.frames is not None and args.frames <= 0:
+        raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
+    if args.models is not None and not args.models.is_file():
+        raise InputError(f"--models {str(args.models)!r} is no file; give a model file (train places --out ...)")
+    settings = SimulationSettings()
+    if args.small:
+        settings = replace(settings, apartment=small_apartment())
+    scores = []
+    with Progress(len(args.seeds), "evaluate apartments", unit="apartment", enabled=not args.quiet) as bar:
+        for seed in args.seeds:
+            scores.append(evaluate_apartment(seed, settings=settings, frames=args.frames, models=args.models))
+            bar.update(1, note=f"seed {seed}")
+    sys.stdout.write(format_fleet(scores) + "\n")
+    if args.json is not None:
+        doc = {"seeds": args.seeds, "totals": fleet_totals(scores), "apartments": [s.as_dict() for s in scores]}
+        atomic_write_text(args.json, json.dumps(doc, indent=1, default=str) + "\n")
     return 0

@@ -41,6 +41,8 @@ __all__ = [
     "MatchParams",
     "RoomScore",
     "evaluate_apartment",
+    "fleet_totals",
+    "format_fleet",
     "match_objects",
     "replay_run",
     "score_map",
@@ -258,3 +260,37 @@ def evaluate_apartment(
         sizes = {(o.room, o.id): o.size_m for o in run.apartment.objects}
         truth = [r.place for r in run.apartment.rooms]
         return score_map(smap, truth, params=match, sizes=sizes, seed=seed)
+
+
+# ------------------------------------------------------------------------------------------- fleets
+def fleet_totals(scores: Sequence[ApartmentScores]) -> dict[str, Any]:
+    """Rooms typed right, fused apartments and group-concept correctness summed over apartments."""
+    rooms = sum(len(s.rooms) for s in scores)
+    right = sum(s.rooms_correct for s in scores)
+    c_ok = sum(s.concept_correct for s in scores)
+    c_n = sum(s.concept_total for s in scores)
+    return {
+        "apartments": len(scores), "rooms": rooms, "rooms_correct": right,
+        "room_rate": right / rooms if rooms else math.nan,
+        "fused_apartments": sum(s.fused for s in scores), "fused_pairs": sum(len(s.fused_pairs) for s in scores),
+        "concept_correct": c_ok, "concept_total": c_n, "concept_rate": c_ok / c_n if c_n else math.nan,
+    }  # fmt: skip
+
+
+def format_fleet(scores: Sequence[ApartmentScores]) -> str:
+    """One row per apartment and the totals (the acceptance table)."""
+    head = (f"{'seed':>6}  {'rooms right':>11}  {'fused':>5}  {'concepts right (classified groups)':>36}  "
+            f"{'map objects':>11}")
+    lines = [head, "-" * len(head)]
+    for s in scores:
+        rate = "" if math.isnan(s.concept_rate) else f" ({100 * s.concept_rate:5.1f} %)"
+        lines.append(f"{s.seed!s:>6}  {s.rooms_correct:>5}/{len(s.rooms):<5}  {len(s.fused_pairs):>5}  "
+                     f"{f'{s.concept_correct}/{s.concept_total}{rate}':>36}  {s.map_objects:>11}")  # fmt: skip
+    t = fleet_totals(scores)
+    lines.append("-" * len(head))
+    room_pct = "" if math.isnan(t["room_rate"]) else f" ({100 * t['room_rate']:.1f} %)"
+    concept_pct = "" if math.isnan(t["concept_rate"]) else f" ({100 * t['concept_rate']:.1f} %)"
+    lines.append(f"rooms typed right {t['rooms_correct']}/{t['rooms']}{room_pct}; apartments with fused rooms "
+                 f"{t['fused_apartments']}/{t['apartments']}; group concepts correct "
+                 f"{t['concept_correct']}/{t['concept_total']}{concept_pct}")  # fmt: skip
+    return "\n".join(lines)

@@ -35,7 +35,7 @@ _NEAR_M, _FAR_M = 0.05, 40.0
 
 
 def _f(v: float) -> str:
-    return f"{v:.5g}"
+    return f"{v:.10g}"
 
 
 def _vec(values: tuple[float, ...] | list[float]) -> str:

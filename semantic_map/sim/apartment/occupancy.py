@@ -146,6 +146,8 @@ class PathWindow:
             ca, cb = max(0, -dc), w - max(0, dc)
             b_free = free[ra + dr:rb + dr, ca + dc:cb + dc]
             ok = a & b_free
+            if dr and dc:  # a diagonal step needs both side cells free (no cutting corners)
+                ok &= free[ra + dr:rb + dr, ca:cb] & free[ra:rb, ca + dc:cb + dc]
             ia = idx[ra:rb, ca:cb][ok]
             ib = idx[ra + dr:rb + dr, ca + dc:cb + dc][ok]
             step = grid.cell_m * math.hypot(dr, dc)

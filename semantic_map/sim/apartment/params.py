@@ -43,7 +43,8 @@ class ApartmentParams:
     wall_thickness_m: every wall between two spaces; outer walls are half as thick.
     wall_height_m: height of the walls (there is no ceiling: the renderer sees the sky colour above).
     door_height_m: clear height of a door opening (a lintel closes the wall above).
-    corridor_margin_m: the corridor runs this far past the first and the last room.
+    corridor_margin_m: the corridor runs this far past the first and the last room (an entrance hall: the
+      robot starts there and sees the first door from far enough to recognise it whole).
     layout: the room-layout model that furnishes each room (``semantic_map.layout``); every room gets one
       door, turned to face the corridor.
     """
@@ -54,7 +55,7 @@ class ApartmentParams:
     wall_thickness_m: float = 0.12
     wall_height_m: float = 2.6
     door_height_m: float = 2.1
-    corridor_margin_m: float = 1.0
+    corridor_margin_m: float = 3.0
     layout: LayoutParams = field(default_factory=LayoutParams)
 
     def __post_init__(self) -> None:

@@ -77,7 +77,7 @@ def _entry(grid: Grid, room: SimRoom, apartment: Apartment, drive: DriveParams) 
     nx, ny = d.normal_xy
     s = drive.enter_m
     while s >= 0.5:
-        inside = (cx + nx * s, d.position[1] + ny * s)
+        inside = grid.xy(*grid.cell(cx + nx * s, d.position[1] + ny * s))  # a cell centre, as paths use
         if grid.segment_free(corridor_pt, inside):
             return corridor_pt, inside
         s -= grid.cell_m

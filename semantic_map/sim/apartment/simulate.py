@@ -14,14 +14,17 @@ import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ...errors import InputError
 from ...progress import Progress
 from .floorplan import Apartment, check_seed, generate_apartment
 from .params import ApartmentParams, CameraParams, DriveParams, RecordParams, SensorParams
 from .path import Route, plan_route
-from .record import RecordResult, record_run
 from .truth import write_truth
+
+if TYPE_CHECKING:
+    from .record import RecordResult
 
 __all__ = ["SimulationRun", "SimulationSettings", "simulate_apartment"]
 
@@ -88,6 +91,8 @@ def simulate_apartment(
     :mod:`.truth`). ``frames``: render exactly this many frames, spread evenly over the whole path
     (default: ``RecordParams.camera_hz``). ``progress``: a progress bar on stderr.
     """
+    from .record import record_run  # imports mujoco
+
     seed = check_seed(seed)
     if frames is not None and (isinstance(frames, bool) or not isinstance(frames, int) or frames <= 0):
         raise InputError(f"frames must be a positive integer, got {frames!r}")
