@@ -8,10 +8,17 @@ Each bag: detections at 30 Hz with 20 objects a frame (``vision_msgs/Detection3D
 ``sensor_msgs/PointCloud2`` topic (10 Hz, 20 000 points of 16 bytes) beside them. The robot drives back
 and forth along a row of 120 objects and sees the 20 nearest each frame.
 
-Reported per length (medians over ``--repeats`` runs, each in a fresh process so peak RSS is its own):
+Reported per length (medians over ``--repeats`` interleaved runs, each in a fresh process so peak RSS is
+its own; wall time, and CPU time, which a busy machine disturbs less):
 - ``raw``: AnyReader over every message, deserialising each (what any replay must at least pay);
 - ``replay``: ``semantic_map.ros.replay`` of the same bag (TF buffer, wait queue, SemanticMap);
 - ``ratio`` = replay / raw (target <= 1.5), and the peak RSS of each (target: independent of length).
+
+Peak RSS is measured with glibc's mmap threshold fixed at 128 KiB (``--mmap-threshold``): with the sliding
+default, buffers of a few MB (mcap chunks) freed and reallocated fragment the heap, and RSS creeps up with
+bag length by the same amount for rosbags' own reader as for the replay — allocator noise, not data kept.
+The ROS 1 reader of rosbags holds an index entry per message (about 0.1 kB), so its RSS does grow with the
+number of messages; mcap and sqlite3 read in bounded memory.
 """
 
 from __future__ import annotations
@@ -38,13 +45,14 @@ LABELS = ("desk", "office_chair", "monitor", "keyboard", "mouse", "bookcase", "c
 
 def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
     """Write the benchmark bag; returns its message count."""
-    from semantic_map.ros.example_bag import _pointcloud, _transform_msg
+    from semantic_map.ros.example_bag import _pointcloud, _transform_msg, vocabulary_ids
     from semantic_map.ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE
     from semantic_map.ros.synth import CameraModel, WalkParams, camera_transform, odom_drift
     from semantic_map.ros.tf_buffer import RigidTransform
     from semantic_map.ros.writer import BagWriter, make_header, make_message
 
     rng = np.random.default_rng(seed)
+    ids = vocabulary_ids()
     objects = np.column_stack([np.arange(ROW) * 0.5, np.full(ROW, 1.5), rng.uniform(0.3, 1.5, ROW)])
     labels = [LABELS[i % len(LABELS)] for i in range(ROW)]
     wp = WalkParams(seed=seed)
@@ -88,8 +96,11 @@ def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
                 p_opt = T_map_opt.inverse().apply(objects[near]) + rng.normal(0, 0.02, (SEEN, 3))
                 dets = []
                 for i, p in zip(near, p_opt, strict=True):
-                    inner = make_message(st, "vision_msgs/msg/ObjectHypothesis", class_id=labels[i], score=0.9)
-                    hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
+                    if w.ros_version == 1:  # Noetic: int64 ids of the vocabulary label map
+                        hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", id=ids[labels[i]], score=0.9)
+                    else:
+                        inner = make_message(st, "vision_msgs/msg/ObjectHypothesis", class_id=labels[i], score=0.9)
+                        hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
                     d = make_message(st, "vision_msgs/msg/Detection3D",
                                      header=make_header(st, stamp, "camera_optical_frame"), results=[hyp])  # fmt: skip
                     d.bbox.center.position.x, d.bbox.center.position.y, d.bbox.center.position.z = (float(v) for v in p)
@@ -124,11 +135,16 @@ def child(mode: str, bag: str, models: str | None) -> dict[str, Any]:
     """Run one measurement in this process; returns seconds and peak RSS (MiB)."""
     import resource
 
+    def cpu_now() -> float:
+        u = resource.getrusage(resource.RUSAGE_SELF)
+        return float(u.ru_utime + u.ru_stime)
+
     if mode == "raw":
         from rosbags.highlevel import AnyReader
 
         from semantic_map.ros.msgdefs import shipped_typestore
 
+        cpu0 = cpu_now()
         t = time.perf_counter()
         n = 0
         with AnyReader([Path(bag)], default_typestore=shipped_typestore(2)) as reader:
@@ -141,17 +157,22 @@ def child(mode: str, bag: str, models: str | None) -> dict[str, Any]:
         from semantic_map.ros import ReplayStats, replay
 
         st = ReplayStats()
+        cpu0 = cpu_now()
         t = time.perf_counter()
         smap = replay(bag, models=models, stats=st, label_map="vocabulary")
         secs = time.perf_counter() - t
         extra = {"objects": len(smap.objects), "used": st.detections_used, "dropped": st.dropped_total}
-    rss_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    return {"seconds": secs, "rss_mib": rss_mib, **extra}
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    cpu = usage.ru_utime + usage.ru_stime - cpu0
+    return {"seconds": secs, "cpu_s": cpu, "rss_mib": usage.ru_maxrss / 1024.0, **extra}
 
 
-def measure(mode: str, bag: Path, models: str | None) -> dict[str, Any]:
+def measure(mode: str, bag: Path, models: str | None, mmap_threshold: int) -> dict[str, Any]:
     cmd = [sys.executable, __file__, "--child", mode, str(bag), "--models", models or ""]
-    out = subprocess.run(cmd, capture_output=True, text=True, check=True, env={**os.environ, "PYTHONHASHSEED": "0"})
+    env = {**os.environ, "PYTHONHASHSEED": "0"}
+    if mmap_threshold > 0:
+        env["MALLOC_MMAP_THRESHOLD_"] = str(mmap_threshold)
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, env=env)
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
@@ -161,6 +182,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--form", default="mcap", choices=["mcap", "bag", "db3"], help="bag form")
     ap.add_argument("--keep", help="write the bags into this folder (kept) instead of a temporary one")
+    ap.add_argument("--mmap-threshold", type=int, default=131072,
+                    help="glibc MALLOC_MMAP_THRESHOLD_ of the measured processes (0: glibc's sliding default, under "
+                         "which freed MB-sized chunk buffers fragment the heap and RSS creeps up with bag length "
+                         "for rosbags' own reader as much as for the replay)")  # fmt: skip
     ap.add_argument("--child", nargs=2, metavar=("MODE", "BAG"), help=argparse.SUPPRESS)
     ap.add_argument("--models", default="", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -178,18 +203,24 @@ def main(argv: list[str] | None = None) -> int:
             n = make_bag(bag, length)
             size = bag.stat().st_size / 2**20
             print(f"wrote {bag} ({n} messages, {size:.0f} MiB) in {time.perf_counter() - t:.0f} s", flush=True)
-        raw = [measure("raw", bag, models) for _ in range(args.repeats)]
-        rep = [measure("replay", bag, models) for _ in range(args.repeats)]
+        raw, rep = [], []
+        for _ in range(args.repeats):  # interleaved, so both see the same machine load
+            raw.append(measure("raw", bag, models, args.mmap_threshold))
+            rep.append(measure("replay", bag, models, args.mmap_threshold))
         r_s = statistics.median(x["seconds"] for x in raw)
         p_s = statistics.median(x["seconds"] for x in rep)
+        r_cpu = statistics.median(x["cpu_s"] for x in raw)
+        p_cpu = statistics.median(x["cpu_s"] for x in rep)
         row = {"length_s": length, "size_mib": bag.stat().st_size / 2**20, "messages": raw[0]["messages"],
-               "raw_s": r_s, "replay_s": p_s, "ratio": p_s / r_s,
+               "raw_s": r_s, "replay_s": p_s, "ratio": p_s / r_s, "raw_cpu_s": r_cpu, "replay_cpu_s": p_cpu,
+               "cpu_ratio": p_cpu / r_cpu,
                "raw_rss_mib": statistics.median(x["rss_mib"] for x in raw),
                "replay_rss_mib": statistics.median(x["rss_mib"] for x in rep),
                "objects": rep[0]["objects"], "used": rep[0]["used"], "dropped": rep[0]["dropped"]}  # fmt: skip
         rows.append(row)
         print(f"{length:6.0f} s bag ({row['size_mib']:.0f} MiB, {row['messages']} msgs): raw read+deserialise "
-              f"{r_s:.2f} s, replay {p_s:.2f} s, ratio {row['ratio']:.2f} (target <= 1.5); peak RSS raw "
+              f"{r_s:.2f} s, replay {p_s:.2f} s, ratio {row['ratio']:.2f} (target <= 1.5; CPU time "
+              f"{r_cpu:.2f} s vs {p_cpu:.2f} s, ratio {row['cpu_ratio']:.2f}); peak RSS raw "
               f"{row['raw_rss_mib']:.0f} MiB, replay {row['replay_rss_mib']:.0f} MiB; {row['objects']} objects, "
               f"{row['used']} detections used, {row['dropped']} dropped", flush=True)  # fmt: skip
     if len(rows) >= 2:

@@ -112,6 +112,7 @@ class _Pending:
     frame: str
     deadline_ns: int
     items: list[tuple[str, tuple[float, float, float], float]]  # label, sensor-frame position, score
+    looked_up: bool = False  # looked up since the last TF change
 
 
 def _find_detection_topic(bag: BagReader, wanted: str | None) -> str:
@@ -187,6 +188,7 @@ class _Stream:
         self.map_frame = _choose_map_frame(opts.map_frame, frames, bool(self.tf_topics))
         self.base_frame = normalise_frame(opts.base_frame)
         stats.detections_topic = self.det_topic
+        stats.bag_messages = bag.message_count
         stats.map_frame = self.map_frame
         self.tf = TfBuffer(opts.tf_cache_s)
         self.pending: list[_Pending] = []
@@ -238,19 +240,28 @@ class _Stream:
         import numpy as np
 
         pts = transform.apply(np.array([p for _, p, _ in entry.items], dtype=float))
+        finite = np.isfinite(pts).all(axis=1).tolist()
         stamp = entry.stamp_ns / 1e9
-        for (label, _p, score), q in zip(entry.items, pts.tolist(), strict=True):
-            if not all(math.isfinite(v) for v in q):
+        for (label, _p, score), q, ok in zip(entry.items, pts.tolist(), finite, strict=True):
+            if not ok:
                 self.stats.dropped[DropReason.NON_FINITE] += 1
                 continue
             out.append((entry.stamp_ns, 1, Detection(label, (q[0], q[1], q[2]), score, stamp)))
 
-    def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]]) -> None:
-        """Release or drop queued detections; ``now_ns`` None means the bag has ended."""
+    def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]], tf_changed: bool = True) -> None:
+        """Release or drop queued detections; ``now_ns`` None means the bag has ended. Without new TF
+        (``tf_changed`` False) only the newest entries are looked up; the others only face their deadline."""
         if not self.pending:
             return
         keep: list[_Pending] = []
         for entry in self.pending:
+            if not tf_changed and entry.looked_up:
+                if now_ns is not None and now_ns > entry.deadline_ns:
+                    self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                else:
+                    keep.append(entry)
+                continue
+            entry.looked_up = True
             res = self.tf.lookup(self.map_frame, entry.frame, entry.stamp_ns)
             if res.status is TfStatus.OK:
                 self._release(entry, res.transform, out)
@@ -325,7 +336,7 @@ class _Stream:
                     else:
                         self._tf(decoded, conn.topic in static_topics)
                         self._poses(out)
-                self._drain(log_ns, out)
+                self._drain(log_ns, out, tf_changed=not is_det)
                 if out:
                     out.sort(key=lambda e: (e[0], e[1]))
                     for item in out:

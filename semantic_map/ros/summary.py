@@ -29,6 +29,7 @@ class ReplayStats:
     """Mutable counters filled during a replay (pass one in to read them afterwards)."""
 
     messages_read: int = 0
+    bag_messages: int = 0  # every message of the bag (the replay reads the TF and detection topics)
     tf_messages: int = 0
     tf_rejected: int = 0
     detection_messages: int = 0
@@ -54,6 +55,7 @@ class ReplayStats:
         """Plain JSON-able counts (sorted keys, so equal replays give equal text)."""
         return {
             "messages_read": self.messages_read,
+            "bag_messages": self.bag_messages,
             "tf_messages": self.tf_messages,
             "tf_rejected": self.tf_rejected,
             "detection_messages": self.detection_messages,
@@ -72,7 +74,8 @@ class ReplayStats:
 
 def format_summary(stats: ReplayStats, max_classes: int = 5) -> str:
     """One line: messages read, detections used, dropped (and why), objects, groups, places."""
-    parts = [f"{stats.messages_read} messages read ({stats.tf_messages} TF, "
+    of_bag = f" of {stats.bag_messages}" if stats.bag_messages > stats.messages_read else ""
+    parts = [f"{stats.messages_read}{of_bag} messages read ({stats.tf_messages} TF, "
              f"{stats.detection_messages} detection arrays"]  # fmt: skip
     if stats.empty_arrays:
         parts[-1] += f", {stats.empty_arrays} empty"

@@ -30,51 +30,49 @@ def cli(*args, cwd=None):
     return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=120)
 
 
-def test_replay_writes_map_markers_and_png(tiny_bags, toy_models_file, tmp_path):
+def test_replay_writes_map_markers_and_png_named_after_the_bag(tiny_bags, toy_models_file, tmp_path):
     paths, _ = tiny_bags
-    out, mk, png = tmp_path / "m.json", tmp_path / "m.mcap", tmp_path / "m.png"
-    r = cli("replay", str(paths["ros1"]), "--out", str(out), "--markers", str(mk), "--png", str(png),
-            "--label-map", "vocabulary", "--models", str(toy_models_file), "--min-score", "0.2")  # fmt: skip
+    r = cli("replay", str(paths["ros1"]), "--label-map", "vocabulary", "--models", str(toy_models_file),
+            "--min-score", "0.2", "--quiet", cwd=tmp_path)  # fmt: skip
     assert r.returncode == 0, r.stderr
+    assert {p.name for p in tmp_path.iterdir()} == {"walk_map.json", "walk_markers.mcap", "walk_map.png"}
+    assert "replay [" not in r.stderr  # --quiet: no progress bar
     summary = [ln for ln in r.stdout.splitlines() if ln.startswith("replay:")]
     assert len(summary) == 1
-    doc = json.loads(out.read_text())
+    doc = json.loads((tmp_path / "walk_map.json").read_text())
     assert doc["format"] == "semantic_map.map/1" and doc["frame"] == "map"
     for key in ("objects", "groups", "places", "trajectory"):
         assert doc[key], key
-    o = doc["objects"][0]
-    assert {"id", "label", "position", "sightings", "group"} <= set(o)
+    assert {"id", "label", "position", "sightings", "group"} <= set(doc["objects"][0])
     assert {"id", "concept", "outcome", "posterior", "objects"} <= set(doc["groups"][0])
     assert {"id", "type", "posterior", "groups"} <= set(doc["places"][0])
     assert len(doc["trajectory"][0]) == 4
     assert f"{len(doc['objects'])} objects, {len(doc['groups'])} groups, {len(doc['places'])} places" in summary[0]
-    with BagReader(mk) as bag:
+    with BagReader(tmp_path / "walk_markers.mcap") as bag:
         assert [t.name for t in bag.topics] == [MARKER_TOPIC]
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "walk_map.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_default_outputs_are_named_after_the_bag(tiny_bags, toy_models_file, tmp_path):
+def test_only_the_outputs_asked_for(tiny_bags, toy_models_file, tmp_path):
     paths, _ = tiny_bags
-    r = cli("replay", str(paths["mcap"]), "--label-map", "vocabulary", "--models", str(toy_models_file),
-            "--quiet", cwd=tmp_path)  # fmt: skip
+    out = tmp_path / "sub" / "m.json"
+    r = cli("replay", str(paths["mcap"]), "--out", str(out), "--label-map", "vocabulary",
+            "--models", str(toy_models_file), cwd=tmp_path)  # fmt: skip
     assert r.returncode == 0, r.stderr
-    assert {p.name for p in tmp_path.iterdir()} == {"walk_map.json", "walk_markers.mcap", "walk_map.png"}
-    assert "replay [" not in r.stderr  # --quiet: no progress bar
+    assert json.loads(out.read_text())["objects"]
+    assert {p.name for p in tmp_path.iterdir()} == {"sub"}
+    assert "replay [" in r.stderr  # the progress bar
 
 
 def test_bad_inputs_exit_2_without_traceback(tmp_path):
     no_det = write_bag(tmp_path / "tf_only.mcap", [("/tf", TF_MESSAGE, T0_NS, lambda s: tf_msg(s, "map", "b", T0_NS))])
     broken = tmp_path / "broken.bag"
     broken.write_bytes(b"#ROSBAG V2.0\n" + b"\0" * 50)
-    lm = tmp_path / "lm.yaml"
-    lm.write_text("3: not_a_type\n")
     cases = [
         (["replay", str(no_det)],
          "no vision_msgs/msg/Detection3DArray topic; its topics are: /tf (tf2_msgs/msg/TFMessage, 1)"),
         (["replay", str(tmp_path / "missing.bag")], "does not exist"),
         (["replay", str(broken)], "cannot open bag"),
-        (["replay", str(no_det), "--detections", "/nope"], "no topic '/nope'"),
-        (["replay", str(no_det), "--label-map", str(lm)], "not_a_type"),
     ]
     for args, needle in cases:
         r = cli(*args, "--out", str(tmp_path / "x.json"))

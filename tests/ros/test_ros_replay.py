@@ -160,3 +160,47 @@ def test_bad_options():
         list(iter_detections("x.bag", min_score=2))
     with pytest.raises(InputError, match="tf_wait_s"):
         list(iter_detections("x.bag", tf_wait_s=0))
+
+
+def test_bag_without_definitions_uses_the_shipped_ones(tmp_path):
+    import apsw
+
+    path = simple_bag(tmp_path / "s_dir", frames=5, storage="sqlite3")
+    con = apsw.Connection(str(next(path.glob("*.db3"))))
+    con.execute("DELETE FROM message_definitions")
+    con.close()
+    dets = list(iter_detections(path, label_map="vocabulary"))
+    assert len(dets) == 6 and all(np.allclose(d.position, expected_position(round(d.stamp * 1e9))) for d in dets)
+
+
+def test_foxy_layout_from_the_bags_own_definitions(tmp_path):
+    """vision_msgs 2.x (Foxy/Galactic): string id and score on the hypothesis itself, tracking fields."""
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    from semantic_map.ros.writer import BagWriter, make_header, make_message
+
+    store = get_typestore(Stores.ROS2_FOXY)
+    for text, name in [
+        ("string id\nfloat64 score\ngeometry_msgs/PoseWithCovariance pose", "ObjectHypothesisWithPose"),
+        ("geometry_msgs/Pose center\ngeometry_msgs/Vector3 size", "BoundingBox3D"),
+        ("std_msgs/Header header\nObjectHypothesisWithPose[] results\nBoundingBox3D bbox\n"
+         "sensor_msgs/PointCloud2 source_cloud\nbool is_tracking\nstring tracking_id", "Detection3D"),
+        ("std_msgs/Header header\nDetection3D[] detections", "Detection3DArray"),
+    ]:  # fmt: skip
+        store.register(get_types_from_msg(text, f"vision_msgs/msg/{name}"))
+    path = tmp_path / "foxy.mcap"
+    with BagWriter(path, store=store) as w:
+        c_tf = w.add_topic("/tf_static", TF_MESSAGE, latched=True)
+        c_det = w.add_topic("/objects", DETECTION3D_ARRAY)
+        w.write(c_tf, T0_NS, tf_msg(store, "map", "cam", T0_NS, (1, 2, 3)))
+        for k in range(3):
+            t = T0_NS + k * 10**8
+            h = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", id="mug", score=0.7)
+            h.pose.pose.position.x = 0.5
+            d = make_message(store, "vision_msgs/msg/Detection3D", header=make_header(store, t, "cam"), results=[h])
+            w.write(c_det, t + 5, make_message(store, DETECTION3D_ARRAY, header=make_header(store, t, "cam"),
+                                               detections=[d]))  # fmt: skip
+    st = ReplayStats()
+    dets = list(iter_detections(path, stats=st))
+    assert [(d.label, d.position, d.score) for d in dets] == [("mug", (1.5, 2.0, 3.0), 0.7)] * 3
+    assert st.detections_topic == "/objects"

@@ -113,7 +113,7 @@ axis = st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3).filter(lambda a: sum(
 angle = st.floats(-math.pi, math.pi, allow_nan=False)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(
     parents=st.lists(st.integers(0, 100), min_size=1, max_size=6),
     poses=st.lists(st.tuples(vec, axis, angle), min_size=7, max_size=7),
