@@ -1,0 +1,165 @@
+"""``semantic-map replay-batch`` and ``semantic-map evaluate apartments``: many bags or apartments as
+Dask tasks, on a local cluster of worker processes or an existing cluster (``--scheduler``).
+
+Exit codes: 0 every bag (seed) succeeded; 1 some failed (the report says which and why); 3 every one
+failed; 2 bad input before anything ran (no bags found, a malformed ``--scheduler`` address, an
+unreachable scheduler, a bad option or model file) — printed as ``error: ...``; 130 interrupted.
+dask and distributed are imported inside the handlers only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from .apartment_sim import parse_seeds
+
+__all__ = ["EXIT_ALL_FAILED", "EXIT_OK", "EXIT_SOME_FAILED", "exit_code", "register"]
+
+EXIT_OK = 0
+EXIT_SOME_FAILED = 1
+EXIT_ALL_FAILED = 3  # 2 is bad input (semantic_map.cli.main)
+
+_EPILOG = """\
+exit status: 0 all succeeded, 1 some failed (see the report), 3 all failed, 2 bad input (nothing ran).
+An existing cluster: `dask scheduler` prints its address (tcp://HOST:8786); start workers with
+`dask worker tcp://HOST:8786 --nworkers N --nthreads 1` where semantic_map is installed and the bags are
+readable under the same paths; then pass --scheduler tcp://HOST:8786."""
+
+_BATCH_DESCRIPTION = """\
+Replay every bag (a .bag, .mcap or .db3 file or a ROS 2 bag folder; folders are searched for bags) as one
+Dask task. Per bag, the files `semantic-map replay` writes go to a subfolder of --out named after the bag
+(<stem>_map.json, <stem>_map.png unless --no-png, <stem>_markers.mcap with --markers); the merged report is
+--out/report.json and --out/report.csv. A bag that fails is a failed row of the report; the batch goes on."""
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected a positive integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"invalid value {value}: expected a positive integer")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: expected a non-negative integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"invalid value {value}: expected a non-negative integer")
+    return value
+
+
+def _cluster_options(p: argparse.ArgumentParser) -> None:
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_positive_int, metavar="N",
+                       help="worker processes of the local cluster (1 thread each; default: one per CPU)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786, instead of a local one")
+    p.add_argument("--retries", type=_count, default=2, metavar="N",
+                   help="Dask retries per task: after a lost worker (local cluster; an existing one uses its "
+                        "distributed.scheduler.allowed-failures) or an unexpected error (default 2)")  # fmt: skip
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    p = top.add_parser("replay-batch", help="replay many rosbags on a Dask cluster into maps and one report",
+                       description=_BATCH_DESCRIPTION, epilog=_EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("bags", nargs="+", metavar="BAG_OR_DIR", help="bags, or folders searched for bags")
+    p.add_argument("--out", default=".", metavar="DIR", help="output folder (default: the current folder)")
+    p.add_argument("--markers", action="store_true", help="also write each map's MarkerArray bag (.mcap)")
+    p.add_argument("--no-png", action="store_true", help="do not draw the top-down PNGs")
+    p.add_argument("--detections", metavar="TOPIC", help="the Detection3DArray topic (default: found by type)")
+    p.add_argument("--label-map", metavar="FILE", default="coco80",
+                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default), coco80-index, "
+                        "vocabulary (as for `replay`)")  # fmt: skip
+    p.add_argument("--min-score", type=float, default=0.0, metavar="S", help="drop detections scoring below S")
+    p.add_argument("--map-frame", default="map", help="the map frame (default map; falls back to odom if absent)")
+    p.add_argument("--base-frame", default="base_link", help="the robot frame of the trajectory")
+    p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
+                   help="how long a detection may wait for its transform (bag time; default 0.5)")
+    p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
+    _cluster_options(p)
+    p.set_defaults(func=run_replay_batch)
+
+    e = groups["evaluate"].add_parser(
+        "apartments", help="simulate, replay and score apartments as Dask tasks (one per seed)",
+        description="For each seed, as one Dask task: simulate the apartment, replay its bag and score the map "
+        "(as `evaluate apartment`, seed for seed); print rooms typed right, fused rooms and group concepts right "
+        "per seed and in total.", epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )  # fmt: skip
+    e.add_argument("--seeds", type=parse_seeds, required=True, help="seeds, e.g. 0-9 or 3,5,11")
+    e.add_argument("--frames", type=_positive_int, metavar="K",
+                   help="frames per apartment (default: 4 per second of driving)")
+    e.add_argument("--small", action="store_true", help="small apartments")
+    e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
+    e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
+    _cluster_options(e)
+    e.set_defaults(func=run_evaluate_apartments)
+
+
+def exit_code(total: int, failed: int) -> int:
+    """0 none failed, 1 some, 3 all (2 stays bad input)."""
+    if failed == 0:
+        return EXIT_OK
+    return EXIT_ALL_FAILED if failed >= total else EXIT_SOME_FAILED
+
+
+def run_replay_batch(args: argparse.Namespace) -> int:
+    from ..fleet import replay_many
+
+    out = Path(args.out)
+    report = replay_many(
+        args.bags, workers=args.workers, scheduler=args.scheduler, out_dir=out, png=not args.no_png,
+        markers=args.markers, retries=args.retries, models=args.models, progress=not args.quiet,
+        detections_topic=args.detections, label_map=args.label_map, min_score=args.min_score,
+        map_frame=args.map_frame, base_frame=args.base_frame, tf_wait_s=args.tf_wait,
+    )  # fmt: skip
+    lines = []
+    for r in report.results:
+        if r.ok:
+            types = ", ".join(p.type or "?" for p in r.places)
+            retried = f", {r.attempts} attempts" if r.attempts > 1 else ""
+            lines.append(f"ok      {r.folder}: {r.objects} objects, {r.groups} groups, {len(r.places)} places "
+                         f"({types}); {r.messages} messages, {r.detections_used} detections used, "
+                         f"{r.detections_dropped} dropped; {r.wall_s:.1f} s on {r.worker}{retried}")  # fmt: skip
+        else:
+            lines.append(f"FAILED  {r.folder}: {r.error}")
+    lines.append(report.summary())
+    lines.append(f"wrote {out / 'report.json'}, {out / 'report.csv'} and a folder per bag under {out}")
+    sys.stdout.write("\n".join(lines) + "\n")
+    return exit_code(len(report.results), len(report.failed))
+
+
+def run_evaluate_apartments(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from ..fleet import evaluate_many
+
+    settings = None
+    if args.small:
+        from ..sim.apartment.params import small_apartment
+        from ..sim.apartment.simulate import SimulationSettings
+
+        settings = replace(SimulationSettings(), apartment=small_apartment())
+    batch = evaluate_many(args.seeds, workers=args.workers, scheduler=args.scheduler, settings=settings,
+                          frames=args.frames, models=args.models, retries=args.retries,
+                          progress=not args.quiet)  # fmt: skip
+    sys.stdout.write(batch.table() + "\n")
+    per_min = 60.0 * len(batch.runs) / batch.wall_s if batch.wall_s > 0 else float("nan")
+    sys.stdout.write(f"evaluate apartments: {len(batch.scores)} of {len(batch.runs)} seeds evaluated, "
+                     f"{len(batch.failures)} failed; {batch.wall_s:.1f} s on {batch.workers} workers "
+                     f"({per_min:.1f} apartments/min)\n")  # fmt: skip
+    if args.json is not None:
+        import json
+
+        from ..atomic import atomic_write_text
+
+        atomic_write_text(args.json, json.dumps(batch.as_dict(), indent=1, default=str) + "\n")
+    return exit_code(len(batch.runs), len(batch.failures))

@@ -1,0 +1,93 @@
+"""Which bags a batch replays, and the collision-free output folder of each.
+
+An argument is a bag when it is a ``.bag``, ``.mcap`` or ``.db3`` file or a ROS 2 bag folder (a folder
+holding ``metadata.yaml``); any other folder is searched recursively for bags (a ROS 2 bag folder is one
+bag: its storage files are not listed again). Bags are listed in argument order, each folder's bags
+sorted by path, and a bag named twice is replayed once.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+from ..errors import InputError
+
+__all__ = ["BAG_SUFFIXES", "RESERVED_NAMES", "find_bags", "folder_names", "output_stem"]
+
+BAG_SUFFIXES = frozenset({".bag", ".mcap", ".db3"})
+RESERVED_NAMES = frozenset({"report.json", "report.csv"})  # the batch's own files under --out
+_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+
+
+def _is_bag_dir(path: Path) -> bool:
+    return (path / "metadata.yaml").is_file()
+
+
+def _walk(folder: Path) -> list[Path]:
+    found: list[Path] = []
+    for root, dirs, files in os.walk(folder):
+        here = Path(root)
+        bag_dirs = [d for d in dirs if _is_bag_dir(here / d)]
+        found += [here / d for d in bag_dirs]
+        dirs[:] = sorted(d for d in dirs if d not in bag_dirs and not d.startswith("."))
+        found += [here / f for f in files if Path(f).suffix.lower() in BAG_SUFFIXES and not f.startswith(".")]
+    return sorted(found)
+
+
+def find_bags(arguments: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """The bags named by ``arguments`` (bags or folders to search), in order, without repeats.
+
+    InputError for a path that does not exist, and when no bag is found at all.
+    """
+    bags: list[Path] = []
+    seen: set[Path] = set()
+    searched: list[str] = []
+    for arg in arguments:
+        path = Path(arg)
+        if not path.exists():
+            raise InputError(f"{str(path)!r} does not exist; give bags (.bag, .mcap, .db3, ROS 2 bag folders) "
+                             "or folders holding them")  # fmt: skip
+        if path.is_file() or _is_bag_dir(path):
+            candidates = [path]
+        else:
+            candidates = _walk(path)
+            searched.append(str(path))
+        for bag in candidates:
+            key = bag.resolve()
+            if key not in seen:
+                seen.add(key)
+                bags.append(bag)
+    if not bags:
+        where = ", ".join(repr(s) for s in searched) or "the arguments"
+        raise InputError(f"no bags found in {where}; expected .bag, .mcap or .db3 files or ROS 2 bag folders "
+                         "(holding metadata.yaml)")  # fmt: skip
+    return bags
+
+
+def output_stem(bag: Path) -> str:
+    """The stem ``semantic-map replay`` names its outputs after (``<stem>_map.json`` ...)."""
+    return bag.stem if bag.is_file() else bag.name
+
+
+def folder_names(bags: Sequence[Path]) -> list[str]:
+    """One output folder name per bag, distinct even on a case-insensitive file system.
+
+    The name is the bag's file name with its suffix joined by ``_`` (``run.mcap`` -> ``run_mcap``, a ROS 2
+    folder keeps its name), characters outside ``[A-Za-z0-9._-]`` replaced by ``_``; a name taken by an
+    earlier bag gets ``-2``, ``-3`` ... in bag order, so the same list always gives the same names.
+    """
+    taken = {n.lower() for n in RESERVED_NAMES}
+    names: list[str] = []
+    for bag in bags:
+        base = bag.name if not bag.suffix or not bag.stem else f"{bag.stem}_{bag.suffix[1:]}"
+        base = _UNSAFE.sub("_", base).strip(".") or "bag"
+        name, k = base, 1
+        while name.lower() in taken:
+            k += 1
+            name = f"{base}-{k}"
+        taken.add(name.lower())
+        names.append(name)
+    return names
