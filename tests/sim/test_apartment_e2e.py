@@ -12,6 +12,7 @@ from apartment_fixtures import models, small_run, tiny_settings
 from semantic_map.ros import ReplayStats, iter_detections
 from semantic_map.ros.reader import BagReader
 from semantic_map.sim.apartment import read_truth, replay_run, score_map
+from semantic_map.sim.apartment.simulate import SimulationRun
 
 
 @pytest.fixture(scope="module")
@@ -76,3 +77,28 @@ def test_demo_writes_every_output(tmp_path: Path) -> None:
                  "apartment_markers.mcap"):  # fmt: skip
         assert (tmp_path / name).stat().st_size > 0, name
     assert "rooms typed right" in text and "office_0" in text and "kitchen_1" in text
+
+
+def test_odometry_drift_is_corrected_up_to_the_residual(tmp_path: Path) -> None:
+    """With drift, odom -> base_link wanders off but map -> base_link stays within the localiser's residual."""
+    from dataclasses import replace
+
+    from semantic_map.ros import replay
+    from semantic_map.sim.apartment.simulate import simulate_apartment
+
+    base = tiny_settings()
+    rp = replace(base.record, odometry_drift=True, drift_per_m=0.05, residual_m=0.03)
+    run = simulate_apartment(9, tmp_path / "drift.mcap", frames=12, settings=replace(base, record=rp))
+    smap = replay(run.bag, label_map="vocabulary", map_frame="odom")
+    odom_err = _max_pose_error(smap.trajectory, run)
+    smap = replay(run.bag, label_map="vocabulary")
+    map_err = _max_pose_error(smap.trajectory, run)
+    assert odom_err > 0.5  # 0.05 m per metre over the whole path
+    assert map_err <= math.sqrt(2) * rp.residual_m + 1e-3
+
+
+def _max_pose_error(trajectory: tuple[tuple[float, float, float, float], ...], run: SimulationRun) -> float:
+    """Largest xy distance between the replayed poses and the true path at the same times."""
+    start_s = tiny_settings().record.start_s
+    traj = run.route.trajectory
+    return max(math.hypot(x - traj.at(t - start_s)[0], y - traj.at(t - start_s)[1]) for t, x, y, _z in trajectory)

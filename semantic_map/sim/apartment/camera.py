@@ -114,10 +114,13 @@ class RgbdCamera:
         """Depth and targets of the current state (call ``world.forward()`` after moving the robot)."""
         self._update(segment=True)
         mujoco.mjr_readPixels(self._rgb, self._raw, self._rect, self._ctx)
+        rgb = self._rgb[::-1]  # OpenGL rows run bottom-up
         with np.errstate(divide="ignore"):
-            depth = self._d / (np.flipud(self._raw).astype(np.float64) + self._c)
-        seg = np.flipud(self._rgb).astype(np.int32)
-        segid = seg[..., 0] | (seg[..., 1] << 8) | (seg[..., 2] << 16)
+            depth = np.float32(self._d) / (self._raw[::-1] + np.float32(self._c))  # float32: < 0.1 mm at 8 m
+        segid = rgb[..., 0].astype(np.int32)
+        segid |= rgb[..., 1].astype(np.int32) << 8
+        if rgb[..., 2].any():
+            segid |= rgb[..., 2].astype(np.int32) << 16
         n = self._scene.ngeom
         lut = np.full(n + 1, -1, dtype=np.int32)
         geom_target = self.world.geom_target
@@ -128,10 +131,11 @@ class RgbdCamera:
                 lut[g.segid + 1] = geom_target[g.objid]
         target = lut[np.minimum(segid, n)]
         c = self.world.camera_params
-        valid = (segid > 0) & (depth >= c.min_depth_m) & (depth <= c.max_depth_m)
+        invalid = (segid == 0) | (depth < c.min_depth_m) | (depth > c.max_depth_m)
+        depth[invalid] = 0.0
+        target[invalid] = -1
         self.frames += 1
-        return Frame(np.where(valid, depth, 0.0).astype(np.float32), np.where(valid, target, -1).astype(np.int32),
-                     self.world.T_map_from_optical(), self.fx, self.fy, self.cx, self.cy)  # fmt: skip
+        return Frame(depth, target, self.world.T_map_from_optical(), self.fx, self.fy, self.cx, self.cy)
 
     def render_rgb(self) -> np.ndarray:
         """An RGB image (H, W, 3) uint8 of the current state (slow on the CPU)."""

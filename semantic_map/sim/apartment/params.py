@@ -150,7 +150,8 @@ class SensorParams:
     object detections are suppressed and doors alone are reported. The mapping layer fixes an object's
     place by the room the robot is in when it first sees it (DESIGN: rooms from door crossings), so a
     glimpse into a room before the crossing would put that room's objects into the corridor; a real robot
-    passing a door pauses its object detector the same way.
+    passing a door pauses its object detector the same way. Keep it at least
+    ``DriveParams.door_open_radius_m``: then no object is ever reported through an open door.
     """
 
     min_pixels: int = 40
@@ -168,7 +169,7 @@ class SensorParams:
     confusion_probability: float = 0.03
     false_positives_per_frame: float = 0.03
     false_positive_score: tuple[float, float] = (0.3, 0.6)
-    doorway_suppression_m: float = 1.4
+    doorway_suppression_m: float = 1.5
 
     def __post_init__(self) -> None:
         _check_positive(self, ("min_pixels", "max_points", "max_range_m", "score_pixels", "doorway_suppression_m"))

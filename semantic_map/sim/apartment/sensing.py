@@ -115,8 +115,7 @@ class Detector:
             z = z + rng.standard_normal(z.shape) * noise_k * z * z
             pts = back_project((pix % W).astype(np.float64), (pix // W).astype(np.float64), z,
                                frame.fx, frame.fy, frame.cx, frame.cy)  # fmt: skip
-            lo = np.percentile(pts, lo_q, axis=0)
-            hi = np.percentile(pts, hi_q, axis=0)
+            lo, hi = np.percentile(pts, (lo_q, hi_q), axis=0)
             centre = (lo + hi) / 2 + S.position_sigma_m * rng.standard_normal(3)
             size = np.maximum(hi - lo, 0.01)
             u_miss = float(rng.random())
