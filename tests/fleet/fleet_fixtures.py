@@ -81,12 +81,23 @@ def folder_files(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
 
 
+def _is_resource_tracker(p: psutil.Process) -> bool:
+    """multiprocessing's resource tracker: one per process that ever spawned, ends with this process."""
+    try:
+        return any("multiprocessing.resource_tracker" in part for part in p.cmdline())
+    except psutil.Error:
+        return True
+
+
 def live_children(timeout_s: float = 10.0) -> list[psutil.Process]:
-    """Child processes of this process still running after up to ``timeout_s``."""
+    """Child processes of this process (but the resource tracker) still running after up to ``timeout_s``."""
     deadline = time.monotonic() + timeout_s
     while True:
-        kids = [p for p in psutil.Process().children(recursive=True) if p.is_running()
-                and p.status() != psutil.STATUS_ZOMBIE]  # fmt: skip
+        kids = []
+        for p in psutil.Process().children(recursive=True):
+            with contextlib.suppress(psutil.Error):
+                if p.status() != psutil.STATUS_ZOMBIE and not _is_resource_tracker(p):
+                    kids.append(p)
         if not kids or time.monotonic() > deadline:
             return kids
         time.sleep(0.1)

@@ -11,8 +11,16 @@ import pytest
 
 from semantic_map.cli.fleet import EXIT_ALL_FAILED, EXIT_OK, EXIT_SOME_FAILED, exit_code
 from semantic_map.errors import InputError
-from semantic_map.fleet import CSV_COLUMNS, BagResult, BagStatus, BatchReport, PlaceSummary, write_report
-from semantic_map.fleet import batch_client, parse_scheduler_address
+from semantic_map.fleet import (
+    CSV_COLUMNS,
+    BagResult,
+    BagStatus,
+    BatchReport,
+    PlaceSummary,
+    batch_client,
+    parse_scheduler_address,
+    write_report,
+)
 from semantic_map.fleet.tasks import error_text
 
 
@@ -29,7 +37,7 @@ def _report() -> BatchReport:
 
 
 def test_json_report_has_every_field_per_bag(tmp_path: Path) -> None:
-    json_path, csv_path = write_report(_report(), tmp_path)
+    json_path, _ = write_report(_report(), tmp_path)
     doc = json.loads(json_path.read_text())
     assert doc["format"] == "semantic_map.fleet_report/1"
     assert (doc["bags"], doc["succeeded"], doc["failed"], doc["workers"]) == (2, 1, 1, 2)
