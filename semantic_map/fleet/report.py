@@ -6,7 +6,7 @@ as ``report.json`` and ``report.csv``.
     {"format", "bags", "succeeded", "failed", "wall_s", "startup_s", "workers", "scheduler", "retries",
      "results": [{"bag", "folder", "status": "ok"|"failed", "error", "places": [{"id", "type", "outcome"}],
                   "objects", "groups", "messages", "detections_seen", "detections_used",
-                  "detections_dropped", "dropped": {reason: n}, "wall_s", "worker", "pid", "attempts",
+                  "detections_dropped", "dropped": {reason: n}, "wall_s", "cpu_s", "worker", "pid", "attempts",
                   "map_sha256", "files", "summary"}, ...]}
 
 ``report.csv`` has the columns of :data:`CSV_COLUMNS`, one row per bag in bag order; counts of a failed
@@ -29,7 +29,7 @@ __all__ = ["CSV_COLUMNS", "REPORT_FORMAT", "BagResult", "BagStatus", "BatchRepor
 REPORT_FORMAT = "semantic_map.fleet_report/1"
 CSV_COLUMNS = (
     "bag", "folder", "status", "error", "places", "place_types", "objects", "groups", "messages",
-    "detections_seen", "detections_used", "detections_dropped", "dropped", "wall_s", "worker", "attempts",
+    "detections_seen", "detections_used", "detections_dropped", "dropped", "wall_s", "cpu_s", "worker", "attempts",
     "map_sha256",
 )  # fmt: skip
 
@@ -68,6 +68,7 @@ class BagResult:
     detections_dropped: int | None = None
     dropped: tuple[tuple[str, int], ...] = ()
     wall_s: float | None = None
+    cpu_s: float | None = None  # CPU time of the worker process during the task
     worker: str | None = None
     pid: int | None = None
     attempts: int = 1
@@ -88,7 +89,8 @@ class BagResult:
             "objects": self.objects, "groups": self.groups, "messages": self.messages,
             "detections_seen": self.detections_seen, "detections_used": self.detections_used,
             "detections_dropped": self.detections_dropped, "dropped": dict(self.dropped),
-            "wall_s": None if self.wall_s is None else round(self.wall_s, 4), "worker": self.worker,
+            "wall_s": None if self.wall_s is None else round(self.wall_s, 4),
+            "cpu_s": None if self.cpu_s is None else round(self.cpu_s, 4), "worker": self.worker,
             "pid": self.pid, "attempts": self.attempts, "map_sha256": self.map_sha256,
             "files": list(self.files), "summary": self.summary,
         }  # fmt: skip
@@ -107,7 +109,8 @@ class BagResult:
             "detections_seen": num(self.detections_seen), "detections_used": num(self.detections_used),
             "detections_dropped": num(self.detections_dropped),
             "dropped": ";".join(f"{r}={n}" for r, n in self.dropped),
-            "wall_s": "" if self.wall_s is None else f"{self.wall_s:.3f}", "worker": self.worker or "",
+            "wall_s": "" if self.wall_s is None else f"{self.wall_s:.3f}",
+            "cpu_s": "" if self.cpu_s is None else f"{self.cpu_s:.3f}", "worker": self.worker or "",
             "attempts": str(self.attempts), "map_sha256": self.map_sha256 or "",
         }  # fmt: skip
 

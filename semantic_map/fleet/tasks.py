@@ -141,7 +141,7 @@ def replay_bag(task: BagTask) -> TaskOutput:
     """Replay ``task.bag`` and render its outputs; bad input becomes a failed result (see the module)."""
     from ..ros import ReplayStats, format_summary, replay
 
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     worker, pid = announce_start(task.batch, task.index)
     bag = Path(task.bag)
     stats = ReplayStats()
@@ -150,7 +150,8 @@ def replay_bag(task: BagTask) -> TaskOutput:
         files = render_outputs(bag, smap, stats, task.outputs)
     except (SemanticMapError, OSError) as exc:
         failed = BagResult(task.index, task.bag, task.folder, BagStatus.FAILED, error=error_text(exc),
-                           wall_s=time.perf_counter() - start, worker=worker, pid=pid)  # fmt: skip
+                           wall_s=time.perf_counter() - start, cpu_s=time.process_time() - cpu, worker=worker,
+                           pid=pid)  # fmt: skip
         return TaskOutput(failed)
     map_name = f"{output_stem(bag)}_map.json"
     map_bytes = files[map_name]
@@ -160,7 +161,7 @@ def replay_bag(task: BagTask) -> TaskOutput:
         detections_seen=stats.detections_seen, detections_used=stats.detections_used,
         detections_dropped=stats.dropped_total,
         dropped=tuple((r.value, n) for r, n in sorted(stats.dropped.items(), key=lambda kv: kv[0].value)),
-        wall_s=time.perf_counter() - start, worker=worker, pid=pid,
+        wall_s=time.perf_counter() - start, cpu_s=time.process_time() - cpu, worker=worker, pid=pid,
         map_sha256=hashlib.sha256(map_bytes).hexdigest(), summary=format_summary(stats),
         files=tuple(sorted(files)),
     )  # fmt: skip
