@@ -26,6 +26,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     "semantic_map.cli.places",
     "semantic_map.cli.replay",
     "semantic_map.cli.tabletop",
+    "semantic_map.cli.apartment_sim",
+    "semantic_map.cli.fleet",
 )
 GROUPS: dict[str, str] = {
     "train": "train a model from a dataset",
