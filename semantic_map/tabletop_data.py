@@ -39,6 +39,7 @@ __all__ = [
     "NEITHER",
     "Axis",
     "Formation",
+    "FrozenMap",
     "Query",
     "QueryForm",
     "Scene",
@@ -112,6 +113,28 @@ def _frozen_vector(values: Any, length: int, path: str, field: str) -> np.ndarra
 
 def _vec_list(arr: np.ndarray | Sequence[float]) -> list[float]:
     return [round(float(v), FLOAT_DECIMALS) + 0.0 for v in np.asarray(arr, dtype=np.float64).ravel()]
+
+
+class FrozenMap(dict):
+    """A read-only dict that pickles (records cross process boundaries); mutators raise TypeError."""
+
+    def _readonly(self, *args: object, **kwargs: object) -> None:
+        raise TypeError("a FrozenMap is read-only; build a new one")
+
+    __setitem__ = _readonly
+    __delitem__ = _readonly
+    clear = _readonly
+    pop = _readonly
+    popitem = _readonly  # type: ignore[assignment]
+    setdefault = _readonly
+    update = _readonly
+    __ior__ = _readonly  # type: ignore[assignment]
+
+    def __reduce__(self) -> tuple[type, tuple[dict]]:
+        return (FrozenMap, (dict(self),))
+
+    def __hash__(self) -> int:  # type: ignore[override]
+        return hash(tuple(sorted(self.items(), key=repr)))
 
 
 # --------------------------------------------------------------------------------------------- records
@@ -399,7 +422,7 @@ def _adjectives(raw: Any, path: str, where: str) -> Mapping[str, str]:
         if raw.get(key) not in pair:
             raise DataFormatError(path, f"{where}.{key}", f"expected one of {pair}, got {raw.get(key)!r}")
         out[key] = raw[key]
-    return MappingProxyType(out)
+    return FrozenMap(out)
 
 
 def _noun(raw: Any, path: str, where: str) -> str:
@@ -436,7 +459,7 @@ def objects_from_json(doc: Any, path: str = "objects.json") -> tuple[TabletopObj
                 adjectives=_adjectives(_get(raw, "adjectives", path, w), path, f"{w}.adjectives"),
                 split=str(split),
                 entity=_frozen_vector(_get(raw, "entity", path, w), vocab.entity_length, path, f"{w}.entity"),
-                effects=MappingProxyType(
+                effects=FrozenMap(
                     {
                         v: _frozen_vector(effects_raw[v], vocab.effect_length, path, f"{w}.effects.{v}")
                         for v in vocab.verbs
@@ -499,7 +522,7 @@ def scenes_from_json(doc: Any, path: str = "scenes.json") -> tuple[Scene, ...]:
                 ScenePair(
                     first=int(_get(p, "first", path, wp)),
                     second=int(_get(p, "second", path, wp)),
-                    axes=MappingProxyType(axes),
+                    axes=FrozenMap(axes),
                     features=_frozen_vector(
                         _get(p, "features", path, wp), vocab.spatial_length, path, f"{wp}.features"
                     ),

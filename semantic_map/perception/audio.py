@@ -65,8 +65,8 @@ def mfcc(signal: np.ndarray, config: MfccConfig | None = None) -> np.ndarray:
     """MFCC matrix (n_frames, n_mfcc) of a mono signal sampled at ``config.sample_rate_hz``."""
     c = config or MfccConfig()
     x = np.asarray(signal, dtype=np.float64).ravel()
-    frame = int(round(c.frame_s * c.sample_rate_hz))
-    hop = int(round(c.hop_s * c.sample_rate_hz))
+    frame = round(c.frame_s * c.sample_rate_hz)
+    hop = round(c.hop_s * c.sample_rate_hz)
     if frame > c.n_fft:
         raise InputError(f"frame of {frame} samples is longer than n_fft={c.n_fft}")
     if len(x) < frame:

@@ -58,9 +58,9 @@ class PerceptionConfig:
     voxel_m: float = 0.004  # each segment is downsampled to this voxel size before normals and curvature
     min_segment_points: int = 40
     normal_radius_m: float = 0.015
-    normal_max_nn: int = 40
+    normal_max_nn: int = 30
     quadric_neighbours: int = 40  # neighbours of a local quadric fit
-    max_shape_points: int = 800  # shape index is evaluated at most at this many points per segment
+    max_shape_points: int = 500  # shape index is evaluated at most at this many points per segment
     flat_curvedness_per_m: float = 6.0  # below this curvedness a point counts as planar (shape index 0)
     histogram_bins: int = 20
 
@@ -216,7 +216,9 @@ def segment_cloud(
     return out
 
 
-def estimate_normals(points: np.ndarray, camera_position: np.ndarray, config: PerceptionConfig | None = None) -> np.ndarray:
+def estimate_normals(
+    points: np.ndarray, camera_position: np.ndarray, config: PerceptionConfig | None = None
+) -> np.ndarray:
     """Unit normals (open3d hybrid KNN/radius PCA), oriented towards the camera."""
     cfg = config or PerceptionConfig()
     o3d = _o3d()

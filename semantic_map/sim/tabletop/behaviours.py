@@ -49,7 +49,7 @@ class BehaviourConfig:
     throw_lift_m: float = 0.12
     throw_velocity_m_s: tuple[float, float, float] = (0.5, 0.0, 0.6)
     drop_lift_m: float = 0.20
-    settle_s: float = 1.0
+    settle_s: float = 0.7
 
 
 def apply_behaviour(robot: Robot, object_id: int, verb: str, config: BehaviourConfig | None = None) -> None:
@@ -58,12 +58,15 @@ def apply_behaviour(robot: Robot, object_id: int, verb: str, config: BehaviourCo
     w = robot.world
     if verb not in load_tabletop_vocabulary().verbs:
         raise InputError(f"unknown behaviour {verb!r}; expected one of {load_tabletop_vocabulary().verbs}")
+    w.sync()
     lo, hi = w.aabb(object_id)
     height = float(hi[2] - lo[2])
     rest, _ = w.pose(object_id)
     kind, _, direction = verb.partition("_")
     if kind == "push":
-        robot.push(object_id, _DIRECTIONS[direction], c.push_distance_m, min(c.push_height_m, 0.6 * height), c.push_speed_m_s)
+        robot.push(
+            object_id, _DIRECTIONS[direction], c.push_distance_m, min(c.push_height_m, 0.6 * height), c.push_speed_m_s
+        )
     elif kind == "move":
         dx, dy = _DIRECTIONS[direction]
         up = rest + np.array([0.0, 0.0, c.move_lift_m])
@@ -86,4 +89,4 @@ def apply_behaviour(robot: Robot, object_id: int, verb: str, config: BehaviourCo
         robot.release(object_id)
     elif verb == "shake":
         shake(robot, object_id, ShakeConfig())
-    w.step(w.steps_for(c.settle_s))
+    w.settle(c.settle_s)

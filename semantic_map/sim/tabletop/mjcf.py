@@ -36,6 +36,7 @@ __all__ = [
     "Placement",
     "WorldConfig",
     "cage_box",
+    "effective_stiffness_n_per_m",
     "object_body_name",
     "quat_wxyz_from_yaw",
     "rattle_offsets",
@@ -45,6 +46,7 @@ __all__ = [
 GRIPPER_OPEN_HALF_M = 0.13  # finger y offset from the palm when open
 GRIPPER_MIN_GAP_M = 0.012  # the fingers' joint limit keeps their pads this far apart
 FINGER_HALF_THICKNESS_M = 0.006
+RING_SEGMENTS = 24  # box segments of a round cup wall or plate rim
 PARK_POS = (-0.6, 0.0, 1.6)  # tools wait behind the camera
 
 
@@ -59,7 +61,7 @@ class WorldConfig:
     table_half_y_m: float = 0.55
     workspace_x_m: tuple[float, float] = (0.36, 1.02)  # fence: objects stay in view
     workspace_y_m: tuple[float, float] = (-0.38, 0.38)
-    camera_pos: tuple[float, float, float] = (0.0, 0.0, 1.30)
+    camera_pos: tuple[float, float, float] = (0.0, 0.0, 1.60)  # a head looking down ~52 degrees
     camera_target: tuple[float, float, float] = (0.68, 0.0, 0.75)
     image_width: int = 640
     image_height: int = 480
@@ -119,6 +121,15 @@ def solref_for(spec: ObjectSpec, timestep_s: float) -> tuple[float, float]:
     return max(tau, 2 * timestep_s), spec.dampratio
 
 
+def effective_stiffness_n_per_m(spec: ObjectSpec, timestep_s: float) -> float:
+    """The finger-contact stiffness the MJCF actually gives (equals ``stiffness_n_per_m`` unless clamped)."""
+    tau, zeta = solref_for(spec, timestep_s)
+    m_obj = max(spec.mass_kg, 1e-3)
+    m_eff = 1.0 / (1.0 / FINGER_MASS_KG + 1.0 / m_obj)
+    d = CONTACT_IMPEDANCE
+    return m_eff / ((1 - d) * d * tau * tau * zeta * zeta)
+
+
 def _contact_attrs(s: ObjectSpec, timestep_s: float) -> str:
     condim = 6 if s.round_section and s.noun in ("ball", "cylinder") else 4
     tau, zeta = solref_for(s, timestep_s)
@@ -130,8 +141,10 @@ def _contact_attrs(s: ObjectSpec, timestep_s: float) -> str:
     )
 
 
-def _ring(radius_m: float, thickness_m: float, z_lo: float, z_hi: float, n: int, attrs: str, name: str) -> list[str]:
-    """A circular wall of ``n`` box segments between heights z_lo and z_hi (body frame)."""
+def _ring(
+    radius_m: float, thickness_m: float, z_lo: float, z_hi: float, n: int, attrs: str, name: str, oy: float = 0.0
+) -> list[str]:
+    """A circular wall of ``n`` box segments between heights z_lo and z_hi around (0, oy) (body frame)."""
     out = []
     r_mid = radius_m - thickness_m / 2
     half_len = math.pi * radius_m / n * 1.08
@@ -141,18 +154,50 @@ def _ring(radius_m: float, thickness_m: float, z_lo: float, z_hi: float, n: int,
         q = quat_wxyz_from_yaw(a)
         out.append(
             f'<geom name="{name}{k}" type="box" size="{_f(thickness_m / 2, half_len, hz)}" '
-            f'pos="{_f(r_mid * math.cos(a), r_mid * math.sin(a), zc)}" quat="{_f(*q)}" {attrs}/>'
+            f'pos="{_f(r_mid * math.cos(a), oy + r_mid * math.sin(a), zc)}" quat="{_f(*q)}" {attrs}/>'
         )
     return out
 
 
-def _square_wall(half_x: float, half_y: float, t: float, z_lo: float, z_hi: float, attrs: str, name: str) -> list[str]:
+def _geom(name: str, kind: str, size: Sequence[float], pos: Sequence[float], attrs: str) -> str:
+    return f'<geom name="{name}" type="{kind}" size="{_f(*size)}" pos="{_f(*pos)}" {attrs}/>'
+
+
+def _square_wall(
+    half_x: float, half_y: float, t: float, z_lo: float, z_hi: float, attrs: str, name: str, oy: float = 0.0
+) -> list[str]:
     zc, hz = (z_lo + z_hi) / 2, (z_hi - z_lo) / 2
     return [
-        f'<geom name="{name}0" type="box" size="{_f(t / 2, half_y, hz)}" pos="{_f(half_x - t / 2, 0, zc)}" {attrs}/>',
-        f'<geom name="{name}1" type="box" size="{_f(t / 2, half_y, hz)}" pos="{_f(-half_x + t / 2, 0, zc)}" {attrs}/>',
-        f'<geom name="{name}2" type="box" size="{_f(half_x - t, t / 2, hz)}" pos="{_f(0, half_y - t / 2, zc)}" {attrs}/>',
-        f'<geom name="{name}3" type="box" size="{_f(half_x - t, t / 2, hz)}" pos="{_f(0, -half_y + t / 2, zc)}" {attrs}/>',
+        _geom(f"{name}0", "box", (t / 2, half_y, hz), (half_x - t / 2, oy, zc), attrs),
+        _geom(f"{name}1", "box", (t / 2, half_y, hz), (-half_x + t / 2, oy, zc), attrs),
+        _geom(f"{name}2", "box", (half_x - t, t / 2, hz), (0, oy + half_y - t / 2, zc), attrs),
+        _geom(f"{name}3", "box", (half_x - t, t / 2, hz), (0, oy - half_y + t / 2, zc), attrs),
+    ]
+
+
+HANDLE_THICKNESS_M = 0.008
+
+
+def _cup_handle(s: ObjectSpec, attrs: str) -> list[str]:
+    """A handle on the cup's +y side: two stubs and a grip (capsules on round cups, boxes on square ones)."""
+    n = object_body_name(s.id)
+    r = HANDLE_THICKNESS_M / 2
+    y_wall = s.body_offset_y_m + s.length_m / 2 - s.wall_m / 2
+    y_out = s.width_m / 2 - r
+    z_lo = -s.height_m / 2 + s.base_m + 0.25 * (s.height_m - s.base_m)
+    z_hi = -s.height_m / 2 + s.base_m + 0.8 * (s.height_m - s.base_m)
+    if s.round_section:
+        segs = [((0, y_wall, z_hi), (0, y_out, z_hi)), ((0, y_out, z_hi), (0, y_out, z_lo)), ((0, y_out, z_lo), (0, y_wall, z_lo))]
+        return [
+            f'<geom name="{n}_h{k}" type="capsule" size="{_f(r)}" fromto="{_f(*p0, *p1)}" {attrs}/>'
+            for k, (p0, p1) in enumerate(segs)
+        ]
+    ym = 0.5 * (y_wall + y_out + r)
+    hy = 0.5 * (y_out + r - y_wall)
+    return [
+        _geom(f"{n}_h0", "box", (r, hy, r), (0, ym, z_hi), attrs),
+        _geom(f"{n}_h1", "box", (r, r, (z_hi - z_lo) / 2 + r), (0, y_out, (z_lo + z_hi) / 2), attrs),
+        _geom(f"{n}_h2", "box", (r, hy, r), (0, ym, z_lo), attrs),
     ]
 
 
@@ -170,13 +215,15 @@ def shape_geoms(s: ObjectSpec, timestep_s: float = 0.002) -> list[str]:
     if s.noun in ("cup", "plate"):
         b = s.base_m
         z0 = -H / 2
+        D = L  # body diameter / side (a cup's width includes its handle)
+        oy = s.body_offset_y_m
         if s.round_section:
-            base = f'<geom name="{n}_g0" type="cylinder" size="{_f(W / 2 - 0.0005, b / 2)}" pos="{_f(0, 0, z0 + b / 2)}" {a}/>'
-            walls = _ring(W / 2, s.wall_m, z0 + b, H / 2, 16, a, f"{n}_w")
+            base = _geom(f"{n}_g0", "cylinder", (D / 2 - 0.0005, b / 2), (0, oy, z0 + b / 2), a)
+            walls = _ring(D / 2, s.wall_m, z0 + b, H / 2, RING_SEGMENTS, a, f"{n}_w", oy)
         else:
-            base = f'<geom name="{n}_g0" type="box" size="{_f(L / 2, W / 2, b / 2)}" pos="{_f(0, 0, z0 + b / 2)}" {a}/>'
-            walls = _square_wall(L / 2, W / 2, s.wall_m, z0 + b, H / 2, a, f"{n}_w")
-        return [base, *walls]
+            base = _geom(f"{n}_g0", "box", (D / 2, D / 2, b / 2), (0, oy, z0 + b / 2), a)
+            walls = _square_wall(D / 2, D / 2, s.wall_m, z0 + b, H / 2, a, f"{n}_w", oy)
+        return [base, *walls, *(_cup_handle(s, a) if s.noun == "cup" else [])]
     # tool: handle along -x, head at +x
     head_len = s.head_frac * L
     handle_len = L - head_len
@@ -192,7 +239,7 @@ def shape_geoms(s: ObjectSpec, timestep_s: float = 0.002) -> list[str]:
             f'<geom name="{n}_g0" type="box" size="{_f(handle_len / 2 + 0.002, s.handle_m / 2, s.handle_m / 2)}" '
             f'pos="{_f(hx, 0, hz)}" {a}/>'
         )
-    head = f'<geom name="{n}_g1" type="box" size="{_f(head_len / 2, W / 2, H / 2)}" pos="{_f(L / 2 - head_len / 2, 0, 0)}" {a}/>'
+    head = _geom(f"{n}_g1", "box", (head_len / 2, W / 2, H / 2), (L / 2 - head_len / 2, 0, 0), a)
     return [handle, head]
 
 
@@ -208,7 +255,7 @@ def cage_box(s: ObjectSpec) -> tuple[tuple[float, float, float], tuple[float, fl
         return (0.0, 0.0, 0.0), (0.25 * W, 0.25 * W, 0.3 * H)
     if s.noun in ("cup", "plate"):
         c = 0.3 * s.base_m
-        return (0.0, 0.0, -H / 2 + s.base_m / 2), (0.3 * W, 0.3 * W, c)
+        return (0.0, s.body_offset_y_m, -H / 2 + s.base_m / 2), (0.3 * L, 0.3 * L, c)
     head_len = s.head_frac * L
     return (L / 2 - head_len / 2, 0.0, 0.0), (0.3 * head_len, 0.3 * W, 0.3 * H)
 
@@ -239,7 +286,8 @@ def _cage_geoms(s: ObjectSpec) -> list[str]:
         ((cx, cy, cz - hz - t), (hx, hy, t)),
     ]
     return [
-        f'<geom name="{n}_cage{k}" type="box" size="{_f(*h)}" pos="{_f(*p)}" {attrs}/>' for k, (p, h) in enumerate(walls)
+        f'<geom name="{n}_cage{k}" type="box" size="{_f(*h)}" pos="{_f(*p)}" {attrs}/>'
+        for k, (p, h) in enumerate(walls)
     ]
 
 
@@ -293,6 +341,7 @@ def _tools_xml(c: WorldConfig) -> list[str]:
     stroke = o - GRIPPER_MIN_GAP_M / 2 - FINGER_HALF_THICKNESS_M
     palm = (PARK_POS[0], PARK_POS[1] + 0.5, PARK_POS[2])
     t = FINGER_HALF_THICKNESS_M
+    damping = f'damping="{c.gripper_damping_ns_m:.6g}"'
     return [
         f'<body name="pusher" mocap="true" pos="{_f(*PARK_POS)}">',
         f'<geom name="pusher_g" type="box" size="0.012 0.035 0.015" {tool}/>',
@@ -302,11 +351,11 @@ def _tools_xml(c: WorldConfig) -> list[str]:
         '<freejoint name="palm_free"/>',
         '<geom name="palm_g" type="box" size="0.02 0.02 0.01" mass="0.3" contype="0" conaffinity="0" group="3"/>',
         f'<body name="finger_index" pos="0 {o:.6g} 0" gravcomp="1">',
-        f'<joint name="index_slide" type="slide" axis="0 -1 0" range="0 {stroke:.6g}" damping="{c.gripper_damping_ns_m:.6g}"/>',
+        f'<joint name="index_slide" type="slide" axis="0 -1 0" range="0 {stroke:.6g}" {damping}/>',
         f'<geom name="index_pad" type="box" size="0.012 {t:.6g} 0.012" mass="{FINGER_MASS_KG}" {tool}/>',
         "</body>",
         f'<body name="finger_thumb" pos="0 {-o:.6g} 0" gravcomp="1">',
-        f'<joint name="thumb_slide" type="slide" axis="0 1 0" range="0 {stroke:.6g}" damping="{c.gripper_damping_ns_m:.6g}"/>',
+        f'<joint name="thumb_slide" type="slide" axis="0 1 0" range="0 {stroke:.6g}" {damping}/>',
         f'<geom name="thumb_pad" type="box" size="0.012 {t:.6g} 0.012" mass="{FINGER_MASS_KG}" {tool}/>',
         "</body>",
         "</body>",
@@ -325,11 +374,12 @@ def world_xml(placements: Sequence[Placement], config: WorldConfig | None = None
         'friction="0.5 0.005 0.0005" solref="0.004 1" solmix="0.001" rgba="0.6 0.5 0.4 1"/>'
     )
     fz, fh, ft = th + 0.4, 0.4, 0.05  # centre height, half height, half thickness
+    hy_front = (y1 - y0) / 2 + 2 * ft
     fences = [
-        f'<geom name="fence_front" type="box" size="{_f(ft, (y1 - y0) / 2 + 2 * ft, fh)}" pos="{_f(x0 - ft, 0, fz)}" {fence}/>',
-        f'<geom name="fence_back" type="box" size="{_f(ft, (y1 - y0) / 2 + 2 * ft, fh)}" pos="{_f(x1 + ft, 0, fz)}" {fence}/>',
-        f'<geom name="fence_left" type="box" size="{_f((x1 - x0) / 2, ft, fh)}" pos="{_f((x0 + x1) / 2, y1 + ft, fz)}" {fence}/>',
-        f'<geom name="fence_right" type="box" size="{_f((x1 - x0) / 2, ft, fh)}" pos="{_f((x0 + x1) / 2, y0 - ft, fz)}" {fence}/>',
+        _geom("fence_front", "box", (ft, hy_front, fh), (x0 - ft, 0, fz), fence),
+        _geom("fence_back", "box", (ft, hy_front, fh), (x1 + ft, 0, fz), fence),
+        _geom("fence_left", "box", ((x1 - x0) / 2, ft, fh), ((x0 + x1) / 2, y1 + ft, fz), fence),
+        _geom("fence_right", "box", ((x1 - x0) / 2, ft, fh), ((x0 + x1) / 2, y0 - ft, fz), fence),
     ]
     xy = _camera_xyaxes(c.camera_pos, c.camera_target)
     lines = [
@@ -337,12 +387,12 @@ def world_xml(placements: Sequence[Placement], config: WorldConfig | None = None
         '<compiler angle="radian" inertiafromgeom="true"/>',
         f'<option timestep="{c.timestep_s:.6g}" integrator="implicitfast" cone="elliptic" impratio="10" '
         f'iterations="{c.solver_iterations}"/>',
-        "<size memory=\"8M\"/>",
+        '<size memory="8M"/>',
         "<visual>",
         f'<global offwidth="{c.image_width}" offheight="{c.image_height}"/>',
         '<map znear="0.05" zfar="20"/>',
         "</visual>",
-        "<statistic extent=\"2\" center=\"0.6 0 0.8\"/>",
+        '<statistic extent="2" center="0.6 0 0.8"/>',
         "<worldbody>",
         '<light pos="0.3 0 2.5" dir="0 0 -1" directional="true"/>',
         f'<camera name="kinect" pos="{_f(*c.camera_pos)}" xyaxes="{_f(*xy)}" fovy="{c.vertical_fov_deg:.6g}"/>',

@@ -48,7 +48,7 @@ TEST_PER_NOUN_TOTAL = 15
 class AdjectiveRule:
     """Thresholds of the adjective rule (see the module docstring)."""
 
-    hard_min_stiffness_n_per_m: float = 5000.0
+    hard_min_stiffness_n_per_m: float = 3000.0  # soft: 1000-2500 N/m; hard: 20000-40000 (>= ~4000 after the clamp)
     tall_min_height_m: float = 0.09
     thin_max_extent_m: float = 0.04
 
@@ -59,8 +59,9 @@ class ObjectSpec:
     centre of its bounding box) and contact physics.
 
     Noun-specific geometry: ``wall_m`` is the cup wall / plate rim thickness; ``base_m`` the cup bottom or
-    plate base thickness; ``handle_m`` the tool handle thickness and ``head_frac`` the tool head's share of its
-    length.
+    plate base thickness; ``handle_m`` the tool handle thickness, or how far a cup's handle sticks out on its
+    +y side (a cup's body, of diameter ``length_m``, then sits ``handle_m / 2`` towards −y of the box centre);
+    ``head_frac`` the tool head's share of its length.
     """
 
     id: int
@@ -98,11 +99,18 @@ class ObjectSpec:
         if self.noun == "cylinder":
             return math.pi / 4 * W * W * H
         if self.noun in ("cup", "plate"):
-            area = math.pi / 4 * W * W if self.round_section else L * W
-            perimeter = math.pi * W if self.round_section else 2 * (L + W)
-            return area * self.base_m + perimeter * self.wall_m * (H - self.base_m)
+            D = L  # a cup's width includes its handle
+            area = math.pi / 4 * D * D if self.round_section else D * D
+            perimeter = math.pi * D if self.round_section else 4 * D
+            handle = 2 * self.handle_m * 0.008**2 + 0.5 * H * 0.008**2 if self.noun == "cup" else 0.0
+            return area * self.base_m + perimeter * self.wall_m * (H - self.base_m) + handle
         head = self.head_frac * L
         return head * W * H + (L - head) * self.handle_m**2
+
+    @property
+    def body_offset_y_m(self) -> float:
+        """y of the body's axis (a cup's round or square body) relative to the bounding-box centre."""
+        return -self.handle_m / 2 if self.noun == "cup" else 0.0
 
     @property
     def mass_kg(self) -> float:
@@ -173,7 +181,15 @@ def _geometry(noun: str, tall: bool, thin: bool, rng: np.random.Generator) -> di
     if noun == "cup":
         d = _u(rng, (0.065, 0.095))
         h = _u(rng, (0.10, 0.14) if tall else (0.06, 0.075))
-        return {"length_m": d, "width_m": d, "height_m": h, "wall_m": _u(rng, (0.004, 0.006)), "base_m": 0.012}
+        handle = _u(rng, (0.022, 0.028))
+        return {
+            "length_m": d,
+            "width_m": d + handle,
+            "height_m": h,
+            "wall_m": _u(rng, (0.005, 0.007)),
+            "base_m": 0.012,
+            "handle_m": handle,
+        }
     if noun == "plate":
         d = _u(rng, (0.12, 0.16))
         return {
@@ -240,7 +256,7 @@ def build_catalogue(seed: int = 0, rule: AdjectiveRule | None = None) -> tuple[O
                 round_section=round_section if noun not in ("ball", "cylinder", "box") else noun != "box",
                 yaw_rad=float(rng.uniform(-yaw_span, yaw_span)),
                 stiffness_n_per_m=_u(rng, (20000.0, 40000.0)) if is_hard else _u(rng, (1000.0, 2500.0)),
-                dampratio=_u(rng, (0.5, 0.8)) if is_hard else 1.0,
+                dampratio=_u(rng, (0.8, 1.0)) if is_hard else 1.0,
                 density_kg_m3=_u(rng, (500.0, 900.0)) if is_hard else _u(rng, (300.0, 600.0)),
                 friction=_u(rng, (0.6, 0.9)) if is_hard else _u(rng, (0.9, 1.2)),
                 rattles=int(rng.integers(2, 5)) if noisy[i] else 0,

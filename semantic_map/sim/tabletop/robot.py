@@ -7,6 +7,7 @@ continuously moving tool.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -14,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import SimulationError
-from .mjcf import GRIPPER_OPEN_HALF_M, PARK_POS, quat_wxyz_from_yaw
 from . import _mujoco
-from .world import TabletopWorld
+from .mjcf import FINGER_HALF_THICKNESS_M, GRIPPER_OPEN_HALF_M, PARK_POS, quat_wxyz_from_yaw
+from .world import TabletopWorld, Vec
 
 __all__ = ["GraspTrace", "Robot", "RobotConfig"]
 
@@ -28,7 +29,8 @@ class RobotConfig:
     tool_speed_m_s: float = 0.25
     approach_gap_m: float = 0.025
     pusher_half_thickness_m: float = 0.012
-    grasp_close_s: float = 0.6
+    grasp_close_s: float = 0.5
+    pregrasp_gap_m: float = 0.01  # the fingers start this far from the object's surface
     grasp_min_height_m: float = 0.013  # finger pad centre above the table at least
     record_every: int = 2  # record traces every n physics steps
 
@@ -75,7 +77,7 @@ class Robot:
     ) -> None:
         w = self.world
         dist = float(np.linalg.norm(end - start))
-        n = max(1, int(math.ceil(dist / speed_m_s / w.model.opt.timestep)))
+        n = max(1, math.ceil(dist / speed_m_s / w.model.opt.timestep))
         for k in range(1, n + 1):
             self._set_mocap(mocap, start + (end - start) * (k / n))
             w.step(1)
@@ -84,10 +86,13 @@ class Robot:
 
     # ------------------------------------------------------------------------------------ pushing
 
-    def push(self, object_id: int, direction_xy: Sequence[float], distance_m: float, height_m: float, speed_m_s: float) -> None:
+    def push(
+        self, object_id: int, direction_xy: Sequence[float], distance_m: float, height_m: float, speed_m_s: float
+    ) -> None:
         """Push the object along ``direction_xy`` with the pusher's face at ``height_m`` above the table."""
         w = self.world
         c = self.config
+        w.sync()
         dirv = np.array([direction_xy[0], direction_xy[1], 0.0], dtype=float)
         dirv /= np.linalg.norm(dirv)
         lo, hi = w.aabb(object_id)
@@ -103,13 +108,18 @@ class Robot:
         self._glide(w.pusher_mocap, start, end, speed_m_s)
         back = end - dirv * 0.03
         self._glide(w.pusher_mocap, end, back, c.tool_speed_m_s)
-        up = back + np.array([0.0, 0.0, 0.25])
-        self._glide(w.pusher_mocap, back, up, c.tool_speed_m_s)
-        self.park()
+        self._glide(w.pusher_mocap, back, back + np.array([0.0, 0.0, 0.03]), c.tool_speed_m_s)
+        self.park()  # clear of the object: the pusher can jump home
 
     # ------------------------------------------------------------------------------------ holding
 
-    def carry(self, object_id: int, waypoints: Sequence[Sequence[float]], speed_m_s: float, each: Callable[[], None] | None = None) -> np.ndarray:
+    def carry(
+        self,
+        object_id: int,
+        waypoints: Sequence[Vec],
+        speed_m_s: float,
+        each: Callable[[], None] | None = None,
+    ) -> np.ndarray:
         """Hold the object kinematically along ``waypoints`` (positions of its centre frame) at ``speed_m_s``.
 
         The object stays held at the last waypoint; returns its last velocity (m/s).
@@ -119,9 +129,9 @@ class Robot:
         pts = [np.asarray(p, dtype=float) for p in waypoints]
         vel = np.zeros(3)
         dt = w.model.opt.timestep
-        for a, b in zip(pts[:-1], pts[1:], strict=True):
+        for a, b in itertools.pairwise(pts):
             dist = float(np.linalg.norm(b - a))
-            n = max(1, int(math.ceil(dist / speed_m_s / dt)))
+            n = max(1, math.ceil(dist / speed_m_s / dt))
             vel = (b - a) / (n * dt)
             for k in range(1, n + 1):
                 w.hold(object_id, a + (b - a) * (k / n), q, vel)
@@ -131,7 +141,13 @@ class Robot:
         w.hold(object_id, pts[-1], q, (0.0, 0.0, 0.0))
         return vel
 
-    def hold_path(self, object_id: int, path: Callable[[float], tuple[np.ndarray, np.ndarray]], duration_s: float, each: Callable[[], None] | None = None) -> None:
+    def hold_path(
+        self,
+        object_id: int,
+        path: Callable[[float], tuple[np.ndarray, np.ndarray]],
+        duration_s: float,
+        each: Callable[[], None] | None = None,
+    ) -> None:
         """Hold the object on ``path(t) -> (position, velocity)`` for ``duration_s``."""
         w = self.world
         _, q = w.pose(object_id)
@@ -154,7 +170,7 @@ class Robot:
     # ------------------------------------------------------------------------------------ gripper
 
     def grasp_height_m(self, object_id: int) -> float:
-        lo, hi = self.world.aabb(object_id)
+        _, hi = self.world.aabb(object_id)
         table = self.world.config.table_height_m
         return max(self.config.grasp_min_height_m, 0.5 * float(hi[2] - table))
 
@@ -162,9 +178,9 @@ class Robot:
         """Palm yaw so the fingers close across the object's narrower horizontal body axis."""
         w = self.world
         _, q = w.pose(object_id)
-        R = np.zeros(9)
-        _mujoco.mujoco.mju_quat2Mat(R, q)
-        R = R.reshape(3, 3)
+        flat = np.zeros(9)
+        _mujoco.mujoco.mju_quat2Mat(flat, q)
+        R = flat.reshape(3, 3)
         spec = next(p.spec for p in w.placements if p.spec.id == object_id)
         # fingers close along the palm's y axis: align it with the body axis of the smaller extent
         axis = R[:, 1] if spec.width_m <= spec.length_m else R[:, 0]
@@ -185,13 +201,27 @@ class Robot:
         w = self.world
         c = self.config
         d, m = w.data, w.model
-        centre = w.centre(object_id)
+        w.sync()
+        pos, quat = w.pose(object_id)
+        body = np.zeros(9)
+        _mujoco.mujoco.mju_quat2Mat(body, quat)
+        centre = pos + body.reshape(3, 3) @ np.array([0.0, w.spec(object_id).body_offset_y_m, 0.0])
         z = w.config.table_height_m + self.grasp_height_m(object_id) + height_offset_m
         palm = np.array([centre[0] + offset_xy[0], centre[1] + offset_xy[1], z])
         w.teleport_palm(palm, quat_wxyz_from_yaw(self.grasp_yaw_rad(object_id)))
         qadr = int(m.jnt_qposadr[w.index_joint])
         obj_geoms = w.handles[object_id].geoms
+        # pre-shape: both fingers start pregrasp_gap_m from the object's surface along the closing axis
+        spec = w.spec(object_id)
+        half = 0.5 * min(spec.width_m, spec.length_m)  # a cup closes across its body (length_m)
+        q0 = max(0.0, GRIPPER_OPEN_HALF_M - FINGER_HALF_THICKNESS_M - half - c.pregrasp_gap_m)
+        thumb_adr = int(m.jnt_qposadr[w.thumb_joint])
+        d.qpos[qadr] = q0
+        d.qpos[thumb_adr] = q0
+        d.qvel[int(m.jnt_dofadr[w.index_joint])] = 0.0
+        d.qvel[int(m.jnt_dofadr[w.thumb_joint])] = 0.0
         d.ctrl[:] = 0.0
+        w.sync()
         w.step(1)
         times, forces, joints = [], [], []
         n_close = w.steps_for(c.grasp_close_s)
@@ -210,10 +240,10 @@ class Robot:
             if w.contact_normal_force([w.index_geom], obj_geoms) > 0.5:  # still held: put it back
                 self._glide(w.palm_mocap, top, palm + np.array([0.0, 0.0, 0.003]), 0.2)
         d.ctrl[:] = -f
-        w.step(w.steps_for(0.4))
-        up = np.asarray(d.mocap_pos[w.palm_mocap]).copy() + np.array([0.0, 0.0, 0.25])
-        self._glide(w.palm_mocap, np.asarray(d.mocap_pos[w.palm_mocap]).copy(), up, c.tool_speed_m_s)
-        self.park()
+        w.step(w.steps_for(0.3))
+        here = np.asarray(d.mocap_pos[w.palm_mocap]).copy()
+        self._glide(w.palm_mocap, here, here + np.array([0.0, 0.0, 0.03]), c.tool_speed_m_s)
+        self.park()  # the open fingers have left the object: the hand can jump home
         return GraspTrace(np.asarray(times), np.asarray(forces), np.asarray(joints))
 
     @staticmethod

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...perception.audio import MfccConfig, mfcc_range
-from .objects import AdjectiveRule, ObjectSpec
 from . import _mujoco
+from .objects import AdjectiveRule, ObjectSpec
 from .robot import Robot
 
 mujoco = _mujoco.mujoco
@@ -96,7 +96,11 @@ def shake(robot: Robot, object_id: int, config: ShakeConfig | None = None, phase
             [0.0, c.lateral_amplitude_m * math.sin(om * t + phase_rad), c.vertical_amplitude_m * math.sin(2 * om * t)]
         )
         v = np.array(
-            [0.0, c.lateral_amplitude_m * om * math.cos(om * t + phase_rad), 2 * om * c.vertical_amplitude_m * math.cos(2 * om * t)]
+            [
+                0.0,
+                c.lateral_amplitude_m * om * math.cos(om * t + phase_rad),
+                2 * om * c.vertical_amplitude_m * math.cos(2 * om * t),
+            ]
         )
         return p, v
 
@@ -126,23 +130,25 @@ def shake(robot: Robot, object_id: int, config: ShakeConfig | None = None, phase
     return ShakeRecord(np.asarray(times), np.asarray(imps), c.duration_s)
 
 
-def synthesize(record: ShakeRecord, sound: ModalSound, rng: np.random.Generator, config: ShakeConfig | None = None) -> np.ndarray:
+def synthesize(
+    record: ShakeRecord, sound: ModalSound, rng: np.random.Generator, config: ShakeConfig | None = None
+) -> np.ndarray:
     """The microphone signal of a shake: modal responses to every impact, clicks and the noise floor."""
     c = config or ShakeConfig()
     fs = c.sample_rate_hz
-    n = int(round(record.duration_s * fs))
+    n = round(record.duration_s * fs)
     excitation = np.zeros(n)
     if len(record.times_s):
         idx = np.clip(np.round(record.times_s * fs).astype(np.int64), 0, n - 1)
         np.add.at(excitation, idx, record.impulses_ns * c.impulse_gain)
-    t = np.arange(int(round(5 * max(sound.decays_s) * fs))) / fs
+    t = np.arange(round(5 * max(sound.decays_s) * fs)) / fs
     h = np.zeros_like(t)
     for f, tau, a in zip(sound.frequencies_hz, sound.decays_s, sound.amplitudes, strict=True):
         h += a * np.exp(-t / tau) * np.sin(2 * math.pi * f * t)
     from scipy.signal import fftconvolve
 
     signal = fftconvolve(excitation, h)[:n]
-    click_n = max(1, int(round(c.click_s * fs)))
+    click_n = max(1, round(c.click_s * fs))
     click = rng.standard_normal(click_n) * np.hanning(click_n + 2)[1:-1]
     signal += c.click_gain * fftconvolve(excitation, click)[:n]
     signal += rng.standard_normal(n) * c.noise_floor

@@ -24,7 +24,17 @@ from .robot import Robot, RobotConfig
 from .sound import ShakeConfig, audio_features
 from .world import TabletopWorld
 
-__all__ = ["ObjectMeasurement", "TrialConfig", "interaction_features", "measure_object", "look"]
+__all__ = [
+    "ObjectMeasurement",
+    "TrialConfig",
+    "home_placement",
+    "interaction_features",
+    "look",
+    "look_at_objects",
+    "measure_interaction",
+    "measure_object",
+    "spatial_vector",
+]
 
 
 @dataclass(frozen=True)
@@ -39,6 +49,8 @@ class TrialConfig:
     shake: ShakeConfig = field(default_factory=ShakeConfig)
     settle_s: float = 0.5
     drop_height_m: float = 0.001  # objects are placed this far above their support
+    home_region_m: tuple[float, float] = (0.12, 0.15)  # half sizes (x, y) of the region objects are measured in
+    grasp_jitter_m: float = 0.002  # scene re-measurements: approach offset (uniform ±, x, y and height)
 
 
 @dataclass(frozen=True)
@@ -50,22 +62,55 @@ class ObjectMeasurement:
     effects: dict[str, np.ndarray]
 
 
-def home_placement(spec: ObjectSpec, config: TrialConfig) -> Placement:
-    cx, cy = config.world.workspace_centre
+def home_placement(spec: ObjectSpec, config: TrialConfig, rng: np.random.Generator | None = None) -> Placement:
+    """Where an object is measured alone: the table centre, or (with ``rng``) a uniform draw in
+    ``home_region_m`` around it, so positions vary over the training set as they do over scenes."""
     cx = config.world.table_centre_x_m - 0.02
+    cy = 0.0
+    if rng is not None:
+        cx += float(rng.uniform(-1, 1)) * config.home_region_m[0]
+        cy += float(rng.uniform(-1, 1)) * config.home_region_m[1]
     return Placement(
-        spec, (cx, cy, config.world.table_height_m + spec.height_m / 2 + config.drop_height_m), quat_wxyz_from_yaw(spec.yaw_rad)
+        spec,
+        (cx, cy, config.world.table_height_m + spec.height_m / 2 + config.drop_height_m),
+        quat_wxyz_from_yaw(spec.yaw_rad),
     )
 
 
-def look(camera: DepthCamera, rng: np.random.Generator, config: TrialConfig, object_id: int | None = None) -> np.ndarray:
+def look(
+    camera: DepthCamera, rng: np.random.Generator, config: TrialConfig, object_id: int | None = None
+) -> np.ndarray:
     """Render and perceive; the visual 66 of the largest DBSCAN segment (``object_id`` only for messages)."""
-    frame = camera.render(rng)
+    frame = camera.render(rng, labels=False)
     seen = perceive_frame(frame.depth_m, frame.intrinsics, frame.T_robot_from_optical, None, config.perception)
     if not seen.segments:
         raise SimulationError(f"object {object_id}: the camera sees no object above the table")
     label = max(seen.segments, key=lambda k: (len(seen.segments[k].points), -k))
     return seen.features[label]
+
+
+def look_at_objects(
+    camera: DepthCamera, rng: np.random.Generator, config: TrialConfig, object_ids: list[int]
+) -> dict[int, np.ndarray]:
+    """Render once and perceive every listed object's visual 66 from its instance-labelled segment.
+
+    Objects the camera does not see well enough (fewer than ``min_segment_points``) are missing.
+    """
+    frame = camera.render(rng)
+    seen = perceive_frame(
+        frame.depth_m,
+        frame.intrinsics,
+        frame.T_robot_from_optical,
+        frame.object_ids,
+        config.perception,
+        set(object_ids),
+    )
+    return dict(seen.features)
+
+
+def spatial_vector(visual_first: np.ndarray, visual_second: np.ndarray) -> np.ndarray:
+    """135 = relative xyz (first − second, from the perceived positions) | visual first | visual second."""
+    return np.concatenate([visual_first[:3] - visual_second[:3], visual_first, visual_second])
 
 
 def interaction_features(
@@ -76,8 +121,9 @@ def interaction_features(
     dz = 0.0
     phase = 0.0
     if jitter:
-        offset = (float(rng.uniform(-0.005, 0.005)), float(rng.uniform(-0.004, 0.004)))
-        dz = float(rng.uniform(-0.003, 0.003))
+        j = config.grasp_jitter_m
+        offset = (float(rng.uniform(-j, j)), float(rng.uniform(-j, j)))
+        dz = float(rng.uniform(-j, j))
         phase = float(rng.uniform(0, 2 * np.pi))
     trace = robot.grasp(spec.id, offset_xy=offset, height_offset_m=dz)
     haptic = trace_stats(trace.force_n)
@@ -90,7 +136,7 @@ def measure_object(spec: ObjectSpec, seed: int, config: TrialConfig | None = Non
     """All trials of one object; deterministic in (spec, seed, config)."""
     cfg = config or TrialConfig()
     rng = np.random.default_rng([seed, spec.id, 0xE7])
-    world = TabletopWorld([home_placement(spec, cfg)], cfg.world, tools=True)
+    world = TabletopWorld([home_placement(spec, cfg, rng)], cfg.world, tools=True)
     robot = Robot(world, cfg.robot)
     world.settle(cfg.settle_s)
     qpos0, qvel0 = world.data.qpos.copy(), world.data.qvel.copy()
@@ -108,6 +154,14 @@ def measure_object(spec: ObjectSpec, seed: int, config: TrialConfig | None = Non
     finally:
         camera.close()
     return ObjectMeasurement(spec.id, entity, effects)
+
+
+def measure_interaction(spec: ObjectSpec, rng: np.random.Generator, config: TrialConfig | None = None) -> np.ndarray:
+    """A fresh grasp and shake of the object alone (approach jittered by ``rng``): audio | haptic | proprio."""
+    cfg = config or TrialConfig()
+    world = TabletopWorld([home_placement(spec, cfg, rng)], cfg.world, tools=True)
+    world.settle(cfg.settle_s)
+    return interaction_features(Robot(world, cfg.robot), spec, rng, cfg, jitter=True)
 
 
 def _check_on_table(world: TabletopWorld, object_id: int, what: str) -> None:

@@ -17,12 +17,17 @@ import numpy as np
 from ...errors import SimulationError
 from . import _mujoco
 from .mjcf import Placement, WorldConfig, object_body_name, world_xml
+from .objects import ObjectSpec
 
 mujoco = _mujoco.mujoco
 
-__all__ = ["ObjectHandle", "TabletopWorld"]
+__all__ = ["ObjectHandle", "TabletopWorld", "Vec"]
+
+Vec = Sequence[float] | np.ndarray  # a 3- or 4-vector as a sequence or an array
 
 log = logging.getLogger("semantic_map.sim.tabletop")
+
+WARNING_CHECK_EVERY = 100
 
 
 @dataclass(frozen=True)
@@ -73,6 +78,8 @@ class TabletopWorld:
         for h in self.handles.values():
             self._geom_object[list(h.geoms)] = h.object_id
         self._held: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._since_check = 0
+        self._warning_names = [(n, int(w)) for n, w in mujoco.mjtWarning.__members__.items() if n != "mjNWARNING"]
         if tools:
             self.pusher_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "pusher")])
             self.palm_mocap = int(m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "palm_target")])
@@ -80,6 +87,7 @@ class TabletopWorld:
             self.palm_qpos_adr = int(m.jnt_qposadr[m.body_jntadr[palm_body]])
             self.palm_qvel_adr = int(m.jnt_dofadr[m.body_jntadr[palm_body]])
             self.index_joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "index_slide")
+            self.thumb_joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "thumb_slide")
             self.index_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "index_pad")
             self.thumb_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "thumb_pad")
         mujoco.mj_forward(self.model, self.data)
@@ -97,14 +105,10 @@ class TabletopWorld:
 
     def warnings(self) -> dict[str, int]:
         """Nonzero MuJoCo warning counters by name."""
-        out = {}
-        for name, w in mujoco.mjtWarning.__members__.items():
-            if name == "mjNWARNING":
-                continue
-            n = int(self.data.warning[int(w)].number)
-            if n:
-                out[name] = n
-        return out
+        numbers = self.data.warning.number
+        if not np.any(numbers):
+            return {}
+        return {name: int(numbers[k]) for name, k in self._warning_names if numbers[k]}
 
     def check_warnings(self) -> None:
         w = self.warnings()
@@ -115,21 +119,38 @@ class TabletopWorld:
             )
 
     def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps; warnings are checked every ``WARNING_CHECK_EVERY`` steps and after
+        every multi-step call. Kinematic quantities (xpos, contacts) lag ``qpos`` by one step until
+        :meth:`sync`."""
         m, d = self.model, self.data
         for _ in range(n):
             self._drive_held()
             mujoco.mj_step(m, d)
-        self.check_warnings()
+        self._since_check += n
+        if n > 1 or self._since_check >= WARNING_CHECK_EVERY:
+            self._since_check = 0
+            self.check_warnings()
+
+    def sync(self) -> None:
+        """Recompute positions and contacts for the current state (mj_forward) and check warnings."""
         self._drive_held()
-        mujoco.mj_forward(m, d)
+        mujoco.mj_forward(self.model, self.data)
+        self.check_warnings()
 
     def settle(self, seconds: float) -> None:
-        self.step(max(1, int(round(seconds / self.model.opt.timestep))))
+        self.step(max(1, round(seconds / self.model.opt.timestep)))
+        self.sync()
 
     def steps_for(self, seconds: float) -> int:
-        return max(1, int(round(seconds / self.model.opt.timestep)))
+        return max(1, round(seconds / self.model.opt.timestep))
 
     # ----------------------------------------------------------------------------------------- poses
+
+    def spec(self, object_id: int) -> ObjectSpec:
+        for p in self.placements:
+            if p.spec.id == object_id:
+                return p.spec
+        raise SimulationError(f"object {object_id} is not in this world")
 
     def pose(self, object_id: int) -> tuple[np.ndarray, np.ndarray]:
         """Body position and quaternion (wxyz) of an object's bounding-box centre frame."""
@@ -149,10 +170,7 @@ class TabletopWorld:
             centre_local, half = m.geom_aabb[g, :3], m.geom_aabb[g, 3:]
             R = d.geom_xmat[g].reshape(3, 3)
             c = d.geom_xpos[g] + R @ centre_local
-            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
-                ext = np.full(3, m.geom_size[g, 0])
-            else:
-                ext = np.abs(R) @ half
+            ext = np.full(3, m.geom_size[g, 0]) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else np.abs(R) @ half
             los.append(c - ext)
             his.append(c + ext)
         return np.min(los, axis=0), np.max(his, axis=0)
@@ -164,7 +182,7 @@ class TabletopWorld:
     def tilt_rad(self, object_id: int) -> float:
         """Angle between the object's body z axis and the world z axis."""
         _, q = self.pose(object_id)
-        w, x, y, _z = q
+        _w, x, y, _z = q
         zz = 1 - 2 * (x * x + y * y)
         return float(math.acos(max(-1.0, min(1.0, zz))))
 
@@ -190,7 +208,7 @@ class TabletopWorld:
 
     # ----------------------------------------------------------------------------------------- holding
 
-    def set_pose(self, object_id: int, pos: Sequence[float], quat_wxyz: Sequence[float], qvel: Sequence[float] | None = None) -> None:
+    def set_pose(self, object_id: int, pos: Vec, quat_wxyz: Vec, qvel: Vec | None = None) -> None:
         """Teleport an object (and its rattles with it); ``qvel`` = (linear world, angular local) velocity."""
         h = self.handles[object_id]
         d = self.data
@@ -208,7 +226,7 @@ class TabletopWorld:
         d.qpos[h.qpos_adr + 3 : h.qpos_adr + 7] = new_q
         d.qvel[h.qvel_adr : h.qvel_adr + 6] = 0.0 if qvel is None else np.asarray(qvel, float)
 
-    def hold(self, object_id: int, pos: Sequence[float], quat_wxyz: Sequence[float], lin_vel: Sequence[float] = (0, 0, 0)) -> None:
+    def hold(self, object_id: int, pos: Vec, quat_wxyz: Vec, lin_vel: Vec = (0.0, 0.0, 0.0)) -> None:
         """Drive the object kinematically: it is at ``pos`` with ``lin_vel`` until :meth:`release`."""
         self._held[object_id] = (np.asarray(pos, float), np.asarray(quat_wxyz, float), np.asarray(lin_vel, float))
 
@@ -224,7 +242,7 @@ class TabletopWorld:
             d.qvel[h.qvel_adr : h.qvel_adr + 3] = v
             d.qvel[h.qvel_adr + 3 : h.qvel_adr + 6] = 0.0
 
-    def teleport_palm(self, pos: Sequence[float], quat_wxyz: Sequence[float]) -> None:
+    def teleport_palm(self, pos: Vec, quat_wxyz: Vec) -> None:
         """Put the gripper's palm and its mocap target at a pose at rest (fingers keep their joints)."""
         d = self.data
         d.mocap_pos[self.palm_mocap] = pos

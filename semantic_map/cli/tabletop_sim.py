@@ -1,0 +1,91 @@
+"""``semantic-map simulate tabletop --seed N --out DIR``: regenerate the tabletop dataset in MuJoCo."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import time
+from typing import Any
+
+__all__ = ["register", "run_simulate_tabletop"]
+
+log = logging.getLogger("semantic_map.cli")
+
+
+def _non_negative(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {v}")
+    return v
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seed", type=_non_negative, default=0, help="dataset seed (default 0: the committed dataset)")
+    p.add_argument("--out", required=True, help="output directory (created; files are replaced atomically)")
+    p.add_argument(
+        "--workers",
+        type=_non_negative,
+        default=min(2, os.cpu_count() or 1),
+        help="worker processes (results do not depend on it; default: min(2, CPUs))",
+    )
+    p.add_argument("--formations-per-relation", type=_non_negative, default=100, help="kept formations per relation")
+    p.add_argument(
+        "--generated-scenes", type=_non_negative, default=10, help="random test scenes after the canonical 5"
+    )
+    p.add_argument("--no-canonical", action="store_true", help="skip the five canonical scenes")
+    p.add_argument("--queries-per-scene", type=_non_negative, default=20)
+    p.add_argument(
+        "--objects",
+        type=lambda t: tuple(_non_negative(x) for x in t.split(",") if x),
+        default=None,
+        help="comma-separated object ids to measure (default: all 60); for quick runs",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def run_simulate_tabletop(args: argparse.Namespace) -> int:
+    from ..sim.tabletop.dataset import DatasetSpec, generate_dataset
+
+    spec = DatasetSpec(
+        seed=args.seed,
+        object_ids=args.objects,
+        formations_per_relation=args.formations_per_relation,
+        canonical=not args.no_canonical,
+        generated_scenes=args.generated_scenes,
+        queries_per_scene=args.queries_per_scene,
+    )
+    t0 = time.perf_counter()
+    manifest: dict[str, Any] = generate_dataset(
+        spec, args.out, workers=max(1, args.workers), progress=not args.no_progress
+    )
+    c = manifest["counts"]
+    log.info("tabletop dataset written to %s in %.1f s", args.out, time.perf_counter() - t0)
+    print(
+        json.dumps(
+            {
+                "out": str(args.out),
+                "seconds": round(time.perf_counter() - t0, 1),
+                "objects": c["objects"],
+                "formations": c["formations"],
+                "scenes": c["scenes"],
+                "queries": c["queries"],
+            }
+        )
+    )
+    return 0
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    """Add ``simulate tabletop`` to the ``simulate`` group."""
+    p = groups["simulate"].add_parser(
+        "tabletop",
+        help="generate the tabletop dataset (objects, formations, scenes, queries) in MuJoCo",
+        description="Simulate the 60 tabletop objects, behaviours, formations and test scenes; write the dataset.",
+    )
+    add_arguments(p)
+    p.set_defaults(func=run_simulate_tabletop)

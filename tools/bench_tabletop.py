@@ -1,0 +1,120 @@
+"""Benchmarks of the tabletop world (targets: features of one object from one depth frame <= 50 ms; the whole
+dataset <= 10 minutes on 2 cores).
+
+    .venv/bin/python tools/bench_tabletop.py            # perception and per-task timings
+    .venv/bin/python tools/bench_tabletop.py --full     # also regenerate the whole dataset (workers=2) into a temp dir
+
+Prints medians; nothing here is a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from semantic_map.perception.visual import perceive_frame
+from semantic_map.sim.tabletop.camera import DepthCamera, DepthFrame
+from semantic_map.sim.tabletop.dataset import DatasetSpec, generate_dataset
+from semantic_map.sim.tabletop.formations import run_formation_attempt
+from semantic_map.sim.tabletop.generate import canonical_scenes
+from semantic_map.sim.tabletop.objects import build_catalogue
+from semantic_map.sim.tabletop.trials import TrialConfig, home_placement, measure_object
+from semantic_map.sim.tabletop.world import TabletopWorld
+from semantic_map.vocabulary import load_tabletop_vocabulary
+
+
+def _median_ms(fn: Callable[[], object], repeats: int) -> float:
+    fn()  # warm up
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return 1000 * statistics.median(times)
+
+
+def bench_perception(repeats: int) -> None:
+    cfg = TrialConfig()
+    cat = build_catalogue(0)
+    print("features of one object from one depth frame (depth -> points -> plane -> DBSCAN -> normals -> 66)")
+    all_ms = []
+    for noun in load_tabletop_vocabulary().nouns:
+        per = []
+        for spec in [s for s in cat if s.noun == noun][:3]:
+            world = TabletopWorld([home_placement(spec, cfg)], cfg.world)
+            world.settle(0.3)
+            with DepthCamera(world, cfg.noise) as cam:
+                frame = cam.render(np.random.default_rng(0))
+
+                def render(cam: DepthCamera = cam) -> object:
+                    return cam.render(np.random.default_rng(0))
+
+                render_ms = _median_ms(render, repeats)
+
+            def features(f: DepthFrame = frame) -> object:
+                return perceive_frame(f.depth_m, f.intrinsics, f.T_robot_from_optical, None, cfg.perception)
+
+            ms = _median_ms(features, repeats)
+            per.append(ms)
+        all_ms += per
+        print(f"  {noun:9s} median {statistics.median(per):6.1f} ms  (max {max(per):6.1f} ms)")
+    print(
+        f"  all       median {statistics.median(all_ms):6.1f} ms  max {max(all_ms):6.1f} ms  target <= 50 ms "
+        f"-> ratio {max(all_ms) / 50:.2f}"
+    )
+    print(f"  render (depth + segmentation, 640x480): median {render_ms:.1f} ms")
+
+
+def bench_tasks() -> None:
+    cat = build_catalogue(0)
+    train = [s for s in cat if s.split == "train"]
+    measure_object(cat[0], 0)  # warm up
+    t = time.perf_counter()
+    for s in cat[:6]:
+        measure_object(s, 0)
+    print(f"object trials (look, grasp, shake, 13 behaviours): {(time.perf_counter() - t) / 6:.2f} s per object")
+    t = time.perf_counter()
+    n = 0
+    for rel in load_tabletop_vocabulary().spatial_relations:
+        for j in range(4):
+            run_formation_attempt(rel, j, train, 0)
+            n += 1
+    print(f"formation attempt (place, settle 1.5 s, judge, photograph): {(time.perf_counter() - t) / n:.2f} s")
+    t = time.perf_counter()
+    scenes, queries = canonical_scenes(0)
+    print(f"canonical scenes: {time.perf_counter() - t:.1f} s for {len(scenes)} scenes, {len(queries)} queries")
+
+
+def bench_full(workers: int) -> None:
+    with tempfile.TemporaryDirectory() as d:
+        t = time.perf_counter()
+        m = generate_dataset(DatasetSpec(seed=0), d, workers=workers, progress=True)
+        s = time.perf_counter() - t
+    c = m["counts"]
+    print(
+        f"whole dataset (workers={workers}): {s:.1f} s (target <= 600 s -> ratio {s / 600:.2f}); "
+        f"{c['objects']} objects, {c['formations']['kept']} formations of {c['formations']['attempts']} attempts, "
+        f"{c['scenes']} scenes, {c['queries']} queries"
+    )
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--full", action="store_true", help="also time the whole dataset generation")
+    p.add_argument("--workers", type=int, default=2)
+    a = p.parse_args()
+    bench_perception(a.repeats)
+    bench_tasks()
+    if a.full:
+        bench_full(a.workers)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
