@@ -114,7 +114,7 @@ def replay_many(
     keep = out is None if keep_maps is None else bool(keep_maps)
     spec = OutputSpec(png=png and out is not None, markers=markers and out is not None)
     batch = new_batch_id()
-    tasks = [BagTask(batch, i, str(bag), folder, opts, bundle, spec)
+    tasks = [BagTask(batch, i, str(bag), folder, opts, bundle, spec, path=os.path.abspath(bag))
              for i, (bag, folder) in enumerate(zip(bags, folders, strict=True))]  # fmt: skip
     results: list[BagResult | None] = [None] * len(tasks)
     t0 = time.perf_counter()

@@ -88,6 +88,8 @@ def batch_client(
 def _quiet_distributed(level: int) -> Iterator[None]:
     """Raise the ``distributed`` logger to ``level`` meanwhile (its INFO chatter would reach the root
     handler of the CLI); the batch logs lost workers itself, under ``semantic_map.fleet``."""
+    import distributed  # noqa: F401  (its first import sets the logger's level: set ours after it)
+
     log = logging.getLogger("distributed")
     old = log.level
     log.setLevel(max(level, old))

@@ -72,22 +72,52 @@ def output_stem(bag: Path) -> str:
     return bag.stem if bag.is_file() else bag.name
 
 
+def _safe(text: str) -> str:
+    return _UNSAFE.sub("_", text).strip(".") or "bag"
+
+
+def _name_parts(bag: Path) -> list[str]:
+    """The bag's own name (suffix joined by ``_``), then the folders above it, innermost first."""
+    own = bag.name if not bag.suffix or not bag.stem else f"{bag.stem}_{bag.suffix[1:]}"
+    folders = [p for p in reversed(Path(os.path.abspath(bag)).parent.parts) if p.strip("/\\")]
+    return [_safe(own)] + [_safe(p) for p in folders]
+
+
 def folder_names(bags: Sequence[Path]) -> list[str]:
     """One output folder name per bag, distinct even on a case-insensitive file system.
 
-    The name is the bag's file name with its suffix joined by ``_`` (``run.mcap`` -> ``run_mcap``, a ROS 2
-    folder keeps its name), characters outside ``[A-Za-z0-9._-]`` replaced by ``_``; a name taken by an
-    earlier bag gets ``-2``, ``-3`` ... in bag order, so the same list always gives the same names.
+    A bag's folder is named after the bag: its file name with the suffix joined by ``_`` (``run.mcap`` ->
+    ``run_mcap``; a ROS 2 folder keeps its name), characters outside ``[A-Za-z0-9._-]`` replaced by ``_``.
+    Bags whose names collide are all prefixed with their parent folder (``day1_run_mcap``,
+    ``day2_run_mcap``), then the grandparent, while that tells them apart; any collision left gets ``-2``,
+    ``-3`` ... in bag order. The same list of bags always gives the same names.
     """
+    parts = [_name_parts(b) for b in bags]
+    depth = [1] * len(bags)
+
+    def name(i: int) -> str:
+        return "_".join(reversed(parts[i][: depth[i]]))
+
+    grew = True
+    while grew:
+        groups: dict[str, list[int]] = {}
+        for i in range(len(bags)):
+            groups.setdefault(name(i).lower(), []).append(i)
+        grew = False
+        for members in groups.values():
+            if len(members) > 1:
+                for i in members:
+                    if depth[i] < len(parts[i]):
+                        depth[i] += 1
+                        grew = True
     taken = {n.lower() for n in RESERVED_NAMES}
     names: list[str] = []
-    for bag in bags:
-        base = bag.name if not bag.suffix or not bag.stem else f"{bag.stem}_{bag.suffix[1:]}"
-        base = _UNSAFE.sub("_", base).strip(".") or "bag"
-        name, k = base, 1
-        while name.lower() in taken:
+    for i in range(len(bags)):
+        base = name(i)
+        candidate, k = base, 1
+        while candidate.lower() in taken:
             k += 1
-            name = f"{base}-{k}"
-        taken.add(name.lower())
-        names.append(name)
+            candidate = f"{base}-{k}"
+        taken.add(candidate.lower())
+        names.append(candidate)
     return names

@@ -63,13 +63,14 @@ class OutputSpec:
 class BagTask:
     """One bag of a batch: where it is, its output folder name, the replay options and the models."""
 
-    batch: str  # the batch id (filters start events)
+    batch: str  # the batch id (names the topic of its start events)
     index: int
-    bag: str  # the path as the workers see it
+    bag: str  # the path as given (the report shows it)
     folder: str  # output folder name under --out (see discover.folder_names)
     options: ReplayOptions
     models: Any = None  # a ModelBundle loaded by the driver, or None for the shipped models
     outputs: OutputSpec = field(default_factory=OutputSpec)
+    path: str = ""  # the absolute path the worker reads (default: ``bag``)
 
 
 @dataclass(frozen=True)
@@ -143,7 +144,7 @@ def replay_bag(task: BagTask) -> TaskOutput:
 
     start, cpu = time.perf_counter(), time.process_time()
     worker, pid = announce_start(task.batch, task.index)
-    bag = Path(task.bag)
+    bag = Path(task.path or task.bag)
     stats = ReplayStats()
     try:
         smap = replay(bag, task.options, models=task.models, stats=stats)

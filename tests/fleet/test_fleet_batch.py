@@ -193,16 +193,6 @@ def _small_settings() -> Any:
     return replace(SimulationSettings(), apartment=small_apartment())
 
 
-def test_an_apartment_evaluated_as_a_task_scores_as_sequential(client: Any) -> None:
-    from semantic_map.fleet import evaluate_many
-    from semantic_map.sim.apartment.evaluate import evaluate_apartment
-
-    batch = evaluate_many([2], client, settings=_small_settings(), frames=5)
-    assert [r.seed for r in batch.runs] == [2] and batch.failures == ()
-    assert batch.runs[0].scores == evaluate_apartment(2, settings=_small_settings(), frames=5)
-    assert "rooms typed right" in batch.table()
-
-
 def _cli_argv(*args: str) -> list[str]:
     """``python -m semantic_map ...`` once the lead registers the fleet commands; until then the same
     parser with them added."""
@@ -239,7 +229,10 @@ def test_cli_exit_code_when_every_bag_fails(client: Any, bags: dict[str, Path], 
     assert code == 3 and "0 of 1 bags replayed, 1 failed" in buf.getvalue()
 
 
-def test_cli_evaluate_apartments_on_the_cluster(client: Any, tmp_path: Path) -> None:
+def test_cli_evaluate_apartments_on_the_cluster_scores_as_sequential(client: Any, tmp_path: Path) -> None:
+    from semantic_map.fleet.apartments import ApartmentBatch, SeedRun
+    from semantic_map.sim.apartment.evaluate import evaluate_apartment
+
     out = tmp_path / "scores.json"
     r = subprocess.run(_cli_argv("evaluate", "apartments", "--seeds", "1,0", "--small", "--frames", "3",
                                  "--scheduler", client.scheduler.address, "--json", str(out), "--quiet"),
@@ -247,7 +240,10 @@ def test_cli_evaluate_apartments_on_the_cluster(client: Any, tmp_path: Path) -> 
     assert r.returncode == 0, r.stderr
     rows = [line.split()[0] for line in r.stdout.splitlines() if line.strip()[:1].isdigit()]
     assert rows == ["1", "0"]  # the seeds' order, whatever order they finished in
-    assert "2 of 2 seeds evaluated, 0 failed" in r.stdout
+    assert "rooms typed right" in r.stdout and "2 of 2 seeds evaluated, 0 failed" in r.stdout
     doc = json.loads(out.read_text())
     assert doc["seeds"] == [1, 0] and [a["seed"] for a in doc["apartments"]] == [1, 0] and doc["failed"] == []
     assert doc["totals"]["apartments"] == 2
+    sequential = evaluate_apartment(1, settings=_small_settings(), frames=3)  # the same seed, in this process
+    expected = ApartmentBatch((SeedRun(1, sequential, None, 0.0, None),), 0.0, 1).as_dict()["apartments"][0]
+    assert doc["apartments"][0] == json.loads(json.dumps(expected, default=str))

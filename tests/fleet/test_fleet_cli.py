@@ -112,7 +112,7 @@ def test_single_bag_commands_and_the_parser_do_not_import_dask() -> None:
     code = (
         "import sys, semantic_map, semantic_map.cli.replay, semantic_map.fleet, semantic_map.cli.fleet\n"
         "import semantic_map.cli as c\n"
-        f"c.COMMAND_MODULES = (*c.COMMAND_MODULES, {FLEET_MODULE!r})\n"
+        f"if {FLEET_MODULE!r} not in c.COMMAND_MODULES: c.COMMAND_MODULES = (*c.COMMAND_MODULES, {FLEET_MODULE!r})\n"
         "c.build_parser().parse_args(['replay-batch', 'x.mcap', '--workers', '2'])\n"
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')))\n"
     )

@@ -59,15 +59,19 @@ def test_missing_path_and_no_bags_are_input_errors(tmp_path: Path) -> None:
 
 
 def test_folder_names_follow_the_bag_names_and_never_collide() -> None:
-    bags = [Path("a/run.mcap"), Path("b/run.mcap"), Path("a/run.bag"), Path("c/run_mcap"), Path("d/Run.MCAP"),
-            Path("e/we ird#name.db3"), Path("f/report.json")]  # fmt: skip
+    bags = [Path(p) for p in ("a/run.mcap", "b/run.mcap", "a/run.bag", "c/run_mcap", "d/Run.MCAP",
+                              "e/we ird#name.db3", "f/report.json", "x/day/walk.mcap", "y/day/walk.mcap")]  # fmt: skip
     names = folder_names(bags)
-    assert names[:3] == ["run_mcap", "run_mcap-2", "run_bag"]
-    assert names[3] == "run_mcap-3"  # a ROS 2 folder named like the first one's folder
-    assert names[4] == "Run_MCAP-4"  # case-insensitive file systems: Run_MCAP is run_mcap
+    # run.mcap, run_mcap and Run.MCAP are one name on a case-insensitive file system: parents tell them apart
+    assert names[:5] == ["a_run_mcap", "b_run_mcap", "run_bag", "c_run_mcap", "d_Run_MCAP"]
     assert names[5] == "we_ird_name_db3"
     assert names[6] == "report_json"
+    assert names[7:] == ["x_day_walk_mcap", "y_day_walk_mcap"]  # as far up as it takes
     assert len({n.lower() for n in names}) == len(names)
+
+
+def test_folder_names_of_paths_alike_but_for_case_fall_back_to_numbers() -> None:
+    assert folder_names([Path("/A/x.mcap"), Path("/a/x.mcap")]) == ["A_x_mcap", "a_x_mcap-2"]
 
 
 def test_output_stem_is_the_stem_replay_uses(tmp_path: Path) -> None:
