@@ -1,6 +1,6 @@
 """Perception for the tabletop world: depth -> point cloud -> Table I features of the concept-web paper.
 
-- :mod:`.pointcloud`: back-projection with camera intrinsics, table-plane removal (open3d RANSAC),
+- :mod:`.pointcloud`: back-projection with camera intrinsics, table-plane removal (seeded numpy RANSAC),
   segmentation (instance labels or open3d DBSCAN), normals (open3d);
 - :mod:`.shape_index`: signed principal curvatures from local quadric fits -> shape index;
 - :mod:`.visual`: the 66 visual features and the whole frame pipeline;

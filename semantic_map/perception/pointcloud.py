@@ -3,8 +3,8 @@
 Frames: the optical frame is OpenCV's (x right, y down, z forward); ``T_robot_from_optical`` (4x4) maps
 points into the robot frame (REP-103: x forward, y left, z up), where the table plane is horizontal.
 
-open3d does the plane RANSAC (seeded: deterministic), DBSCAN clustering and normal estimation; numpy does
-the back-projection and the bookkeeping.
+open3d does the DBSCAN clustering and the normal estimation; numpy does the back-projection, the seeded plane
+RANSAC (open3d's was not repeatable) and the bookkeeping.
 """
 
 from __future__ import annotations
@@ -50,7 +50,8 @@ class PerceptionConfig:
 
     plane_distance_m: float = 0.006  # points within this of the table plane belong to the table
     plane_stride_px: int = 4  # the plane is fitted on every n-th pixel in both directions
-    plane_ransac_iterations: int = 200
+    plane_ransac_iterations: int = 64
+    plane_score_points: int = 2000  # hypotheses are scored on about this many of the fit points
     plane_seed: int = 0
     dbscan_eps_m: float = 0.012
     dbscan_min_points: int = 4
@@ -157,29 +158,40 @@ def _cloud(points: np.ndarray):  # type: ignore[no-untyped-def]
 
 
 def remove_plane(points_for_fit: np.ndarray, config: PerceptionConfig | None = None) -> np.ndarray:
-    """Fit the dominant (table) plane with open3d's seeded RANSAC; returns (a, b, c, d), normal up (c > 0).
+    """Fit the dominant (table) plane by RANSAC; returns (a, b, c, d) with the normal up (c > 0).
 
-    Keep a point p as an object point when ``a·x + b·y + c·z + d > plane_distance_m``.
+    Keep a point p as an object point when ``a·x + b·y + c·z + d > plane_distance_m``. The RANSAC is numpy
+    with a seeded Generator (``plane_seed``): open3d's multithreaded ``segment_plane`` gave different planes
+    on repeated calls with the same seed, which broke "same seed, same files". All hypotheses are scored at
+    once; the best (first on ties) is refined by least squares on its inliers.
     """
     cfg = config or PerceptionConfig()
-    if len(points_for_fit) < 3:
+    pts = np.asarray(points_for_fit, dtype=np.float64)
+    if len(pts) < 3:
         raise InputError("cannot fit the table plane: fewer than 3 points; is the table in view?")
-    o3d = _o3d()
-    o3d.utility.random.seed(cfg.plane_seed)
-    model, inliers = _cloud(points_for_fit).segment_plane(
-        distance_threshold=cfg.plane_distance_m / 2, ransac_n=3, num_iterations=cfg.plane_ransac_iterations
-    )
-    # least-squares refinement on the inliers (numpy, deterministic)
-    inl = points_for_fit[np.asarray(inliers, dtype=np.int64)]
+    rng = np.random.default_rng(cfg.plane_seed)
+    score_pts = pts[:: max(1, len(pts) // cfg.plane_score_points)]
+    idx = rng.integers(0, len(pts), size=(cfg.plane_ransac_iterations, 3))
+    p0, p1, p2 = pts[idx[:, 0]], pts[idx[:, 1]], pts[idx[:, 2]]
+    normals = np.cross(p1 - p0, p2 - p0)
+    length = np.linalg.norm(normals, axis=1)
+    ok = length > 1e-12
+    normals = normals[ok] / length[ok, None]
+    offsets = -np.einsum("ij,ij->i", normals, p0[ok])
+    if len(normals) == 0:
+        raise InputError("cannot fit the table plane: the points are collinear")
+    threshold = cfg.plane_distance_m / 2
+    counts = (np.abs(score_pts @ normals.T + offsets) < threshold).sum(axis=0)
+    best = int(np.argmax(counts))
+    inl = pts[np.abs(pts @ normals[best] + offsets[best]) < threshold]
     c = inl.mean(axis=0)
     _, _, vt = np.linalg.svd(inl - c, full_matrices=False)
     n = vt[2]
     if n[2] < 0:
         n = -n
-    plane = np.array([n[0], n[1], n[2], -float(n @ c)])
-    if abs(float(np.asarray(model)[2])) < 0.5:
-        raise InputError(f"the dominant plane {np.round(model, 3).tolist()} is not horizontal; no table in view")
-    return plane
+    if abs(float(n[2])) < 0.5:
+        raise InputError(f"the dominant plane (normal {np.round(n, 3).tolist()}) is not horizontal; no table in view")
+    return np.array([n[0], n[1], n[2], -float(n @ c)])
 
 
 def segment_cloud(

@@ -2,7 +2,7 @@
 
 - :mod:`semantic_map.sim.tabletop`: the tabletop world of the concept web (seed 000): 60 objects whose
   physics grounds the adjectives, behaviours, grasps, shakes, formations and a simulated depth camera.
+- :mod:`semantic_map.sim.apartment`: the apartment world for mapping (seed 001).
 
-The apartment world for mapping (seed 001) joins this package later. Submodules import mujoco; set
-``MUJOCO_GL=egl`` (done for you when unset) for CPU offscreen rendering.
+Submodules import mujoco; ``MUJOCO_GL=egl`` (set for you when unset) renders offscreen on the CPU.
 """
