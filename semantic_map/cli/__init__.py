@@ -27,6 +27,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "semantic_map.cli.replay",
     "semantic_map.cli.tabletop",
     "semantic_map.cli.apartment_sim",
+    "semantic_map.cli.tabletop_sim",
     "semantic_map.cli.fleet",
 )
 GROUPS: dict[str, str] = {
