@@ -33,27 +33,43 @@ class LogisticCalibrator:
     ----------
     l2 : L2 penalty on the standardised slope (default 0.01); keeps separable concepts finite.
     max_iter : Newton iterations (default 50).
+    shared : fit one logistic law for all concepts of the family, on the pooled (distance, membership)
+        pairs (default False: one per concept). A shared law keeps the order of the distances, so the
+        nearest prototype stays the most probable concept.
     """
 
-    def __init__(self, l2: float = 0.01, max_iter: int = 50) -> None:
+    def __init__(self, l2: float = 0.01, max_iter: int = 50, shared: bool = False) -> None:
         if l2 < 0:
             raise InputError(f"l2 must be >= 0, got {l2!r}")
         self.l2 = float(l2)
         self.max_iter = int(max_iter)
+        self.shared = bool(shared)
 
-    def fit(self, distances: npt.ArrayLike, membership: npt.ArrayLike) -> LogisticCalibrator:
-        """``distances`` (n, C), ``membership`` (n, C) booleans."""
+    def fit(
+        self, distances: npt.ArrayLike, membership: npt.ArrayLike, known: npt.ArrayLike | None = None
+    ) -> LogisticCalibrator:
+        """``distances`` (n, C), ``membership`` (n, C) booleans; ``known`` (n, C) booleans marks the instances
+        whose membership of a concept is known (default: all) — the others do not enter that concept's fit."""
         d = np.asarray(distances, dtype=np.float64)
         y = np.asarray(membership, dtype=np.float64)
         if d.ndim != 2 or d.shape != y.shape or d.shape[0] < 2:
             raise InputError(f"distances and membership must be equal (n >= 2, C) matrices, got {d.shape}, {y.shape}")
+        k = np.ones(d.shape, dtype=bool) if known is None else np.asarray(known, dtype=bool)
+        if k.shape != d.shape:
+            raise InputError(f"known must have the shape of distances {d.shape}, got {k.shape}")
         n_c = d.shape[1]
         coef, intercept = np.zeros(n_c), np.zeros(n_c)
-        for c in range(n_c):
-            if y[:, c].min() == y[:, c].max():
-                kind = "members" if y[0, c] else "non-members"
-                raise ModelError(f"concept column {c}: all training instances are {kind}; cannot calibrate")
-            coef[c], intercept[c] = self._fit_one(d[:, c], y[:, c])
+        if self.shared:
+            yk = y[k]
+            if yk.min() == yk.max():
+                raise ModelError("all known training instances agree on membership; cannot calibrate")
+            coef[:], intercept[:] = self._fit_one(d[k], yk)
+        for c in range(0 if self.shared else n_c):
+            yc = y[k[:, c], c]
+            if yc.size < 2 or yc.min() == yc.max():
+                kind = "members" if yc.size and yc[0] else "non-members"
+                raise ModelError(f"concept column {c}: all known training instances are {kind}; cannot calibrate")
+            coef[c], intercept[c] = self._fit_one(d[k[:, c], c], yc)
         self.coef_: FloatArray = coef
         self.intercept_: FloatArray = intercept
         return self
@@ -102,8 +118,11 @@ class ConceptDetector:
     Parameters
     ----------
     normalisation : how features are normalised on the training set (default ``"minmax"``: onto [-1, 1]).
-    mu_high, mu_low, sigma2_high, min_relevant, one_sided : prototype options (see :class:`PrototypeSet`).
+    clip : clipping of normalised features (see :class:`FeatureScaler`, default 2.0).
+    mu_high, mu_low, sigma2_high, min_relevant, one_sided, blocks, sigma2_zero : prototype options (see
+        :class:`PrototypeSet`).
     l2 : calibrator slope penalty.
+    shared_calibration : one logistic law for the whole family (see :class:`LogisticCalibrator`).
     calibration_folds : the calibrator is fitted on out-of-fold distances (prototypes refitted without the
         fold), so that the probabilities are honest for unseen instances; ``0`` or ``1`` fits on the
         in-sample distances instead. Default 5.
@@ -113,38 +132,62 @@ class ConceptDetector:
     def __init__(
         self,
         normalisation: str = "minmax",
+        clip: float | None = 2.0,
         mu_high: float = 0.1,
         mu_low: float = -0.1,
         sigma2_high: float = 0.055,
         min_relevant: int = 1,
         one_sided: bool = False,
+        blocks: Sequence[Sequence[int]] | None = None,
+        sigma2_zero: float | None = None,
         l2: float = 0.01,
+        shared_calibration: bool = False,
         calibration_folds: int = 5,
         seed: int = 0,
     ) -> None:
         self.normalisation = normalisation
+        self.clip = clip
         self.mu_high = mu_high
         self.mu_low = mu_low
         self.sigma2_high = sigma2_high
         self.min_relevant = min_relevant
         self.one_sided = one_sided
+        self.blocks = blocks
+        self.sigma2_zero = sigma2_zero
         self.l2 = l2
+        self.shared_calibration = bool(shared_calibration)
         self.calibration_folds = int(calibration_folds)
         self.seed = int(seed)
 
     def _prototypes(self) -> PrototypeSet:
-        return PrototypeSet(self.mu_high, self.mu_low, self.sigma2_high, self.min_relevant, self.one_sided)
+        return PrototypeSet(
+            self.mu_high,
+            self.mu_low,
+            self.sigma2_high,
+            self.min_relevant,
+            self.one_sided,
+            self.blocks,
+            self.sigma2_zero,
+        )
 
-    def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> ConceptDetector:
+    def fit(
+        self,
+        X: npt.ArrayLike,
+        membership: npt.ArrayLike,
+        concepts: Sequence[str],
+        known: npt.ArrayLike | None = None,
+    ) -> ConceptDetector:
+        """Prototypes from the members of each concept; the calibration on the instances whose membership is
+        ``known`` ((n, C) booleans, default all)."""
         x = np.asarray(X, dtype=np.float64)
         member = np.asarray(membership, dtype=bool)
-        self.scaler_ = FeatureScaler(self.normalisation).fit(x)
+        self.scaler_ = FeatureScaler(self.normalisation, self.clip).fit(x)
         self.prototypes_ = self._prototypes().fit(self.scaler_.transform(x), member, concepts)
         self.concepts_: tuple[str, ...] = tuple(concepts)
         dist = self.prototypes_.distances(self.scaler_.transform(x))
         if self.calibration_folds >= 2:
             dist = self._out_of_fold(x, member, dist)
-        self.calibrator_ = LogisticCalibrator(self.l2).fit(dist, member)
+        self.calibrator_ = LogisticCalibrator(self.l2, shared=self.shared_calibration).fit(dist, member, known)
         return self
 
     def _out_of_fold(self, x: FloatArray, member: npt.NDArray[np.bool_], full: FloatArray) -> FloatArray:
@@ -158,7 +201,7 @@ class ConceptDetector:
             if not test.any():
                 continue
             has = member[train].any(axis=0)
-            scaler = FeatureScaler(self.normalisation).fit(x[train])
+            scaler = FeatureScaler(self.normalisation, self.clip).fit(x[train])
             names = [c for c, h in zip(self.concepts_, has, strict=True) if h]
             protos = self._prototypes().fit(scaler.transform(x[train]), member[train][:, has], names)
             out[np.ix_(test, has)] = protos.distances(scaler.transform(x[test]))

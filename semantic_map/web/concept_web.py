@@ -29,7 +29,15 @@ from ..errors import InputError, ModelError
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .factor_graph import FloatArray
 
-__all__ = ["AXES", "ConceptWeb", "NeitherPotential", "TrainingFormation", "TrainingObject", "axis_states"]
+__all__ = [
+    "AXES",
+    "CliqueTables",
+    "ConceptWeb",
+    "NeitherPotential",
+    "TrainingFormation",
+    "TrainingObject",
+    "axis_states",
+]
 
 #: The three relation axes and their two relations: the ternary variable's states are
 #: (i REL0 j, i REL1 j = j REL0 i, neither).
@@ -84,6 +92,17 @@ def _pmi(joint: FloatArray, row: FloatArray, col: FloatArray, total: float, alph
     return np.asarray(np.log((joint + alpha) / (expected + alpha)))
 
 
+@dataclass(frozen=True)
+class CliqueTables:
+    """The clique log-potential tables of a fitted web (see the :class:`ConceptWeb` methods)."""
+
+    noun_adjective: tuple[FloatArray, ...]  # per adjective pair, (6, 2)
+    noun_verb: FloatArray  # (6, 13)
+    relation_pair: Mapping[str, tuple[FloatArray, FloatArray]]  # axis -> (N_i, R) (6, 3), (R, N_j) (3, 6)
+    relation_triple: Mapping[str, FloatArray]  # axis -> (6, 3, 6)
+    relation_presence: FloatArray  # (3, 3, 3) over (vertical, lateral, depth)
+
+
 class ConceptWeb:
     """Co-occurrence counts and clique log-potentials (sklearn-style: parameters in ``__init__``, ``fit``).
 
@@ -93,6 +112,17 @@ class ConceptWeb:
     augment_inverse : count every formation also in its inverse reading ("A on B" is "B below A");
         default True, so the two directions of a relation get consistent tables.
     neither_potential : see :class:`NeitherPotential`; default ``"zero"``.
+    relation_reference : the chance level of the relation cliques. ``"objects"`` (default): a formation's
+        two objects are drawn from the training objects, so without any physical preference a noun appears in
+        a relation as often as its share among the training objects; E = n_state * share(noun). A relation
+        physics spoils for a noun (anything on a ball) falls below it. ``"formations"``: the plain PMI
+        against the nouns' frequency over all formations (which then also reflects how often *other*
+        relations failed for that noun).
+    significance_z : a clique entry departs from 0 only where its count differs from chance by at least this
+        many Poisson standard deviations, ``|n - E| >= z sqrt(E)`` (default 3.0; 0 keeps every entry). Chance
+        fluctuations of a few hundred formations would otherwise add up over the many relations of a scene,
+        and with 45 training objects a noun-adjective link at 2 sigma (edgy -> box) misleads as often as it
+        helps (square cups).
     vocabulary : the tabletop vocabulary (default: the shipped one).
     """
 
@@ -101,6 +131,8 @@ class ConceptWeb:
         smoothing: float = 0.5,
         augment_inverse: bool = True,
         neither_potential: NeitherPotential | str = NeitherPotential.ZERO,
+        relation_reference: str = "objects",
+        significance_z: float = 3.0,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
         if smoothing <= 0:
@@ -108,6 +140,12 @@ class ConceptWeb:
         self.smoothing = float(smoothing)
         self.augment_inverse = bool(augment_inverse)
         self.neither_potential = NeitherPotential(neither_potential)
+        if relation_reference not in ("objects", "formations"):
+            raise InputError(f"relation_reference must be 'objects' or 'formations', got {relation_reference!r}")
+        self.relation_reference = relation_reference
+        if significance_z < 0:
+            raise InputError(f"significance_z must be >= 0, got {significance_z!r}")
+        self.significance_z = float(significance_z)
         self.vocabulary = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
 
     # -- fitting ----------------------------------------------------------------------------------------
@@ -141,16 +179,31 @@ class ConceptWeb:
                 observations.append((b, voc.inverse_relation[f.relation], a))
         triple = np.zeros((len(nouns), len(rels), len(nouns)))
         axis_triple = {axis: np.zeros((len(nouns), 3, len(nouns))) for axis in AXES}
+        # per axis: observations whose state on the axis the label tells (stacked pairs are "neither" on the
+        # horizontal axes; a horizontal formation is not stacked; it says nothing about the other horizontal
+        # axis), and how many of those are "neither"
+        known_axis = {axis: 0 for axis in AXES}
+        neither_axis = {axis: 0 for axis in AXES}
         for a, r, b in observations:
             triple[a, rels[r], b] += 1
+            label_axis = next(ax for ax, pair in AXES.items() if r in pair)
+            for axis in AXES:
+                if axis == label_axis or "vertical" in (axis, label_axis):
+                    known_axis[axis] += 1
+                    neither_axis[axis] += int(axis != label_axis)
             for axis in AXES:
                 axis_triple[axis][a, relation_state(axis, r), b] += 1
+        self._clique_tables: CliqueTables | None = None
         self.nouns_: tuple[str, ...] = voc.nouns
         self.adjectives_: tuple[str, ...] = tuple(adjectives)
         self.verbs_: tuple[str, ...] = voc.verbs
         self.relations_: tuple[str, ...] = voc.spatial_relations
         self.n_objects_ = len(objects)
         self.n_observations_ = len(observations)
+        self.axis_neither_share_: dict[str, float] = {
+            axis: neither_axis[axis] / max(known_axis[axis], 1) for axis in AXES
+        }
+        self.no_relation_count_ = 0  # every formation stands in its labelled relation
         self.noun_counts_: FloatArray = n_count
         self.noun_adjective_counts_: FloatArray = na
         self.adjective_adjective_counts_: FloatArray = aa
@@ -175,13 +228,13 @@ class ConceptWeb:
         self._check()
         cols = [2 * pair, 2 * pair + 1]
         joint = self.noun_adjective_counts_[:, cols]
-        return _pmi(joint, self.noun_counts_, joint.sum(axis=0), self.n_objects_, self.smoothing)
+        return self._potential(joint, np.outer(self.noun_counts_, joint.sum(axis=0)) / max(self.n_objects_, 1))
 
     def noun_verb_table(self) -> FloatArray:
         """(6, 13) log-potentials between the noun and the verb applied to the object."""
         self._check()
         joint = self.noun_verb_counts_
-        return _pmi(joint, joint.sum(axis=1), joint.sum(axis=0), float(joint.sum()), self.smoothing)
+        return self._potential(joint, np.outer(joint.sum(axis=1), joint.sum(axis=0)) / max(float(joint.sum()), 1.0))
 
     def relation_tables(self, axis: str) -> tuple[FloatArray, FloatArray]:
         """The two clique nodes of an axis variable R_ij: (N_i, R) of shape (6, 3) and (R, N_j) of shape (3, 6).
@@ -190,28 +243,76 @@ class ConceptWeb:
         """
         self._check()
         t = self.axis_triple_counts_[axis]
-        total = float(t.sum())
         first = t.sum(axis=2)  # [noun of i, state]
         second = t.sum(axis=0)  # [state, noun of j]
-        f = _pmi(first, first.sum(axis=1), first.sum(axis=0), total, self.smoothing)
-        s = _pmi(second, second.sum(axis=1), second.sum(axis=0), total, self.smoothing)
+        if self.relation_reference == "objects":
+            p = self._noun_share()
+            f = self._potential(first, np.outer(p, first.sum(axis=0)))
+            s = self._potential(second, np.outer(second.sum(axis=1), p))
+        else:
+            total = max(float(t.sum()), 1.0)
+            f = self._potential(first, np.outer(first.sum(axis=1), first.sum(axis=0)) / total)
+            s = self._potential(second, np.outer(second.sum(axis=1), second.sum(axis=0)) / total)
         if self.neither_potential is NeitherPotential.ZERO:
             f[:, 2] = 0.0
             s[2, :] = 0.0
         return f, s
+
+    def _potential(self, joint: FloatArray, expected: FloatArray) -> FloatArray:
+        """Smoothed log rate ratio; 0 (no clique) where the count is within ``significance_z`` Poisson
+        standard deviations of chance."""
+        alpha = self.smoothing
+        table = np.log((joint + alpha) / (expected + alpha))
+        if self.significance_z > 0:
+            z = (joint - expected) / np.sqrt(np.maximum(expected, 1e-12))
+            table = np.where(np.abs(z) >= self.significance_z, table, 0.0)
+        return np.asarray(table)
+
+    def _noun_share(self) -> FloatArray:
+        """The share of each noun among the training objects (the population formations are drawn from)."""
+        return np.asarray(self.noun_counts_ / max(float(self.noun_counts_.sum()), 1.0))
 
     def relation_triple_table(self, axis: str) -> FloatArray:
         """The single (N_i, R, N_j) clique of an axis variable, shape (6, 3, 6) (the stronger variant):
         the smoothed PMI between the noun pair and the relation state."""
         self._check()
         t = self.axis_triple_counts_[axis]
-        total = float(t.sum())
-        pair, state = t.sum(axis=1), t.sum(axis=(0, 2))  # [noun i, noun j], [state]
-        expected = pair[:, None, :] * state[None, :, None] / max(total, 1.0)
-        table = np.log((t + self.smoothing) / (expected + self.smoothing))
+        state = t.sum(axis=(0, 2))
+        if self.relation_reference == "objects":
+            p = self._noun_share()
+            expected = p[:, None, None] * state[None, :, None] * p[None, None, :]
+        else:
+            pair = t.sum(axis=1)  # [noun i, noun j]
+            expected = pair[:, None, :] * state[None, :, None] / max(float(t.sum()), 1.0)
+        table = self._potential(t, expected)
         if self.neither_potential is NeitherPotential.ZERO:
             table[:, 2, :] = 0.0
         return np.asarray(table)
+
+    def relation_presence_table(self) -> FloatArray:
+        """A (3, 3, 3) clique over the vertical, lateral and depth variables of one pair: 0 everywhere but
+        at (neither, neither, neither), where it is the smoothed log ratio of the training pairs that stood in
+        no relation (none: every formation stands in its relation) to the number expected if the three axes
+        were independent, ``N * prod_axis share(neither)`` (shares over the formations whose state on that
+        axis is known). Two objects that are neither side by side, nor one behind the other, are stacked."""
+        self._check()
+        expected = float(self.n_observations_) * float(np.prod(list(self.axis_neither_share_.values())))
+        table = np.zeros((3, 3, 3))
+        table[2, 2, 2] = self._potential(np.array([float(self.no_relation_count_)]), np.array([expected]))[0]
+        return table
+
+    def clique_tables(self) -> CliqueTables:
+        """Every table the per-scene hybrid MRF uses, computed once per fit."""
+        self._check()
+        if self._clique_tables is None:
+            self._clique_tables = CliqueTables(
+                noun_adjective=tuple(self.noun_adjective_table(k) for k in range(len(self.vocabulary.adjective_pairs))),
+                noun_verb=self.noun_verb_table(),
+                relation_pair={axis: self.relation_tables(axis) for axis in AXES},
+                relation_triple={axis: self.relation_triple_table(axis) for axis in AXES},
+                relation_presence=self.relation_presence_table(),
+            )
+        return self._clique_tables
 
     # -- the web as a graph -----------------------------------------------------------------------------
     def edges(self) -> list[dict[str, Any]]:

@@ -101,10 +101,16 @@ class FactorGraph:
         m, card = len(names), int(cardinality)
         unary = np.zeros((m, card)) if log_unary is None else np.asarray(log_unary, dtype=np.float64)
         unary = _as_log_table(unary, (m, card), f"unaries of {names[0] if m else 'variables'!r}...")
+        if card < 1 or (states and len(states) != card):
+            raise InputError(f"variables {names[:1]}...: cardinality {card} with {len(states)} state names")
         first = len(self._variables)
+        st = tuple(states)
         for k, name in enumerate(names):
-            self.add_variable(name, card, None, states)
-            self._unary[first + k] = unary[k]
+            if name in self._index:
+                raise InputError(f"variable {name!r} exists already; variable names must be unique")
+            self._index[name] = first + k
+            self._variables.append(Variable(name, card, st))
+            self._unary.append(unary[k])
         return np.arange(first, first + m, dtype=np.intp)
 
     def set_unary(self, variable: int | str, log_unary: npt.ArrayLike) -> None:

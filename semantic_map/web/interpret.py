@@ -9,7 +9,7 @@ unordered pair and axis the decided relation with its belief.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
@@ -67,6 +67,8 @@ class SceneInterpretation:
     use_web: bool
     scene_graph: SceneGraph
     result: BPResult
+    #: clamped reruns already made for queries: sorted clamps -> noun marginals (n, 6)
+    conditioned: dict[tuple[tuple[int, int], ...], np.ndarray] = field(default_factory=dict, compare=False, repr=False)
 
     def object(self, object_id: int) -> ObjectReading:
         return self.objects[self.scene_graph.position(object_id)]

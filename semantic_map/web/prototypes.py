@@ -32,6 +32,7 @@ class Normalisation(StrEnum):
     """How each feature dimension is made comparable with the others (fitted on the training set)."""
 
     MINMAX = "minmax"  # the training range maps onto [-1, 1]
+    TWO_SIGMA = "two_sigma"  # mean -/+ 2 standard deviations map onto [-1, 1] (a range robust to outliers)
     ZSCORE = "zscore"  # zero mean, unit variance on the training set
     NONE = "none"
 
@@ -39,11 +40,23 @@ class Normalisation(StrEnum):
 class FeatureScaler:
     """Per-dimension affine normalisation ``(x - centre_) / scale_`` fitted on training rows.
 
-    A dimension that is constant on the training set keeps scale 1 (it is only centred).
+    Parameters
+    ----------
+    mode : :class:`Normalisation` (default ``"minmax"``: the training range maps onto [-1, 1]).
+    clip : normalised values are clipped to ``[-clip, clip]`` (default 2.0: at most one training range
+        beyond it), so that a near-constant training dimension cannot blow up the distance of a new
+        instance; ``None`` disables clipping.
+    min_scale : a dimension whose training scale is below this is only centred (scale 1; default 1e-9).
     """
 
-    def __init__(self, mode: Normalisation | str = Normalisation.MINMAX) -> None:
+    def __init__(
+        self, mode: Normalisation | str = Normalisation.MINMAX, clip: float | None = 2.0, min_scale: float = 1e-9
+    ) -> None:
         self.mode = Normalisation(mode)
+        if clip is not None and clip <= 0:
+            raise InputError(f"clip must be positive or None, got {clip!r}")
+        self.clip = clip
+        self.min_scale = float(min_scale)
 
     def fit(self, X: npt.ArrayLike) -> FeatureScaler:
         x = _matrix(X, "training features")
@@ -52,9 +65,11 @@ class FeatureScaler:
             centre, scale = (lo + hi) / 2.0, (hi - lo) / 2.0
         elif self.mode is Normalisation.ZSCORE:
             centre, scale = x.mean(axis=0), x.std(axis=0)
+        elif self.mode is Normalisation.TWO_SIGMA:
+            centre, scale = x.mean(axis=0), 2.0 * x.std(axis=0)
         else:
             centre, scale = np.zeros(x.shape[1]), np.ones(x.shape[1])
-        scale = np.where(scale > 1e-12, scale, 1.0)
+        scale = np.where(scale > self.min_scale, scale, 1.0)
         self.centre_: FloatArray = centre
         self.scale_: FloatArray = scale
         return self
@@ -67,7 +82,8 @@ class FeatureScaler:
             raise InputError(
                 f"features have {x.shape[-1]} dimensions, the scaler was fitted on {self.centre_.shape[0]}"
             )
-        return np.asarray((x - self.centre_) / self.scale_)
+        z = (x - self.centre_) / self.scale_
+        return np.asarray(z if self.clip is None else np.clip(z, -self.clip, self.clip))
 
 
 def _matrix(X: npt.ArrayLike, what: str) -> FloatArray:
@@ -105,11 +121,19 @@ class PrototypeSet:
     ----------
     mu_high, mu_low : mean thresholds for ``'+'`` and ``'-'`` (paper: 0.1 and -0.1).
     sigma2_high : variance above which a dimension is irrelevant, ``'*'`` (paper: 0.055).
+    sigma2_zero : variance above which a dimension whose mean lies between ``mu_low`` and ``mu_high`` is
+        irrelevant rather than ``'0'`` (default None: ``sigma2_high``, the paper's single threshold). A
+        ``'0'`` claims "unchanged" / "the two objects agree here"; a tighter bound keeps a loosely spread
+        cross-axis offset (how far in front a *left* object stands) from becoming a requirement.
     min_relevant : if fewer dimensions pass ``sigma2_high``, the ``min_relevant`` dimensions of smallest
         variance are used instead, so that every concept has a distance (default 1).
     one_sided : read ``'+'`` as "at least the mean" and ``'-'`` as "at most the mean": an instance beyond
         the mean on the prototype's side is not farther from the concept (default False: the paper's
         two-sided Euclidean distance). ``'0'`` dimensions stay two-sided.
+    blocks : optional partition of the dimensions into feature blocks (sequences of column indices, e.g.
+        visual / audio / haptic / proprioceptive). With blocks, the squared distance is the mean over the
+        blocks that hold relevant dimensions of each block's count-normalised squared distance, so that a
+        3-dimensional block weighs as much as a 60-dimensional one. Default None: one block (the paper).
     """
 
     def __init__(
@@ -119,6 +143,8 @@ class PrototypeSet:
         sigma2_high: float = 0.055,
         min_relevant: int = 1,
         one_sided: bool = False,
+        blocks: Sequence[Sequence[int]] | None = None,
+        sigma2_zero: float | None = None,
     ) -> None:
         if mu_low > mu_high:
             raise InputError(f"mu_low ({mu_low}) must not exceed mu_high ({mu_high})")
@@ -127,8 +153,10 @@ class PrototypeSet:
         self.mu_high = float(mu_high)
         self.mu_low = float(mu_low)
         self.sigma2_high = float(sigma2_high)
+        self.sigma2_zero = float(sigma2_high if sigma2_zero is None else sigma2_zero)
         self.min_relevant = int(min_relevant)
         self.one_sided = bool(one_sided)
+        self.blocks = None if blocks is None else [list(map(int, b)) for b in blocks]
 
     def fit(self, X: npt.ArrayLike, membership: npt.ArrayLike, concepts: Sequence[str]) -> PrototypeSet:
         """``X`` (n, d) normalised features, ``membership`` (n, C) booleans: row i is an instance of concept c."""
@@ -144,7 +172,7 @@ class PrototypeSet:
             if rows.shape[0] == 0:
                 raise ModelError(f"concept {name!r} has no training instance; cannot build its prototype")
             mean, var = rows.mean(axis=0), rows.var(axis=0)
-            relevant = var <= self.sigma2_high
+            relevant = self._symbol_array(mean, var) != "*"
             if int(relevant.sum()) < self.min_relevant:
                 log.info("concept %r: < %d relevant dimensions; using the least variable", name, self.min_relevant)
                 relevant = np.zeros_like(relevant)
@@ -158,11 +186,13 @@ class PrototypeSet:
         self.sign_: npt.NDArray[np.int8] = codes if self.one_sided else np.zeros_like(codes)
         return self
 
+    def _symbol_array(self, mean: FloatArray, var: FloatArray) -> npt.NDArray[np.str_]:
+        signed = np.where(mean > self.mu_high, "+", np.where(mean < self.mu_low, "-", "0"))
+        limit = np.where(signed == "0", self.sigma2_zero, self.sigma2_high)
+        return np.asarray(np.where(var > limit, "*", signed))
+
     def _symbols(self, mean: FloatArray, var: FloatArray) -> str:
-        sym = np.where(
-            var > self.sigma2_high, "*", np.where(mean > self.mu_high, "+", np.where(mean < self.mu_low, "-", "0"))
-        )
-        return "".join(sym.tolist())
+        return "".join(self._symbol_array(mean, var).tolist())
 
     def distances(self, X: npt.ArrayLike) -> FloatArray:
         """(n, C) distance of every row of ``X`` to every concept (vectorised)."""
@@ -176,8 +206,16 @@ class PrototypeSet:
         if self.one_sided:
             sign = self.sign_[None]
             diff = np.where(sign > 0, np.minimum(diff, 0.0), np.where(sign < 0, np.maximum(diff, 0.0), diff))
-        sq = diff**2
-        return np.asarray(np.sqrt((sq * mask[None]).sum(axis=2) / mask.sum(axis=1)[None, :]))
+        sq = diff**2 * mask[None]
+        if self.blocks is None:
+            return np.asarray(np.sqrt(sq.sum(axis=2) / mask.sum(axis=1)[None, :]))
+        member = np.zeros((len(self.blocks), x.shape[1]))
+        for b, cols in enumerate(self.blocks):
+            member[b, cols] = 1.0
+        counts = mask @ member.T  # (C, B) relevant dimensions per concept and block
+        per_block = np.einsum("ncd,bd->ncb", sq, member) / np.maximum(counts, 1.0)[None]
+        used = (counts > 0).astype(np.float64)
+        return np.asarray(np.sqrt((per_block * used[None]).sum(axis=2) / used.sum(axis=1)[None, :]))
 
     def prototype(self, concept: str) -> Prototype:
         for p in self.prototypes_:

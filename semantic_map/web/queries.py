@@ -11,9 +11,12 @@ computed by language clamping (reconstruction of the paper's procedure):
 3. the first noun is clamped too — the noun in *first* position — and BP reruns: ``P(N_b = second | R, N_a)``.
 
 The clique belief is the product (the chain rule; exact on trees). Unnamed nouns are not clamped and
-contribute 1. Object x is in the answer when its best clique belief on the asked side reaches
-``threshold``; an empty answer is "no such object". Pairs whose running product falls below ``prune``
-are not rerun.
+contribute 1. A pair matches when the commanded concepts remain active through the steps (``decision=
+"map"``, default: the relation is its variable's decided state, each named noun its object's most probable
+noun under the clamps) or when its clique belief reaches ``threshold`` (``"probability"``). The answer is
+the asked side of every match; an empty answer is "no such object". Pairs whose running product falls
+below ``prune`` are not rerun; reruns with the same clamps are made once per interpretation (its
+``conditioned`` cache).
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+
+import numpy as np
 
 from ..errors import InputError
 from ..vocabulary import load_tabletop_vocabulary
@@ -108,15 +113,27 @@ class QueryEngine:
 
     Parameters
     ----------
-    threshold : clique belief an object needs to be in the answer (default 0.5).
+    decision : how a candidate pair (a, b) is accepted.
+        ``"map"`` (default): the commanded concepts must *remain active* — the relation is the decided state
+        of its variable, and after clamping it (and the first noun) and rerunning, each named noun is its
+        object's most probable noun; this is the paper's "only the concepts relevant to both the visual
+        scene and the command remain active".
+        ``"probability"``: the chained clique belief ``P(R) P(N_a | R) P(N_b | R, N_a)`` reaches
+        ``threshold``.
+    threshold : clique belief needed in the ``"probability"`` mode (default 0.5).
     prune : pairs whose running belief falls below this are not rerun (default 1e-3).
     reset_messages : rerun from fresh messages (the paper's reset; default True) instead of warm-starting
         from the scene's fixed point.
     """
 
-    def __init__(self, threshold: float = 0.5, prune: float = 1e-3, reset_messages: bool = True) -> None:
+    def __init__(
+        self, decision: str = "map", threshold: float = 0.5, prune: float = 1e-3, reset_messages: bool = True
+    ) -> None:
+        if decision not in ("map", "probability"):
+            raise InputError(f"decision must be 'map' or 'probability', got {decision!r}")
         if not 0.0 < threshold <= 1.0:
             raise InputError(f"threshold must lie in (0, 1], got {threshold!r}")
+        self.decision = decision
         self.threshold = float(threshold)
         self.prune = float(prune)
         self.reset_messages = bool(reset_messages)
@@ -127,35 +144,43 @@ class QueryEngine:
         base = interpretation.result
         voc = load_tabletop_vocabulary()
         init = None if self.reset_messages else base.messages
+        map_mode = self.decision == "map"
         n = sg.n_objects
-        scores: dict[tuple[int, int], float] = {}
+        scores: dict[tuple[int, int], tuple[float, bool]] = {}
         reruns = 0
         for i in range(n):
             for j in range(n):
                 if i == j:
                     continue
                 var, state = sg.relation_slot(i, j, query.relation)
-                p = float(base.marginal(var)[state])
+                marg = base.marginal(var)
+                p = float(marg[state])
+                active = int(np.argmax(marg)) == state
                 clamps = {var: state}
                 for pos, noun in ((i, query.first), (j, query.second)):
-                    if noun is None or p < self.prune:
+                    if noun is None or p < self.prune or (map_mode and not active):
                         continue
-                    res = mrf.run(sg, clamps=clamps, init=init)
-                    reruns += 1
-                    nv = int(sg.noun_var[pos])
+                    key = tuple(sorted(clamps.items()))
+                    nouns = interpretation.conditioned.get(key)
+                    if nouns is None:
+                        res = mrf.run(sg, clamps=clamps, init=init)
+                        reruns += 1
+                        nouns = np.exp(res.log_beliefs[sg.noun_var, : len(voc.nouns)])
+                        interpretation.conditioned[key] = nouns
                     k = voc.nouns.index(noun)
-                    p *= float(res.marginal(nv)[k])
-                    clamps[nv] = k
+                    p *= float(nouns[pos, k])
+                    active = active and int(np.argmax(nouns[pos])) == k
+                    clamps[int(sg.noun_var[pos])] = k
                 if p >= self.prune:
-                    scores[(i, j)] = p
+                    scores[(i, j)] = (p, active)
         best: dict[int, float] = {}
         matches = []
-        for (i, j), p in scores.items():
+        for (i, j), (p, active) in scores.items():
             a, b = sg.object_ids[i], sg.object_ids[j]
             asked = a if query.asked == "first" else b
             best[asked] = max(best.get(asked, 0.0), p)
-            if p >= self.threshold:
+            if active if map_mode else p >= self.threshold:
                 matches.append(Match(a, b, p))
-        found = tuple(sorted(oid for oid, p in best.items() if p >= self.threshold))
+        found = tuple(sorted({m.first if query.asked == "first" else m.second for m in matches}))
         matches.sort(key=lambda m: (-m.belief, m.first, m.second))
         return QueryAnswer(query, found, MappingProxyType(best), tuple(matches), reruns)

@@ -89,6 +89,8 @@ class HybridMRF:
     relation_clique : :class:`RelationClique` (default ``"pair"``).
     web_weight : scale of the noun-adjective (and noun-verb) clique log-potentials (default 1.0).
     relation_weight : scale of the relation clique log-potentials (default 1.0).
+    relation_presence : add per pair the clique over its three axis variables that penalises "no relation
+        on any axis" (:meth:`ConceptWeb.relation_presence_table`; default True).
     method, damping, tol, max_iter : loopy BP options (defaults sum-product, 0.5, 1e-6, 100).
     """
 
@@ -98,6 +100,7 @@ class HybridMRF:
         relation_clique: RelationClique | str = RelationClique.PAIR,
         web_weight: float = 1.0,
         relation_weight: float = 1.0,
+        relation_presence: bool = True,
         method: Method | str = Method.SUM_PRODUCT,
         damping: float = 0.5,
         tol: float = 1e-6,
@@ -107,6 +110,7 @@ class HybridMRF:
         self.relation_clique = RelationClique(relation_clique)
         self.web_weight = float(web_weight)
         self.relation_weight = float(relation_weight)
+        self.relation_presence = bool(relation_presence)
         self.bp = LoopyBP(method=method, damping=damping, tol=tol, max_iter=max_iter)
 
     def build(self, unaries: SceneUnaries, web: ConceptWeb | None) -> SceneGraph:
@@ -114,11 +118,10 @@ class HybridMRF:
         n = len(unaries.object_ids)
         g = FactorGraph()
         nouns = web.nouns_ if web is not None else tuple(f"noun{c}" for c in range(unaries.noun.shape[1]))
-        noun_var = np.array([g.add_variable(f"N{i}", len(nouns), unaries.noun[i], nouns) for i in range(n)])
+        noun_var = g.add_variables([f"N{i}" for i in range(n)], len(nouns), unaries.noun, nouns)
         k_pairs = unaries.adjective.shape[1]
-        adjective_var = np.array(
-            [[g.add_variable(f"A{i}.{k}", 2, unaries.adjective[i, k]) for k in range(k_pairs)] for i in range(n)]
-        ).reshape(n, k_pairs)
+        names = [f"A{i}.{k}" for i in range(n) for k in range(k_pairs)]
+        adjective_var = g.add_variables(names, 2, unaries.adjective.reshape(n * k_pairs, 2)).reshape(n, k_pairs)
         verb_var = np.full(n, -1, dtype=np.intp)
         if unaries.verb is not None:
             for i in range(n):
@@ -146,23 +149,27 @@ class HybridMRF:
         relation_var: Mapping[str, IntArray],
     ) -> None:
         n = len(noun_var)
+        tables = web.clique_tables()
         for k in range(adjective_var.shape[1]):
-            table = self.web_weight * web.noun_adjective_table(k)
+            table = self.web_weight * tables.noun_adjective[k]
             g.add_factors(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
         if (verb_var >= 0).any():
-            nv = self.web_weight * web.noun_verb_table()
+            nv = self.web_weight * tables.noun_verb
             for iv in np.flatnonzero(verb_var >= 0):
                 g.add_factor([int(noun_var[iv]), int(verb_var[iv])], nv, f"N{iv}-V{iv}")
         iu = np.triu_indices(n, 1)
         for axis, rv in relation_var.items():
             r, ni, nj = rv[iu], noun_var[iu[0]], noun_var[iu[1]]
             if self.relation_clique is RelationClique.TRIPLE:
-                triple = self.relation_weight * web.relation_triple_table(axis)
+                triple = self.relation_weight * tables.relation_triple[axis]
                 g.add_factors(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")
             else:
-                first, second = web.relation_tables(axis)
+                first, second = tables.relation_pair[axis]
                 g.add_factors(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
                 g.add_factors(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
+        if self.relation_presence and n > 1:
+            trio = np.stack([relation_var[axis][iu] for axis in AXES], axis=1)
+            g.add_factors(trio, self.relation_weight * tables.relation_presence, "R.vertical-R.lateral-R.depth")
 
     def run(
         self,

@@ -120,7 +120,7 @@ def test_bad_inputs_named() -> None:
         PrototypeSet().distances(np.zeros((1, 2)))
     with pytest.raises(InputError, match="NaN"):
         PrototypeSet().fit(np.array([[np.nan, 0.0]]), np.ones((1, 1), dtype=bool), ["c"])
-    with pytest.raises(ModelError, match="all training instances are members"):
+    with pytest.raises(ModelError, match="all known training instances are members"):
         LogisticCalibrator().fit(np.zeros((3, 1)), np.ones((3, 1), dtype=bool))
     with pytest.raises(InputError, match="dimensions"):
         FeatureScaler().fit(np.zeros((2, 3))).transform(np.zeros((1, 2)))

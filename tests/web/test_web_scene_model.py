@@ -29,16 +29,16 @@ ADJ = {  # a plausible labelling per noun (first or second adjective of each pai
 SUPPORTS = ("box", "plate", "cylinder")  # what things can stand on; never a ball
 
 
-def synthetic_web(**kwargs: object) -> ConceptWeb:
+def synthetic_web(extra: tuple[TrainingFormation, ...] = (), **kwargs: object) -> ConceptWeb:
     objects = [TrainingObject(n, ADJ[n]) for n in NOUNS for _ in range(7)]
-    forms = []
+    forms = list(extra)
     for a, b in itertools.product(NOUNS, NOUNS):
         for rel in ("left", "right", "in_front_of", "behind"):
             forms.append(TrainingFormation(a, rel, b))
         if b in SUPPORTS and a != "plate":
             forms += [TrainingFormation(a, "on", b)] * 2
             forms.append(TrainingFormation(b, "below", a))
-    return ConceptWeb(**kwargs).fit(objects, forms * 4)  # type: ignore[arg-type]
+    return ConceptWeb(**kwargs).fit(objects, forms * 8)  # type: ignore[arg-type]
 
 
 def unaries(nouns: list[str], strength: float = 4.0) -> SceneUnaries:
@@ -61,7 +61,7 @@ def set_rel(u: SceneUnaries, i: int, j: int, axis: str, probs: tuple[float, floa
 
 
 def test_web_tables_follow_co_occurrence() -> None:
-    web = synthetic_web()
+    web = synthetic_web(significance_z=0.0)
     hs = web.noun_adjective_table(VOC.adjective_pairs.index(("round", "edgy")))
     assert hs[NOUNS.index("ball"), 0] > 0 > hs[NOUNS.index("ball"), 1]  # balls are round, never edgy
     first, second = web.relation_tables("vertical")
@@ -70,10 +70,39 @@ def test_web_tables_follow_co_occurrence() -> None:
     assert first[ball, 1] < -2.0 and second[0, ball] < -2.0
     assert first[ball, 0] > 0.0  # balls do go on things
     np.testing.assert_array_equal(first[:, 2], 0.0)  # no clique for "neither" by default
-    pmi_first, _ = synthetic_web(neither_potential="pmi").relation_tables("vertical")
+    pmi_first, _ = synthetic_web(
+        neither_potential="pmi", relation_reference="formations", significance_z=0.0
+    ).relation_tables("vertical")
     assert np.abs(pmi_first[:, 2]).max() > 0
     triple = web.relation_triple_table("vertical")
     assert triple[NOUNS.index("cup"), 0, ball] < -2.0 < triple[NOUNS.index("cup"), 0, NOUNS.index("box")]
+    # chance level for a relation is a noun's share among the training objects: lateral relations, which
+    # physics does not filter, carry no preference
+    lat_first, lat_second = web.relation_tables("lateral")
+    np.testing.assert_allclose(lat_first[:, :2], 0.0, atol=0.05)
+
+
+def test_significance_keeps_only_departures_from_chance() -> None:
+    extra = (TrainingFormation("box", "left", "cup"),) * 3  # a chance surplus of boxes on the left
+    pruned, full = synthetic_web(extra, significance_z=3.0), synthetic_web(extra, significance_z=0.0)
+    ball, box = NOUNS.index("ball"), NOUNS.index("box")
+    f3, _ = pruned.relation_tables("vertical")
+    f0, _ = full.relation_tables("vertical")
+    assert f3[ball, 1] == pytest.approx(f0[ball, 1])  # nothing stands on a ball: far beyond chance
+    assert f3[ball, 1] < -2.0
+    l3, _ = pruned.relation_tables("lateral")
+    l0, _ = full.relation_tables("lateral")
+    assert 0.0 < l0[box, 0] < 0.2 and l3[box, 0] == 0.0  # near-chance entries carry no clique
+    # 7 objects per noun: some perfect noun-adjective associations are not far enough from chance
+    kept, every = pruned.noun_adjective_table(2) != 0, full.noun_adjective_table(2) != 0
+    assert (every | ~kept).all() and 0 < kept.sum() < every.sum()
+
+
+def test_relation_presence_penalises_only_the_empty_configuration() -> None:
+    table = synthetic_web().relation_presence_table()
+    assert table[2, 2, 2] < -3.0
+    table[2, 2, 2] = 0.0
+    np.testing.assert_array_equal(table, 0.0)
 
 
 def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
@@ -92,8 +121,9 @@ def test_graph_structure_counts() -> None:
     pair = HybridMRF().build(unaries(["box"] * n), web)
     n_rel = 3 * n * (n - 1) // 2
     assert pair.graph.n_variables == n + 5 * n + n_rel
-    assert pair.graph.n_edges == 2 * 5 * n + 2 * 2 * n_rel  # two clique nodes per relation variable
-    triple = HybridMRF(relation_clique="triple").build(unaries(["box"] * n), web)
+    presence = 3 * n_rel // 3  # one (R^v, R^l, R^d) clique per pair: three edges
+    assert pair.graph.n_edges == 2 * 5 * n + 2 * 2 * n_rel + presence  # two clique nodes per relation variable
+    triple = HybridMRF(relation_clique="triple", relation_presence=False).build(unaries(["box"] * n), web)
     assert triple.graph.n_edges == 2 * 5 * n + 3 * n_rel
     bare = HybridMRF(use_web=False).build(unaries(["box"] * n), web)
     assert bare.graph.n_edges == 0
@@ -126,13 +156,16 @@ def test_relations_are_consistent_in_both_readings() -> None:
 
 @pytest.mark.parametrize("clique", ["pair", "triple"])
 def test_correction_ball_on_ball_is_dismissed(clique: str) -> None:
-    """Table IV: ball A looks slightly more "on" ball B than not; the web dismisses it (nothing stands on a
-    ball in the training formations), while the same percept on a box stands."""
+    """Table IV: ball A (really on a box right of ball B) looks slightly more "on" ball B than not; the web
+    dismisses it (nothing stands on a ball in the training formations), while the same percept on a box
+    stands."""
     web = synthetic_web()
     ambiguous = (0.45, 0.15, 0.40)  # "A on B" slightly ahead of "neither"
     for lower, expect in (("ball", "neither"), ("box", "on")):
         u = unaries(["ball", lower])
         set_rel(u, 0, 1, "vertical", ambiguous)
+        if lower == "ball":
+            set_rel(u, 0, 1, "lateral", (0.05, 0.9, 0.05))  # A is right of B
         alone = HybridMRF(use_web=False)
         sg0 = alone.build(u, None)
         before = read_interpretation(sg0, alone.run(sg0))
