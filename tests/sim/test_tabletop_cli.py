@@ -31,6 +31,8 @@ def _two_train_tools() -> list[int]:
 
 
 def test_tiny_run_is_reproducible_and_loads(tmp_path: Path) -> None:
+    """Same seed, same files: a one-worker run of two objects reproduces the committed (two-worker, 60-object)
+    measurements of those objects bit for bit; without the committed data, a second run must match the first."""
     ids = ",".join(str(i) for i in _two_train_tools())
     args = [
         "simulate",
@@ -48,23 +50,22 @@ def test_tiny_run_is_reproducible_and_loads(tmp_path: Path) -> None:
         "1",
         "--no-progress",
     ]
-    outs = []
-    for name in ("a", "b"):
-        out = tmp_path / name
-        r = _cli(*args, "--out", str(out))
-        assert r.returncode == 0, r.stderr
-        outs.append(out)
-    for f in ("objects.json", "formations.json", "scenes.json", "queries.json", "manifest.json"):
-        assert (outs[0] / f).read_bytes() == (outs[1] / f).read_bytes(), f
-    ds = load_tabletop_dataset(outs[0])
+    r = _cli(*args, "--out", str(tmp_path / "a"))
+    assert r.returncode == 0, r.stderr
+    ds = load_tabletop_dataset(tmp_path / "a")
     assert len(ds.objects) == 2 and len(ds.formations) == 6
     assert {f.relation for f in ds.formations} == {"on", "below", "left", "right", "in_front_of", "behind"}
     assert ds.manifest["counts"]["formations"]["kept"] == 6
-    if (COMMITTED / "manifest.json").exists():  # same seed, same object -> the committed measurement
+    if (COMMITTED / "manifest.json").exists():
         committed = {o.id: o for o in load_tabletop_dataset(COMMITTED).objects}
         for o in ds.objects:
             assert np.array_equal(o.entity, committed[o.id].entity)
             assert all(np.array_equal(o.effects[v], committed[o.id].effects[v]) for v in o.effects)
+    else:
+        r = _cli(*args, "--out", str(tmp_path / "b"))
+        assert r.returncode == 0, r.stderr
+        for f in ("objects.json", "formations.json", "scenes.json", "queries.json", "manifest.json"):
+            assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
 
 
 def test_bad_object_ids_exit_2_with_a_message(tmp_path: Path) -> None:

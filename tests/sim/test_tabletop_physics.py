@@ -73,6 +73,15 @@ def test_formation_attempts_on_a_ball_are_discarded() -> None:
     assert not any(outcomes.get((box.id, ball.id), [False]))
 
 
+def test_formation_attempt_is_repeatable() -> None:
+    train = [s for s in CAT if s.split == "train"]
+    a = run_formation_attempt("left", 3, train, 0, CFG, FormationConfig())
+    b = run_formation_attempt("left", 3, train, 0, CFG, FormationConfig())
+    assert a.kept and b.kept and a.features is not None and b.features is not None
+    assert (a.first, a.second) == (b.first, b.second) and np.array_equal(a.features, b.features)
+    assert a.features[1] > 0.04  # first is left of second: larger y
+
+
 def test_lateral_relations_follow_the_robot_frame() -> None:
     a, b = _first("cup"), _first("cylinder")
     world = TabletopWorld([_on_table(a, 0.55, 0.15), _on_table(b, 0.8, -0.1)])
@@ -144,3 +153,18 @@ def test_noisy_object_sounds_louder_than_silent() -> None:
         out.append(audio_features(Robot(world), s, np.random.default_rng(0)))
         assert world.warnings() == {}
     assert out[0][0] > 3 * out[1][0]
+
+
+def test_shared_render_context_draws_like_an_own_one() -> None:
+    a, b = _first("cup"), _first("tool")
+    other = TabletopWorld([_on_table(_first("plate"), 0.6, 0.0)], tools=True)
+    with DepthCamera(other) as cam:  # make sure the shared context exists and belongs to another model
+        cam.render(None)
+    world = TabletopWorld([_on_table(a, 0.6, 0.12), _on_table(b, 0.75, -0.1)])
+    world.settle(0.2)
+    with DepthCamera(world) as shared, DepthCamera(world, own_context=True) as own:
+        f1, f2 = shared.render(None), own.render(None)
+        f3 = shared.render(None, labels=False)
+    assert np.array_equal(f1.depth_m, f2.depth_m) and np.array_equal(f1.object_ids, f2.object_ids)
+    assert set(np.unique(f1.object_ids)) == {-1, a.id, b.id}
+    assert np.array_equal(f3.depth_m, f1.depth_m) and np.all(f3.object_ids == -1)

@@ -2,9 +2,11 @@
 
 One EGL context, one ``MjrContext`` and one ``MjvScene`` per process (created on first use) serve every
 world: the worlds of this package hold no meshes, textures, height fields or skins, so the rendering context
-made for one model draws any other (a test checks the frames are identical). Depth is the z-depth along the optical axis in metres; the sensor adds Gaussian noise with
-standard deviation ``noise_std_at_1m_m * depth**2`` (the quadratic growth of a structured-light sensor) and
-drops returns outside ``[min_range_m, max_range_m]`` (depth 0 = no return).
+made for one model draws any other (a test checks the frames are identical).
+
+Depth is the z-depth along the optical axis in metres; the sensor adds Gaussian noise with standard deviation
+``noise_std_at_1m_m * depth**2`` (the quadratic growth of a structured-light sensor) and drops returns outside
+``[min_range_m, max_range_m]`` (depth 0 = no return).
 
 The optical frame is OpenCV's: x right, y down, z forward. ``T_robot_from_optical`` (4x4) maps it to the
 robot frame (REP-103).
@@ -153,7 +155,9 @@ class DepthCamera:
         if labels:
             seg = np.flipud(self._rgb)
             segid = (
-                seg[..., 0].astype(np.int32) | (seg[..., 1].astype(np.int32) << 8) | (seg[..., 2].astype(np.int32) << 16)
+                seg[..., 0].astype(np.int32)
+                | (seg[..., 1].astype(np.int32) << 8)
+                | (seg[..., 2].astype(np.int32) << 16)
             )
             # segid 0: background; segid k: scene geom k-1
             ngeom = self._scene.ngeom
@@ -169,7 +173,9 @@ class DepthCamera:
             object_ids = np.full(depth.shape, -1, dtype=np.int64)
             valid = np.isfinite(depth)
         if rng is not None and self.noise.noise_std_at_1m_m > 0:
-            depth = depth + rng.standard_normal(depth.shape, dtype=np.float32) * (self.noise.noise_std_at_1m_m * depth**2)
+            depth = depth + rng.standard_normal(depth.shape, dtype=np.float32) * (
+                self.noise.noise_std_at_1m_m * depth**2
+            )
         valid &= (depth >= self.noise.min_range_m) & (depth <= self.noise.max_range_m)
         depth = np.where(valid, depth, 0.0).astype(np.float32)
         object_ids = np.where(valid, object_ids, -1)

@@ -336,7 +336,9 @@ def counts_markdown(manifest: dict[str, Any]) -> str:
         "| adjective pair | counts |",
         "|---|---|",
         *[
-            f"| {k.replace('|', chr(92) + '|')} | " + ", ".join(f"{a} {v}" for a, v in c["adjectives"][k].items()) + " |"
+            f"| {k.replace('|', chr(92) + '|')} | "
+            + ", ".join(f"{a} {v}" for a, v in c["adjectives"][k].items())
+            + " |"
             for k in c["adjectives"]
         ],
         "",
@@ -352,7 +354,12 @@ def counts_markdown(manifest: dict[str, Any]) -> str:
     lines += ["", "Kept / discarded per relation and noun pair (first noun down, second noun across):", ""]
     for r in vocab.spatial_relations:
         table = c["formations_per_relation_and_noun_pair"][r]
-        lines += [f"*{r}*", "", "| first \\ second | " + " | ".join(vocab.nouns) + " |", "|---" * (len(vocab.nouns) + 1) + "|"]
+        lines += [
+            f"*{r}*",
+            "",
+            "| first \\ second | " + " | ".join(vocab.nouns) + " |",
+            "|---" * (len(vocab.nouns) + 1) + "|",
+        ]
         for a in vocab.nouns:
             cells = []
             for b in vocab.nouns:
@@ -363,6 +370,6 @@ def counts_markdown(manifest: dict[str, Any]) -> str:
     lines += [
         f"Scenes: {c['scenes']} ({c['canonical_scenes']} canonical with {c['canonical_pairs']} pairs; "
         f"{c['scene_pairs']} pairs in all). Queries: {c['queries']} ({c['canonical_queries']} on the canonical "
-        f"scenes; {c['queries_no_such_object']} answered \"no such object\").",
+        f'scenes; {c["queries_no_such_object"]} answered "no such object").',
     ]
     return "\n".join(lines) + "\n"

@@ -187,7 +187,11 @@ def _cup_handle(s: ObjectSpec, attrs: str) -> list[str]:
     z_lo = -s.height_m / 2 + s.base_m + 0.25 * (s.height_m - s.base_m)
     z_hi = -s.height_m / 2 + s.base_m + 0.8 * (s.height_m - s.base_m)
     if s.round_section:
-        segs = [((0, y_wall, z_hi), (0, y_out, z_hi)), ((0, y_out, z_hi), (0, y_out, z_lo)), ((0, y_out, z_lo), (0, y_wall, z_lo))]
+        segs = [
+            ((0, y_wall, z_hi), (0, y_out, z_hi)),
+            ((0, y_out, z_hi), (0, y_out, z_lo)),
+            ((0, y_out, z_lo), (0, y_wall, z_lo)),
+        ]
         return [
             f'<geom name="{n}_h{k}" type="capsule" size="{_f(r)}" fromto="{_f(*p0, *p1)}" {attrs}/>'
             for k, (p0, p1) in enumerate(segs)
