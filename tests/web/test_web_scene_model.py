@@ -78,7 +78,7 @@ def test_web_tables_follow_co_occurrence() -> None:
     assert triple[NOUNS.index("cup"), 0, ball] < -2.0 < triple[NOUNS.index("cup"), 0, NOUNS.index("box")]
     # chance level for a relation is a noun's share among the training objects: lateral relations, which
     # physics does not filter, carry no preference
-    lat_first, lat_second = web.relation_tables("lateral")
+    lat_first, _ = web.relation_tables("lateral")
     np.testing.assert_allclose(lat_first[:, :2], 0.0, atol=0.05)
 
 
