@@ -48,10 +48,9 @@ def draw_scene_web(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    pos = {}
-    for oid in interpretation.object_ids:
-        x, y, z = (float(v) for v in positions_xyz[oid])
-        pos[oid] = (-y, x + 1.5 * max(z, 0.0))
+    xyz = {oid: [float(v) for v in positions_xyz[oid]] for oid in interpretation.object_ids}
+    floor = min(p[2] for p in xyz.values())
+    pos = {oid: (-y, x + 1.5 * (z - floor)) for oid, (x, y, z) in xyz.items()}
     fig, ax = plt.subplots(figsize=(9, 7), dpi=100)
     found = set(answer.objects) if answer is not None else set()
     for r in interpretation.relations:

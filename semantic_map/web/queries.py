@@ -32,7 +32,17 @@ from ..vocabulary import load_tabletop_vocabulary
 from .interpret import SceneInterpretation
 from .scene_model import HybridMRF
 
-__all__ = ["Match", "QueryAnswer", "QueryEngine", "WebQuery"]
+__all__ = ["RELATION_TEXT", "Match", "QueryAnswer", "QueryEngine", "WebQuery"]
+
+#: How an answer names a relation.
+RELATION_TEXT = {
+    "on": "on",
+    "below": "below",
+    "left": "on the left of",
+    "right": "on the right of",
+    "in_front_of": "in front of",
+    "behind": "behind",
+}
 
 
 @dataclass(frozen=True)
@@ -95,7 +105,7 @@ class QueryAnswer:
         """Human-readable answer, e.g. ``cup 47 (0.93): on the right of box 12`` or ``No such object``."""
         if self.no_such_object:
             return "No such object"
-        rel = self.query.relation.replace("_", " ")
+        rel = RELATION_TEXT.get(self.query.relation, self.query.relation)
         lines = []
         for oid in self.objects:
             if self.query.asked == "first":
