@@ -8,10 +8,29 @@ from semantic_map.tabletop_data import load_tabletop_dataset
 from semantic_map.web import TabletopWebModel, QueryEngine, parse_query
 
 ds = load_tabletop_dataset()
-model = TabletopWebModel.from_dataset(ds)
+model = TabletopWebModel.from_dataset(ds)                # trains on the 45 training objects + formations
 interp = model.interpret(ds.scenes[0])                   # nouns, adjectives, relations with beliefs
 answer = QueryEngine().answer(interp, parse_query("Cup that is on another object?"), model.mrf)
 ```
+
+Reconstruction choices (the paper leaves them open; each is a named parameter, defaults chosen on the
+committed dataset and development seeds < 1000):
+
+- prototypes keep the paper's thresholds (mu 0.1 / -0.1, sigma2 0.055). Entity and effect features are
+  normalised so that mean -/+ 2 sd maps onto [-1, 1], clipped there (``FeatureScaler("two_sigma", clip=1)``);
+  spatial features min-max onto [-1, 1]. Absolute position is left out of noun, adjective and relation
+  prototypes (``exclude_position``); relation prototypes use the projective block (``spatial_blocks``),
+  read '+'/'-' one-sided (``one_sided``) and need a tighter spread for a '0' (``sigma2_zero=0.03``).
+- unaries are calibrated probabilities: a 1-D logistic of distance per concept, fitted on out-of-fold
+  distances (``calibration_folds=5``); a formation calibrates only the relations its label decides
+  (``formation_negatives="exclusive"``). Exclusive concepts combine as products of binary evidences.
+- clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
+  being a noun's share among the training objects (``relation_reference="objects"``), kept only where
+  the count departs from chance by 3 Poisson sd (``significance_z=3``); "neither" carries no clique.
+  One extra clique per pair penalises "no relation on any axis" (``relation_presence``).
+- loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
+  marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
+  the decided ones (``QueryEngine(decision="map")``).
 """
 
 from .calibration import ConceptDetector, LogisticCalibrator

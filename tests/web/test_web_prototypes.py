@@ -138,3 +138,56 @@ def test_one_sided_distance_does_not_penalise_beyond_the_mean() -> None:
     assert one.distances(short)[0, 0] == pytest.approx(two.distances(short)[0, 0])
     off = np.array([[0.55, -0.45, 0.5]])  # '0' dimensions stay two-sided
     assert one.distances(off)[0, 0] == pytest.approx(two.distances(off)[0, 0]) and one.distances(off)[0, 0] > 0.2
+
+
+def test_two_sigma_normalisation_and_clipping() -> None:
+    rng = np.random.default_rng(5)
+    x = rng.normal(3.0, 0.5, size=(400, 2))
+    s = FeatureScaler("two_sigma", clip=1.0).fit(x)
+    np.testing.assert_allclose(s.centre_, x.mean(axis=0))
+    np.testing.assert_allclose(s.scale_, 2 * x.std(axis=0))
+    z = s.transform(np.array([[x[:, 0].mean() + 2 * x[:, 0].std(), 100.0]]))
+    np.testing.assert_allclose(z, [[1.0, 1.0]], atol=1e-12)  # +2 sigma -> 1; far outliers clipped at 1
+    assert np.abs(FeatureScaler("two_sigma", clip=None).fit(x).transform([[100.0, 3.0]])[0, 0]) > 50
+
+
+def test_sigma2_zero_tightens_only_the_zero_symbol() -> None:
+    rng = np.random.default_rng(6)
+    x = np.stack([rng.uniform(-0.35, 0.35, 2000), 0.6 + rng.uniform(-0.35, 0.35, 2000)], axis=1)  # var ~0.04
+    member = np.ones((2000, 1), dtype=bool)
+    assert PrototypeSet().fit(x, member, ["c"]).prototype("c").symbols == "0+"
+    assert PrototypeSet(sigma2_zero=0.03).fit(x, member, ["c"]).prototype("c").symbols == "*+"
+
+
+def test_block_balanced_distance() -> None:
+    x = np.zeros((3, 4))  # prototype mean 0, every dimension relevant
+    ps = PrototypeSet(blocks=[[0], [1, 2, 3]]).fit(x, np.ones((3, 1), dtype=bool), ["c"])
+    q = np.array([[1.0, 2.0, 2.0, 2.0]])
+    # block means of squares: 1 and 4; their mean 2.5 (not (1 + 12) / 4 as one block)
+    assert ps.distances(q)[0, 0] == pytest.approx(np.sqrt(2.5))
+    assert PrototypeSet().fit(x, np.ones((3, 1), dtype=bool), ["c"]).distances(q)[0, 0] == pytest.approx(
+        np.sqrt(13 / 4)
+    )
+
+
+def test_calibration_ignores_unknown_memberships() -> None:
+    rng = np.random.default_rng(7)
+    d = rng.uniform(0, 1, size=(200, 1))
+    y = d < 0.4
+    known = np.ones_like(y)
+    known[150:] = False
+    noisy = y.copy()
+    noisy[150:] = ~noisy[150:]  # wrong labels, but marked unknown
+    a = LogisticCalibrator().fit(d, noisy, known)
+    b = LogisticCalibrator().fit(d[:150], y[:150])
+    assert a.coef_[0] == pytest.approx(b.coef_[0]) and a.intercept_[0] == pytest.approx(b.intercept_[0])
+
+
+def test_shared_calibration_keeps_the_order_of_distances() -> None:
+    rng = np.random.default_rng(8)
+    d = rng.uniform(0, 1, size=(300, 3))
+    y = d < np.array([0.2, 0.5, 0.8])
+    cal = LogisticCalibrator(shared=True).fit(d, y)
+    assert np.ptp(cal.coef_) == 0 and np.ptp(cal.intercept_) == 0
+    q = rng.uniform(0, 1, size=(20, 3))
+    np.testing.assert_array_equal(cal.proba(q).argmax(axis=1), q.argmin(axis=1))

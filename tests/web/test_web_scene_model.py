@@ -241,3 +241,21 @@ def test_bad_inputs_named() -> None:
         ConceptWeb().relation_tables("vertical")
     with pytest.raises(InputError, match="unknown noun 'dog'"):
         ConceptWeb().fit([TrainingObject("dog", ADJ["box"])], [TrainingFormation("box", "on", "box")])
+
+
+def test_probability_decision_needs_a_confident_clique() -> None:
+    mrf, interp = scene_for_queries()
+    q = parse_query("Cup that is on another object?")
+    assert QueryEngine(decision="probability", threshold=0.5).answer(interp, q, mrf).objects == (100,)  # type: ignore[arg-type]
+    assert QueryEngine(decision="probability", threshold=0.999).answer(interp, q, mrf).no_such_object  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="decision"):
+        QueryEngine(decision="vote")
+
+
+def test_a_formation_label_says_nothing_about_the_other_horizontal_axis() -> None:
+    from semantic_map.web.evidence import ConceptDetectors
+
+    det = ConceptDetectors()
+    assert det._known("left", "right") and det._known("left", "on") and det._known("on", "behind")
+    assert not det._known("left", "in_front_of") and not det._known("behind", "right")
+    assert ConceptDetectors(formation_negatives="all")._known("left", "in_front_of")
