@@ -27,14 +27,19 @@ from semantic_map.sim.tabletop.trials import TrialConfig, home_placement, measur
 from semantic_map.sim.tabletop.world import TabletopWorld
 from semantic_map.vocabulary import load_tabletop_vocabulary
 
+CPU_MS: list[float] = []  # process CPU time of the last _median_ms call (all threads), for loaded machines
+
 
 def _median_ms(fn: Callable[[], object], repeats: int) -> float:
+    """Median wall time (ms); the median process CPU time goes to CPU_MS (other jobs inflate wall time)."""
     fn()  # warm up
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    CPU_MS.append(1000 * statistics.median(cpu))
     return 1000 * statistics.median(times)
 
 
@@ -42,9 +47,12 @@ def bench_perception(repeats: int) -> None:
     cfg = TrialConfig()
     cat = build_catalogue(0)
     print("features of one object from one depth frame (depth -> points -> plane -> DBSCAN -> normals -> 66)")
-    all_ms = []
+    all_ms: list[float] = []
+    all_cpu: list[float] = []
+    render_ms = 0.0
     for noun in load_tabletop_vocabulary().nouns:
-        per = []
+        per: list[float] = []
+        per_cpu: list[float] = []
         for spec in [s for s in cat if s.noun == noun][:3]:
             world = TabletopWorld([home_placement(spec, cfg)], cfg.world)
             world.settle(0.3)
@@ -61,11 +69,17 @@ def bench_perception(repeats: int) -> None:
 
             ms = _median_ms(features, repeats)
             per.append(ms)
+            per_cpu.append(CPU_MS[-1])
         all_ms += per
-        print(f"  {noun:9s} median {statistics.median(per):6.1f} ms  (max {max(per):6.1f} ms)")
+        all_cpu += per_cpu
+        print(
+            f"  {noun:9s} wall median {statistics.median(per):6.1f} ms (max {max(per):6.1f})   "
+            f"cpu median {statistics.median(per_cpu):6.1f} ms (max {max(per_cpu):6.1f})"
+        )
     print(
-        f"  all       median {statistics.median(all_ms):6.1f} ms  max {max(all_ms):6.1f} ms  target <= 50 ms "
-        f"-> ratio {max(all_ms) / 50:.2f}"
+        f"  all       wall median {statistics.median(all_ms):6.1f} ms (max {max(all_ms):6.1f})   "
+        f"cpu median {statistics.median(all_cpu):6.1f} ms (max {max(all_cpu):6.1f});  target <= 50 ms -> "
+        f"ratio of the median {statistics.median(all_ms) / 50:.2f}, of the worst {max(all_ms) / 50:.2f}"
     )
     print(f"  render (depth + segmentation, 640x480): median {render_ms:.1f} ms")
 
@@ -84,7 +98,7 @@ def bench_tasks() -> None:
         for j in range(4):
             run_formation_attempt(rel, j, train, 0)
             n += 1
-    print(f"formation attempt (place, settle 1.5 s, judge, photograph): {(time.perf_counter() - t) / n:.2f} s")
+    print(f"formation attempt (place, settle, judge, photograph if kept): {(time.perf_counter() - t) / n:.2f} s")
     t = time.perf_counter()
     scenes, queries = canonical_scenes(0)
     print(f"canonical scenes: {time.perf_counter() - t:.1f} s for {len(scenes)} scenes, {len(queries)} queries")
@@ -103,12 +117,21 @@ def bench_full(workers: int) -> None:
     )
 
 
+def _load() -> str:
+    try:
+        with open("/proc/loadavg", encoding="ascii") as f:
+            return f.read().split()[0]
+    except OSError:
+        return "?"
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--full", action="store_true", help="also time the whole dataset generation")
     p.add_argument("--workers", type=int, default=2)
     a = p.parse_args()
+    print(f"load average at start: {_load()} (wall times grow with other jobs; CPU times much less)")
     bench_perception(a.repeats)
     bench_tasks()
     if a.full:

@@ -57,6 +57,7 @@ class PerceptionConfig:
     dbscan_min_points: int = 4
     dbscan_voxel_m: float = 0.005  # DBSCAN runs on a cloud downsampled to this voxel size
     voxel_m: float = 0.004  # each segment is downsampled to this voxel size before normals and curvature
+    max_segment_points: int = 1500  # larger segments get proportionally coarser voxels
     min_segment_points: int = 40
     normal_radius_m: float = 0.015
     normal_max_nn: int = 30
@@ -125,8 +126,8 @@ def height_above_plane(
     const = float(n @ T[:3, 3] + plane[3])
     rx, ry = _rays(intrinsics)
     factor = n_opt[0] * rx[None, :] + n_opt[1] * ry[:, None] + n_opt[2]
-    depth = np.asarray(depth_m, dtype=np.float64)
-    return np.where(depth > 0, depth * factor + const, np.nan)
+    depth = np.asarray(depth_m, dtype=np.float32)
+    return np.where(depth > 0, depth * factor.astype(np.float32) + np.float32(const), np.float32(np.nan))
 
 
 def voxel_downsample(points: np.ndarray, voxel_m: float) -> np.ndarray:

@@ -73,6 +73,18 @@ def visual_features(segment: Segment, config: PerceptionConfig | None = None) ->
     )
 
 
+def _capped_voxels(points: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
+    """Voxel-downsample at ``voxel_m``, coarsening (deterministically) until at most ``max_segment_points``."""
+    voxel = cfg.voxel_m
+    p = voxel_downsample(points, voxel)
+    for _ in range(4):
+        if len(p) <= cfg.max_segment_points or voxel <= 0:
+            break
+        voxel *= 1.05 * float(np.sqrt(len(p) / cfg.max_segment_points))
+        p = voxel_downsample(points, voxel)
+    return p
+
+
 @dataclass(frozen=True)
 class FramePerception:
     """What one depth frame yields: the table plane, segments and their visual features."""
@@ -112,7 +124,7 @@ def perceive_frame(
     for label, idx in parts.items():
         if only is not None and label not in only:
             continue
-        p = voxel_downsample(pts[idx], cfg.voxel_m)
+        p = _capped_voxels(pts[idx], cfg)
         if len(p) < 6:
             continue
         n = estimate_normals(p, cam, cfg)

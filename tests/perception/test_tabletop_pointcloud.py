@@ -47,7 +47,7 @@ def test_height_above_plane_matches_explicit_points() -> None:
     plane = np.array([0.0, 0.0, 1.0, -0.2])
     h = height_above_plane(depth, K, T_DOWN, plane)
     pts, flat = depth_to_points(depth, K, T_DOWN)
-    assert np.allclose(h.ravel()[flat], pts @ plane[:3] + plane[3])
+    assert np.allclose(h.ravel()[flat], pts @ plane[:3] + plane[3], atol=1e-6)  # float32: sub-micron
 
 
 def _table_with_box() -> tuple[np.ndarray, np.ndarray]:
