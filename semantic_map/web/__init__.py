@@ -17,7 +17,8 @@ Reconstruction choices (the paper leaves them open; each is a named parameter, d
 committed dataset and development seeds < 1000):
 
 - prototypes keep the paper's thresholds (mu 0.1 / -0.1, sigma2 0.055). Entity and effect features are
-  normalised so that mean -/+ 2 sd maps onto [-1, 1], clipped there (``FeatureScaler("two_sigma", clip=1)``);
+  normalised so that mean -/+ 2 sd maps onto [-1, 1] and winsorised at -/+ 1.5 sd
+  (``FeatureScaler("two_sigma", clip=0.75)``);
   spatial features min-max onto [-1, 1]. Absolute position is left out of noun, adjective and relation
   prototypes (``exclude_position``); relation prototypes use the projective block (``spatial_blocks``),
   read '+'/'-' one-sided (``one_sided``) and need a tighter spread for a '0' (``sigma2_zero=0.03``).

@@ -52,13 +52,15 @@ IntArray = npt.NDArray[np.intp]
 
 #: Per-family detector options of the reconstruction over the paper's thresholds (mu 0.1 / -0.1, sigma2
 #: 0.055, kept everywhere). Entity and effect features: each dimension's mean -/+ 2 standard deviations map
-#: onto [-1, 1] and values beyond are clipped (robust to the near-constant dimensions that a min-max range
-#: turns into outliers). Spatial features: min-max onto [-1, 1]; '+'/'-' read one-sided ("at least this
+#: onto [-1, 1], and values are winsorised at -/+ 1.5 standard deviations (clip 0.75): an object measured
+#: in a cluttered scene (occluded, stacked, its segment clipped) has a few wild dimensions, which would
+#: otherwise decide its distances; a min-max range is worse still, as near-constant training dimensions
+#: turn every new value into an outlier. Spatial features: min-max onto [-1, 1]; '+'/'-' read one-sided ("at least this
 #: far to the left"); a '0' needs a variance <= 0.03 (a loosely spread cross-axis offset is no requirement).
 FAMILY_DEFAULTS: dict[str, dict[str, Any]] = {
-    "nouns": {"normalisation": "two_sigma", "clip": 1.0},
-    "adjectives": {"normalisation": "two_sigma", "clip": 1.0},
-    "verbs": {"normalisation": "two_sigma", "clip": 1.0},
+    "nouns": {"normalisation": "two_sigma", "clip": 0.75},
+    "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
+    "verbs": {"normalisation": "two_sigma", "clip": 0.75},
     "relations": {"normalisation": "minmax", "clip": 2.0, "one_sided": True, "sigma2_zero": 0.03},
 }
 
