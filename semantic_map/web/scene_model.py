@@ -91,6 +91,8 @@ class HybridMRF:
     relation_weight : scale of the relation clique log-potentials (default 1.0).
     relation_presence : add per pair the clique over its three axis variables that penalises "no relation
         on any axis" (:meth:`ConceptWeb.relation_presence_table`; default True).
+    drop_flat_cliques : leave out cliques whose table is constant (every entry pruned to 0 by the web's
+        significance test): they send uniform messages, so no belief changes, only the work (default True).
     method, damping, tol, max_iter : loopy BP options (defaults sum-product, 0.5, 1e-6, 100).
     """
 
@@ -101,6 +103,7 @@ class HybridMRF:
         web_weight: float = 1.0,
         relation_weight: float = 1.0,
         relation_presence: bool = True,
+        drop_flat_cliques: bool = True,
         method: Method | str = Method.SUM_PRODUCT,
         damping: float = 0.5,
         tol: float = 1e-6,
@@ -111,6 +114,7 @@ class HybridMRF:
         self.web_weight = float(web_weight)
         self.relation_weight = float(relation_weight)
         self.relation_presence = bool(relation_presence)
+        self.drop_flat_cliques = bool(drop_flat_cliques)
         self.bp = LoopyBP(method=method, damping=damping, tol=tol, max_iter=max_iter)
 
     def build(self, unaries: SceneUnaries, web: ConceptWeb | None) -> SceneGraph:
@@ -150,26 +154,32 @@ class HybridMRF:
     ) -> None:
         n = len(noun_var)
         tables = web.clique_tables()
+
+        def add(variables: IntArray, table: FloatArray, name: str) -> None:
+            if self.drop_flat_cliques and np.ptp(table) == 0.0:
+                return  # a constant clique sends uniform messages: leaving it out changes no belief
+            g.add_factors(variables, table, name)
+
         for k in range(adjective_var.shape[1]):
             table = self.web_weight * tables.noun_adjective[k]
-            g.add_factors(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
+            add(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
         if (verb_var >= 0).any():
             nv = self.web_weight * tables.noun_verb
-            for iv in np.flatnonzero(verb_var >= 0):
-                g.add_factor([int(noun_var[iv]), int(verb_var[iv])], nv, f"N{iv}-V{iv}")
+            have = np.flatnonzero(verb_var >= 0)
+            add(np.stack([noun_var[have], verb_var[have]], axis=1), nv, "N-V")
         iu = np.triu_indices(n, 1)
         for axis, rv in relation_var.items():
             r, ni, nj = rv[iu], noun_var[iu[0]], noun_var[iu[1]]
             if self.relation_clique is RelationClique.TRIPLE:
                 triple = self.relation_weight * tables.relation_triple[axis]
-                g.add_factors(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")
+                add(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")
             else:
                 first, second = tables.relation_pair[axis]
-                g.add_factors(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
-                g.add_factors(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
+                add(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
+                add(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
         if self.relation_presence and n > 1:
             trio = np.stack([relation_var[axis][iu] for axis in AXES], axis=1)
-            g.add_factors(trio, self.relation_weight * tables.relation_presence, "R.vertical-R.lateral-R.depth")
+            add(trio, self.relation_weight * tables.relation_presence, "R.vertical-R.lateral-R.depth")
 
     def run(
         self,
