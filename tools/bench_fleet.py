@@ -8,9 +8,11 @@ driven slowly (0.3 m/s, 150 s) with detections at 30 Hz and TF at 100 Hz — abo
 22 000 messages a bag, about 2 s of CPU per replay on this kind of machine. One bag is written (mcap) and
 copied ``--bags`` times into a temporary folder (``--keep DIR`` keeps them there).
 
-Per worker count: a LocalCluster (127.0.0.1, one thread per worker process) is started, warmed up (one
-replay per worker, so imports are not timed), then ``replay_many`` writes each bag's map JSON and PNG,
-as ``replay-batch`` does, ``--repeats`` times; reported are the medians of the batch wall time (first
+Per worker count a LocalCluster (127.0.0.1, one thread per worker process) is started and warmed up (one
+replay per worker, so imports are not timed); then, ``--repeats`` rounds, each running one batch per
+worker count (``replay_many`` writing each bag's map JSON and PNG, as ``replay-batch`` does) and
+measuring what two plain processes get from the machine at that moment (the ceiling: 2.0 on two idle
+cores; other processes on a shared machine lower it). Reported are the medians of the batch wall time (first
 task submitted to last result in), the bags per minute, the summed wall and CPU time of the tasks (CPU
 over ``workers * batch wall`` is the share of the worker slots spent computing: well below 100 % means
 the workers waited for a core, i.e. other processes had it), and the cluster start-up. ``speed-up`` =
@@ -81,39 +83,84 @@ def scheduler_overhead_ms(client: Any, n: int) -> float:
     return 1000.0 * (time.perf_counter() - start) / n
 
 
-def run(workers: int, bags: list[Path], repeats: int, out_root: Path, noop: int) -> dict[str, Any]:
+def _burn(n: int) -> int:
+    total = 0
+    for i in range(n):
+        total += i * i
+    return total
+
+
+def parallel_ceiling(n: int = 4_000_000) -> float:
+    """What this machine gives two plain processes right now: time of two pure-Python loops one after the
+    other in this process over their time in two processes at once (2.0 on two idle cores)."""
+    import multiprocessing as mp
+
+    start = time.perf_counter()
+    _burn(n)
+    _burn(n)
+    sequential = time.perf_counter() - start
+    with mp.get_context("spawn").Pool(2) as pool:
+        pool.map(_burn, [10, 10])  # start both processes first
+        start = time.perf_counter()
+        pool.map(_burn, [n, n], chunksize=1)
+        parallel = time.perf_counter() - start
+    return sequential / parallel
+
+
+def _batch(client: Any, bags: list[Path], out: Path) -> dict[str, float]:
+    from semantic_map.fleet import replay_many
+
+    report = replay_many(bags, client, out_dir=out, label_map=LABEL_MAP)
+    assert not report.failed, [r.error for r in report.failed]
+    assert len({r.map_sha256 for r in report.results}) == 1, "copies of one bag give one map"
+    shutil.rmtree(out)
+    return {"wall": report.wall_s, "task": sum(r.wall_s or 0.0 for r in report.results),
+            "cpu": sum(r.cpu_s or 0.0 for r in report.results)}  # fmt: skip
+
+
+def run(worker_counts: list[int], bags: list[Path], repeats: int, out_root: Path, noop: int) -> list[dict[str, Any]]:
+    """Round-robin: in each round one batch per worker count, then the machine's ceiling, so every
+    configuration sees the same background load; medians over the rounds."""
+    from contextlib import ExitStack
+
     from semantic_map.fleet import batch_client, replay_many
 
-    t0 = time.perf_counter()
-    with batch_client(workers=workers) as client:
-        startup_s = time.perf_counter() - t0
-        replay_many(bags[:workers], client, label_map=LABEL_MAP)  # warm-up: imports, model load
-        walls, busy, cpu, hashes = [], [], [], set()
+    with ExitStack() as stack:
+        clients, startup = {}, {}
+        for w in worker_counts:
+            t0 = time.perf_counter()
+            clients[w] = stack.enter_context(batch_client(workers=w))
+            startup[w] = time.perf_counter() - t0
+            replay_many(bags[:w], clients[w], label_map=LABEL_MAP)  # warm-up: imports, model load
+        runs: dict[int, list[dict[str, float]]] = {w: [] for w in worker_counts}
+        ceilings = []
         for k in range(repeats):
-            out = out_root / f"w{workers}_r{k}"
-            report = replay_many(bags, client, out_dir=out, label_map=LABEL_MAP)
-            assert not report.failed, [r.error for r in report.failed]
-            walls.append(report.wall_s)
-            busy.append(sum(r.wall_s or 0.0 for r in report.results))
-            cpu.append(sum(r.cpu_s or 0.0 for r in report.results))
-            hashes |= {r.map_sha256 for r in report.results}
-            shutil.rmtree(out)
-        overhead_ms = scheduler_overhead_ms(client, noop) if noop else float("nan")
-    wall = statistics.median(walls)
-    task_s = statistics.median(busy)
-    cpu_s = statistics.median(cpu)
-    return {
-        "workers": workers, "wall_s": wall, "walls": walls, "bags_per_min": 60.0 * len(bags) / wall,
-        "task_s": task_s, "cpu_s": cpu_s, "cpu_share": cpu_s / (workers * wall),
-        "idle_per_bag_s": (workers * wall - task_s) / len(bags), "startup_s": startup_s,
-        "noop_ms": overhead_ms, "maps": len(hashes),
-    }  # fmt: skip
+            for w in worker_counts:
+                runs[w].append(_batch(clients[w], bags, out_root / f"w{w}_r{k}"))
+            ceilings.append(parallel_ceiling())
+            print(f"  round {k + 1}: " + ", ".join(f"{w} worker(s) {runs[w][-1]['wall']:.1f} s" for w in worker_counts)
+                  + f"; two plain processes {ceilings[-1]:.2f}x; load {os.getloadavg()[0]:.1f}")  # fmt: skip
+        most = max(worker_counts)
+        overhead_ms = scheduler_overhead_ms(clients[most], noop) if noop else float("nan")
+    rows = []
+    for w in worker_counts:
+        wall = statistics.median(x["wall"] for x in runs[w])
+        task_s = statistics.median(x["task"] for x in runs[w])
+        cpu_s = statistics.median(x["cpu"] for x in runs[w])
+        rows.append({
+            "workers": w, "wall_s": wall, "walls": [x["wall"] for x in runs[w]], "bags_per_min": 60 * len(bags) / wall,
+            "task_s": task_s, "cpu_s": cpu_s, "cpu_share": cpu_s / (w * wall),
+            "idle_per_bag_s": (w * wall - task_s) / len(bags), "startup_s": startup[w],
+            "noop_ms": overhead_ms if w == most else float("nan"), "ceiling": statistics.median(ceilings),
+            "speedups": [runs[1][k]["wall"] / runs[w][k]["wall"] for k in range(repeats)] if 1 in runs else [],
+        })  # fmt: skip
+    return rows
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bags", type=int, default=12, help="bags per batch (default 12)")
-    ap.add_argument("--repeats", type=int, default=3, help="timed batches per worker count (default 3)")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds: timed batches per worker count (default 3)")
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts (default 1 2)")
     ap.add_argument("--noop", type=int, default=200, help="empty tasks for the overhead figure (0: skip)")
     ap.add_argument("--keep", type=Path, metavar="DIR", help="write (or reuse) the bags here")
@@ -125,21 +172,21 @@ def main(argv: list[str] | None = None) -> int:
         size_mb = bags[0].stat().st_size / 1e6
         print(f"{len(bags)} bags of {size_mb:.1f} MB in {folder} ({time.perf_counter() - t:.1f} s to write)")
         print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; CPUs: {os.cpu_count()}")
-        rows = []
-        for w in sorted(set(args.workers)):
-            row = run(w, bags, args.repeats, Path(tmp) / "out", args.noop if w == max(args.workers) else 0)
-            rows.append(row)
-            print(f"workers {w}: {row['bags_per_min']:6.1f} bags/min (batch wall {row['wall_s']:.2f} s, median of "
-                  f"{', '.join(f'{x:.2f}' for x in row['walls'])}); replay wall {row['task_s']:.1f} s, CPU "
-                  f"{row['cpu_s']:.1f} s ({100 * row['cpu_share']:.0f} % of the worker slots); idle per bag "
-                  f"{1000 * row['idle_per_bag_s']:.0f} ms; cluster start {row['startup_s']:.1f} s; "
-                  f"{row['maps']} distinct map")  # fmt: skip
+        rows = run(sorted(set(args.workers)), bags, args.repeats, Path(tmp) / "out", args.noop)
+        for row in rows:
+            print(f"workers {row['workers']}: {row['bags_per_min']:6.1f} bags/min (batch wall {row['wall_s']:.2f} s, "
+                  f"median of {', '.join(f'{x:.2f}' for x in row['walls'])}); replay wall {row['task_s']:.1f} s, "
+                  f"CPU {row['cpu_s']:.1f} s ({100 * row['cpu_share']:.0f} % of the worker slots); idle per bag "
+                  f"{1000 * row['idle_per_bag_s']:.0f} ms; cluster start {row['startup_s']:.1f} s")  # fmt: skip
         print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
         one = next((r for r in rows if r["workers"] == 1), None)
         most = rows[-1]
         if one is not None and most is not one:
-            print(f"speed-up {most['workers']} workers / 1: {most['bags_per_min'] / one['bags_per_min']:.2f} "
-                  "(target >= 1.7)")  # fmt: skip
+            speedup = most["bags_per_min"] / one["bags_per_min"]
+            print(f"speed-up {most['workers']} workers / 1: {speedup:.2f} (target >= 1.7; per round "
+                  f"{', '.join(f'{x:.2f}' for x in most['speedups'])}); two plain processes got "
+                  f"{most['ceiling']:.2f}x meanwhile, so the fleet reached {100 * speedup / most['ceiling']:.0f} % "
+                  "of what the machine gave")  # fmt: skip
         if args.noop:
             print(f"scheduler overhead: {most['noop_ms']:.1f} ms per empty task ({args.noop} tasks on "
                   f"{most['workers']} workers)")  # fmt: skip

@@ -1,6 +1,7 @@
 """The Dask client a batch runs on: the caller's, one connected to ``--scheduler``, or a LocalCluster.
 
-The LocalCluster binds to 127.0.0.1 only (scheduler, nannies and workers; no dashboard), runs ``workers``
+The LocalCluster binds to 127.0.0.1 only (scheduler, nannies, workers and the scheduler's small HTTP
+server, on a free port; no dashboard), runs ``workers``
 worker processes with one thread each (replays are CPU-bound Python: processes, not threads), queues tasks
 on the scheduler (``worker-saturation`` 1.0: a worker holds only the task it runs, so an idle worker
 never waits behind a busy one) and tolerates ``retries`` worker deaths per task (the scheduler's
@@ -122,7 +123,8 @@ def _own_client(
     with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
         cluster = LocalCluster(
             n_workers=n, threads_per_worker=1, processes=True, host=LOOPBACK, dashboard_address=None,
-            scheduler_kwargs={"allowed_failures": retries}, silence_logs=silence_logs,
+            scheduler_kwargs={"allowed_failures": retries, "dashboard_address": f"{LOOPBACK}:0"},
+            silence_logs=silence_logs,
         )  # fmt: skip
     with cluster, Client(cluster) as local:
         yield local

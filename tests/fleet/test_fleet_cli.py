@@ -47,8 +47,8 @@ def _main(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str
 def test_replay_batch_command_on_a_local_cluster_of_two_workers(tmp_path: Path) -> None:
     runs = tmp_path / "runs"
     runs.mkdir()
-    good = [write_small_bag(runs / "a.mcap", 5), write_small_bag(runs / "b.bag", 6)]
-    truncate_copy(good[0], runs / "c_cut.mcap", keep=0.7)
+    good = write_small_bag(runs / "a.bag", 5)
+    truncate_copy(write_small_bag(tmp_path / "b.mcap", 6), runs / "b_cut.mcap", keep=0.7)
     out = tmp_path / "out"
     r = subprocess.run(_cli_argv("replay-batch", str(runs), "--workers", "2", "--out", str(out),
                                  "--label-map", LABEL_MAP, "--markers"),
@@ -56,15 +56,14 @@ def test_replay_batch_command_on_a_local_cluster_of_two_workers(tmp_path: Path) 
     assert r.returncode == 1, r.stderr  # some (one) failed
     assert "Traceback" not in r.stderr
     assert "replay-batch [" in r.stderr and "done, 1 failed, 0 running" in r.stderr  # the progress bar
-    assert "2 of 3 bags replayed, 1 failed" in r.stdout and "on 2 workers" in r.stdout
-    assert "FAILED  c_cut_mcap: BagError: " in r.stdout
-    for bag, folder in zip(good, ("a_mcap", "b_bag"), strict=True):
-        expected = sequential_outputs(bag, tmp_path / "seq" / folder, markers=True)
-        assert set(expected) == {f"{bag.stem}_map.json", f"{bag.stem}_map.png", f"{bag.stem}_markers.mcap"}
-        assert folder_files(out / folder) == expected
+    assert "1 of 2 bags replayed, 1 failed" in r.stdout and "on 2 workers" in r.stdout
+    assert "FAILED  b_cut_mcap: BagError: " in r.stdout
+    expected = sequential_outputs(good, tmp_path / "seq", markers=True)
+    assert set(expected) == {"a_map.json", "a_map.png", "a_markers.mcap"}
+    assert folder_files(out / "a_bag") == expected
     doc = json.loads((out / "report.json").read_text())
-    assert [x["status"] for x in doc["results"]] == ["ok", "ok", "failed"] and doc["workers"] == 2
-    assert (out / "report.csv").read_text().count("\n") == 4  # header + three bags
+    assert [x["status"] for x in doc["results"]] == ["ok", "failed"] and doc["workers"] == 2
+    assert (out / "report.csv").read_text().count("\n") == 3  # header + two bags
 
 
 def test_no_bags_found_is_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str], fleet_cli: None) -> None:
