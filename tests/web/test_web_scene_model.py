@@ -271,3 +271,17 @@ def test_a_formation_label_says_nothing_about_the_other_horizontal_axis() -> Non
     assert det._known("left", "right") and det._known("left", "on") and det._known("on", "behind")
     assert not det._known("left", "in_front_of") and not det._known("behind", "right")
     assert ConceptDetectors(formation_negatives="all")._known("left", "in_front_of")
+
+
+def test_optional_verb_variable_only_where_a_behaviour_was_applied() -> None:
+    u = unaries(["ball", "box"])
+    verb = np.full((2, len(VOC.verbs)), np.nan)
+    verb[0] = 0.0
+    verb[0, VOC.verbs.index("push_left")] = 3.0
+    u = SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb)
+    mrf = HybridMRF()
+    sg = mrf.build(u, synthetic_web())
+    assert sg.verb_var[0] >= 0 and sg.verb_var[1] == -1
+    interp = read_interpretation(sg, mrf.run(sg))
+    assert interp.object(100).verb == "push_left" and interp.object(101).verb is None
+    assert interp.object(100).active[-1] == "push_left"
