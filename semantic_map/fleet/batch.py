@@ -76,7 +76,7 @@ def _write_files(out_dir: Path, folder: str, files: tuple[tuple[str, bytes], ...
 
 
 def replay_many(
-    paths: Iterable[str | os.PathLike[str]],
+    paths: Iterable[str | os.PathLike[str]] | str | os.PathLike[str],
     client: Client | None = None,
     *,
     workers: int | None = None,

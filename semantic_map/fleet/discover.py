@@ -37,11 +37,14 @@ def _walk(folder: Path) -> list[Path]:
     return sorted(found)
 
 
-def find_bags(arguments: Iterable[str | os.PathLike[str]]) -> list[Path]:
-    """The bags named by ``arguments`` (bags or folders to search), in order, without repeats.
+def find_bags(arguments: Iterable[str | os.PathLike[str]] | str | os.PathLike[str]) -> list[Path]:
+    """The bags named by ``arguments`` (bags or folders to search; one path alone is fine), in order,
+    without repeats.
 
     InputError for a path that does not exist, and when no bag is found at all.
     """
+    if isinstance(arguments, str | os.PathLike):
+        arguments = [arguments]
     bags: list[Path] = []
     seen: set[Path] = set()
     searched: list[str] = []

@@ -47,6 +47,7 @@ def test_arguments_keep_their_order_and_repeats_are_dropped(tmp_path: Path) -> N
 def test_a_named_file_is_taken_as_a_bag_whatever_its_suffix(tmp_path: Path) -> None:
     odd = _touch(tmp_path / "run.bin")  # replay decides (and reports) whether it can read it
     assert find_bags([odd]) == [odd]
+    assert find_bags(str(odd)) == [odd] == find_bags(odd)  # one path alone, not its characters
 
 
 def test_missing_path_and_no_bags_are_input_errors(tmp_path: Path) -> None:
