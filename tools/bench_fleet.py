@@ -19,7 +19,8 @@ the workers waited for a core, i.e. other processes had it), and the cluster sta
 bags/min on the most workers over bags/min on one (target >= 1.7 on 2 cores). Scheduler overhead per
 task: ``--noop`` empty tasks through the same submission loop (start events, progress, as_completed) on
 the largest cluster, wall time / tasks; and per bag, ``workers * wall - sum(task wall)`` / bags (time a
-worker slot was not replaying). The load average is printed too: other processes lower the speed-up.
+worker slot was not replaying). The load average is printed too: other processes lower the speed-up, so
+the speed-up is also given over the quiet rounds alone (the two plain processes ran >= 1.8x).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 LABEL_MAP = "vocabulary"
+QUIET_CEILING = 1.8  # a round counts as quiet when two plain processes ran at least this much faster than one
 
 
 def make_bags(folder: Path, n: int, seed: int = 0) -> list[Path]:
@@ -152,6 +154,7 @@ def run(worker_counts: list[int], bags: list[Path], repeats: int, out_root: Path
             "task_s": task_s, "cpu_s": cpu_s, "cpu_share": cpu_s / (w * wall),
             "idle_per_bag_s": (w * wall - task_s) / len(bags), "startup_s": startup[w],
             "noop_ms": overhead_ms if w == most else float("nan"), "ceiling": statistics.median(ceilings),
+            "ceilings": ceilings,
             "speedups": [runs[1][k]["wall"] / runs[w][k]["wall"] for k in range(repeats)] if 1 in runs else [],
         })  # fmt: skip
     return rows
@@ -187,6 +190,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"{', '.join(f'{x:.2f}' for x in most['speedups'])}); two plain processes got "
                   f"{most['ceiling']:.2f}x meanwhile, so the fleet reached {100 * speedup / most['ceiling']:.0f} % "
                   "of what the machine gave")  # fmt: skip
+            quiet = [x for x, c in zip(most["speedups"], most["ceilings"], strict=True) if c >= QUIET_CEILING]
+            if quiet:
+                print(f"speed-up in the {len(quiet)} quiet round(s) (two plain processes >= {QUIET_CEILING}x): "
+                      f"median {statistics.median(quiet):.2f} ({', '.join(f'{x:.2f}' for x in quiet)})")  # fmt: skip
+            else:
+                print(f"no quiet round (two plain processes >= {QUIET_CEILING}x): the machine was busy throughout")
         if args.noop:
             print(f"scheduler overhead: {most['noop_ms']:.1f} ms per empty task ({args.noop} tasks on "
                   f"{most['workers']} workers)")  # fmt: skip
