@@ -16,7 +16,7 @@ Generate the apartment of --seed (a corridor with doors to offices and kitchens 
 model), drive a robot with an RGB-D camera (640x480, 60 deg) through every room, detect objects and doors
 in depth + segmentation renders, and record Detection3DArray (camera optical frame) and TF
 (map -> odom -> base_link -> camera) into --out (.mcap default; .db3: ROS 2 sqlite3; .bag: ROS 1).
-Replay it with: semantic-map replay run.mcap --label-map vocabulary --min-score 0.5"""
+Replay it with: semantic-map replay run.mcap --label-map vocabulary --min-score 0.6"""
 
 
 def _seed(text: str) -> int:
@@ -56,7 +56,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e = groups["evaluate"].add_parser(
         "apartment", help="simulate, replay and score apartments (rooms typed, fused rooms, group concepts)",
         description="For each seed: simulate the apartment, replay its bag (vocabulary label map, min score "
-        "0.5) and score the map against the truth (see semantic_map.sim.apartment.evaluate).")  # fmt: skip
+        "0.6) and score the map against the truth (see semantic_map.sim.apartment.evaluate).")  # fmt: skip
     e.add_argument("--seeds", type=parse_seeds, required=True, help="seeds, e.g. 0-9 or 3,5,11")
     e.add_argument("--frames", type=int, metavar="K", help="frames per apartment (default: 4 per second of driving)")
     e.add_argument("--small", action="store_true", help="small apartments")

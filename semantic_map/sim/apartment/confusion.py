@@ -1,24 +1,26 @@
 """The detector's confusion model: which object types look alike, and how a label is confused.
 
 ``SIMILAR`` lists sets of object types a detector tells apart poorly (shape and size alike: a mug and a
-drinking glass, a desk and a dining table, a bookcase and a cupboard ...). A detection whose label is
-confused (``SensorParams.confusion_probability``) takes one of the other members of its type's sets,
-uniformly; a type in no set is never confused. A confused detection scores lower: its score is multiplied
-by ``CONFUSED_SCORE_FACTOR`` (detectors are less sure of the wrong class).
+drinking glass, a desk and a dining table, a bookcase and a cupboard ...). Confusions stick to instances
+(:func:`confusion_assignment`): each object whose type has look-alikes is confusable with
+``SensorParams.confusable_probability``, and then always with the same look-alike (drawn uniformly among
+the other members of its type's sets); a type in no set is never confused. A confused detection scores
+lower: its score is multiplied by ``CONFUSED_SCORE_FACTOR`` (detectors are less sure of the wrong class).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 
 from ...vocabulary import load_places_vocabulary
 
-__all__ = ["CONFUSED_SCORE_FACTOR", "SIMILAR", "confuse", "similar_types"]
+__all__ = ["CONFUSED_SCORE_FACTOR", "SIMILAR", "confuse", "confusion_assignment", "similar_types"]
 
-CONFUSED_SCORE_FACTOR = 0.8
+CONFUSED_SCORE_FACTOR = 0.85
 
 SIMILAR: tuple[frozenset[str], ...] = tuple(frozenset(s) for s in (
     {"mug", "drinking_glass"}, {"bottle", "vase", "water_jug"}, {"monitor", "laptop"},
@@ -56,3 +58,21 @@ def confuse(label: str, rng: np.random.Generator) -> str:
     if not options:
         return label
     return options[int(rng.integers(len(options)))]
+
+
+def confusion_assignment(targets: Sequence[Any], confusable_probability: float, seed: int) -> dict[int, str]:
+    """Target index -> the look-alike label its detections may carry, for the confusable objects.
+
+    ``targets`` need ``index``, ``label`` and ``is_door``; one uniform draw per object target (in order) from
+    ``np.random.default_rng([seed, 0xC0F])`` decides, a second one picks the look-alike.
+    """
+    rng = np.random.default_rng([seed, 0xC0F])
+    table = similar_types()
+    out: dict[int, str] = {}
+    for t in targets:
+        if t.is_door:
+            continue
+        u = float(rng.random())
+        if u < confusable_probability and table.get(t.label):
+            out[int(t.index)] = confuse(t.label, rng)
+    return out

@@ -217,15 +217,15 @@ def score_map(
 
 
 # ------------------------------------------------------------------------------------------- runs
-DEFAULT_REPLAY: dict[str, Any] = {"label_map": "vocabulary", "min_score": 0.5}
+DEFAULT_REPLAY: dict[str, Any] = {"label_map": "vocabulary", "min_score": 0.6}
 
 
 def replay_run(bag: str | Path, *, models: Any = None, map_params: Any = None, stats: Any = None,
                progress: bool = False, **replay_options: Any) -> Any:
     """Replay a simulated bag into a SemanticMap through ``semantic_map.ros.replay``, with the options of
-    ``DEFAULT_REPLAY`` (the vocabulary label map; ``min_score`` 0.5, since the detector's false positives
-    score 0.3-0.6) unless ``replay_options`` override them; ``map_params`` (``MapParams``) for the map,
-    ``stats`` (a ``ReplayStats``) to fill."""
+    ``DEFAULT_REPLAY`` (the vocabulary label map; the operating point ``min_score`` 0.6, above most of the
+    detector's false positives, which score 0.3-0.7, see SensorParams) unless ``replay_options`` override
+    them; ``map_params`` (``MapParams``) for the map, ``stats`` (a ``ReplayStats``) to fill."""
     from ...mapping import SemanticMap
     from ...ros import replay
 

@@ -133,17 +133,21 @@ class SensorParams:
     the centre of the box spanned by the ``trim_percent``..``100 - trim_percent`` percentiles of its
     back-projected pixels (at most ``max_points`` of them, drawn at random), in the optical frame, plus a
     Gaussian jitter of ``position_sigma_m`` per axis; so a half-hidden table is placed at its visible half,
-    and a box's estimate sits on its visible faces. Beyond ``max_range_m`` (that estimate's distance) it
-    is not detected.
+    and a box's estimate sits on its visible faces. An object whose nearest visible points (the
+    ``trim_percent`` percentile of the points' distances) lie beyond ``max_range_m`` is not detected.
 
     Score: ``score_min + (score_max - score_min) * (1 - exp(-pixels / score_pixels))`` plus Gaussian noise
     ``score_sigma``, clipped to [0.01, 0.99]: small or barely visible objects score low.
-    Misses: a visible object goes unreported with ``miss_probability``; doors with ``door_miss_probability``.
+    Misses: a visible object goes unreported with probability
+    ``miss_probability_large + (miss_probability - miss_probability_large) * exp(-pixels / score_pixels)``
+    (small segments are missed more often than big ones); doors with ``door_miss_probability``.
     Doors are recognised only in (nearly) full view: the visible points must span at least
     ``door_min_extent`` of the door's width and of its height (a lone jamb or the lower half of a frame is
     no door), so a door's estimate is the centre of its opening.
-    Confusion: with ``confusion_probability`` the label is replaced by a similar type
-    (:mod:`semantic_map.sim.apartment.confusion`).
+    Confusion (:mod:`semantic_map.sim.apartment.confusion`): an object that has look-alike types is
+    *confusable* with ``confusable_probability`` (drawn once per object: a detector's confusions stick to
+    instances and views, they are not coin flips per frame); a confusable object's detections carry one
+    fixed look-alike label with ``confusion_rate`` each, and score lower.
     False positives: Poisson(``false_positives_per_frame``) per frame, a uniformly drawn object type at a
     random depth pixel, scored U(``false_positive_score``).
     Doorway: while the robot's base is within ``doorway_suppression_m`` of a door (that door is then open),
@@ -163,18 +167,20 @@ class SensorParams:
     score_max: float = 0.97
     score_pixels: float = 800.0
     score_sigma: float = 0.04
-    miss_probability: float = 0.1
+    miss_probability: float = 0.15
+    miss_probability_large: float = 0.02
     door_miss_probability: float = 0.05
     door_min_extent: float = 0.8
-    confusion_probability: float = 0.03
-    false_positives_per_frame: float = 0.03
-    false_positive_score: tuple[float, float] = (0.3, 0.6)
-    doorway_suppression_m: float = 1.5
+    confusable_probability: float = 0.05
+    confusion_rate: float = 0.5
+    false_positives_per_frame: float = 0.01
+    false_positive_score: tuple[float, float] = (0.3, 0.7)
+    doorway_suppression_m: float = 1.1
 
     def __post_init__(self) -> None:
         _check_positive(self, ("min_pixels", "max_points", "max_range_m", "score_pixels", "doorway_suppression_m"))
-        _check_probability(self, ("miss_probability", "door_miss_probability", "confusion_probability",
-                                  "door_min_extent"))
+        _check_probability(self, ("miss_probability", "miss_probability_large", "door_miss_probability",
+                                  "confusable_probability", "confusion_rate", "door_min_extent"))
         if not (0.0 <= self.trim_percent < 50.0):
             raise InputError(f"SensorParams.trim_percent must lie in [0, 50), got {self.trim_percent!r}")
         if not (0.0 <= self.score_min <= self.score_max <= 1.0):
@@ -197,7 +203,8 @@ class DriveParams:
     viewpoint_spacing_m: each room is covered by viewpoints about this far apart (at least one); at each
       the robot turns a full circle.
     door_open_radius_m: a door opens when the base comes this close and is closed otherwise (closed doors
-      keep the robot from seeing into rooms it is not in).
+      keep the robot from seeing into rooms it is not in); the path stops 0.96 m from a door in the
+      corridor (half the corridor plus half a wall), so it must exceed that.
     enter_m: the path goes this far straight through each door before it turns (>= doorway suppression).
     """
 
@@ -207,7 +214,7 @@ class DriveParams:
     speed_mps: float = 0.5
     yaw_rate_rps: float = 0.8
     viewpoint_spacing_m: float = 2.6
-    door_open_radius_m: float = 1.5
+    door_open_radius_m: float = 1.1
     enter_m: float = 1.5
 
     def __post_init__(self) -> None:

@@ -5,7 +5,9 @@ order of x) it stops opposite the door, turns to face it, drives straight throug
 (less where furniture stands closer), tours the room's viewpoints, returns to that point and drives out
 the same way. Viewpoints: the room floor is divided into a lattice of about ``viewpoint_spacing_m``
 cells; each lattice point moves to the reachable free cell near it with the most clearance; the tour
-visits them greedily, nearest (by path length) first, and turns a full circle at each. Paths between
+visits them greedily, nearest (by path length) first, and turns a full circle at each. Viewpoints keep
+``door_open_radius_m + VIEW_BEYOND_DOOR_M`` from the door (the detector pauses near open doors); a room
+too crammed for that gets one viewpoint, the reachable cell farthest from its door. Paths between
 points are Dijkstra paths on the occupancy grid, shortened to straight free segments, so the whole path
 keeps ``robot_radius_m + clearance_m`` from every obstacle (checked again when the trajectory is built).
 
@@ -29,6 +31,7 @@ from .params import DriveParams
 __all__ = ["Route", "Trajectory", "plan_route"]
 
 XY = tuple[float, float]
+VIEW_BEYOND_DOOR_M = 0.3  # viewpoints keep this much more than door_open_radius_m from the door
 
 
 @dataclass(frozen=True)
@@ -84,7 +87,7 @@ def _entry(grid: Grid, room: SimRoom, apartment: Apartment, drive: DriveParams) 
     raise SimulationError(f"the robot cannot pass the door of {room.name} (seed {apartment.seed})")
 
 
-def _viewpoints(window: PathWindow, dist: np.ndarray, room: SimRoom, drive: DriveParams) -> list[XY]:
+def _viewpoints(window: PathWindow, dist: np.ndarray, room: SimRoom, door_xy: XY, drive: DriveParams) -> list[XY]:
     x0, y0, x1, y1 = room.bounds_xy
     sp = drive.viewpoint_spacing_m
     nx, ny = max(1, round((x1 - x0) / sp)), max(1, round((y1 - y0) / sp))
@@ -100,6 +103,12 @@ def _viewpoints(window: PathWindow, dist: np.ndarray, room: SimRoom, drive: Driv
     py = g.origin_xy[1] + rr * g.cell_m
     clear = np.minimum(g.clearance_m[rr, cc], 1.0)
     inside = reach & (px > x0) & (px < x1) & (py > y0) & (py < y1)
+    from_door = np.hypot(px - door_xy[0], py - door_xy[1])
+    far = inside & (from_door >= drive.door_open_radius_m + VIEW_BEYOND_DOOR_M)
+    if not far.any():  # a crammed room: the reachable cell farthest from the door
+        k = int(np.argmax(np.where(inside, from_door, -np.inf)))
+        return [(float(px[k]), float(py[k]))] if inside.any() else []
+    inside = far
     out: list[XY] = []
     for i in range(nx):
         for j in range(ny):
@@ -125,7 +134,8 @@ def _room_tour(grid: Grid, apartment: Apartment, room: SimRoom, drive: DrivePara
     x0, y0, x1, y1 = room.bounds_xy
     window = grid.window(x0, y0, x1, y1)
     dist, pred = window.distances(*inside)
-    views = _viewpoints(window, dist, room, drive)
+    door = apartment.doors[room.door]
+    views = _viewpoints(window, dist, room, (door.position[0], door.position[1]), drive)
     pts: list[XY] = [corridor_pt, inside]
     spins: list[int] = []
     here, here_dist, here_pred = inside, dist, pred

@@ -8,13 +8,17 @@ Per frame (every rule and number is a :class:`~semantic_map.sim.apartment.params
    (``CameraParams.depth_noise_at_1m_m * z**2``), into the optical frame; the detection's position is
    the centre of the box spanned by their trimmed percentiles, its size that box, plus a jitter
    (``position_sigma_m``). A partial view shifts the estimate to the visible part;
-3. drop it beyond ``max_range_m``; doors: only in (nearly) full view (``door_min_extent`` of the door's
-   width and height spanned by its points, in the map frame), miss with ``door_miss_probability``,
-   label ``door``;
-   objects: none at all while the robot stands in a doorway (``suppress_objects``), else miss with
-   ``miss_probability``, score from the pixel count, label confused with ``confusion_probability``;
+3. drop it when its nearest points lie beyond ``max_range_m``; doors: only in (nearly) full view
+   (``door_min_extent`` of the door's width and height spanned by its points, in the map frame), miss
+   with ``door_miss_probability``, label ``door``;
+   objects: none at all while the robot stands in a doorway (``suppress_objects``), else miss with a
+   probability falling with the pixel count (``miss_probability`` .. ``miss_probability_large``), score
+   from the pixel count; a confusable object (drawn once per object, ``confusable_probability``) is
+   reported under its fixed look-alike label with ``confusion_rate``;
 4. add Poisson(``false_positives_per_frame``) false positives: a uniformly drawn object type at the
-   back-projected point of a random pixel with a depth return, a low score.
+   back-projected point of a random pixel with a depth return, a low score;
+5. emit the frame's detections by decreasing score, as non-maximum suppression does (so within a frame a
+   map meets the big, clearly seen objects first).
 
 Random draws come from the detector's own generator in a fixed order (targets by index), so a run is
 reproducible bit for bit.
@@ -29,7 +33,7 @@ import numpy as np
 
 from ...vocabulary import load_places_vocabulary
 from .camera import Frame
-from .confusion import CONFUSED_SCORE_FACTOR, confuse
+from .confusion import CONFUSED_SCORE_FACTOR, confusion_assignment
 from .floorplan import SimDoor
 from .params import CameraParams, SensorParams
 from .world import DOOR_LABEL, Target
@@ -71,6 +75,7 @@ class Detector:
         self.camera = camera or CameraParams()
         self.rng = np.random.default_rng([seed, 0xDE7EC7])
         self.object_types = load_places_vocabulary().object_types
+        self.confused_label = confusion_assignment(targets, self.sensor.confusable_probability, seed)
 
     def _score(self, pixels: int) -> float:
         S = self.sensor
@@ -120,21 +125,22 @@ class Detector:
             size = np.maximum(hi - lo, 0.01)
             u_miss = float(rng.random())
             tg = self.targets[int(t)]
-            if float(np.linalg.norm(centre)) > S.max_range_m:
+            if float(np.percentile(np.linalg.norm(pts, axis=1), lo_q)) > S.max_range_m:
                 continue
             if tg.is_door:
                 if u_miss < S.door_miss_probability or not self._door_in_view(int(t), pts, frame):
                     continue
                 label, confused, score = DOOR_LABEL, False, self._score(n)
             else:
-                if suppress_objects or u_miss < S.miss_probability:
+                p_miss = S.miss_probability_large + (S.miss_probability - S.miss_probability_large) * math.exp(
+                    -n / S.score_pixels)
+                if suppress_objects or u_miss < p_miss:
                     continue
                 score = self._score(n)
                 label, confused = tg.label, False
-                if float(rng.random()) < S.confusion_probability:
-                    new = confuse(tg.label, rng)
-                    if new != tg.label:
-                        label, confused, score = new, True, score * CONFUSED_SCORE_FACTOR
+                other = self.confused_label.get(int(t))
+                if other is not None and float(rng.random()) < S.confusion_rate:
+                    label, confused, score = other, True, score * CONFUSED_SCORE_FACTOR
             out.append(SimDetection(label, _vec(centre), _vec(size), _clip_score(score), int(t), confused))
         if not suppress_objects and S.false_positives_per_frame > 0:
             valid = np.flatnonzero(flat_z > 0)
@@ -147,6 +153,7 @@ class Detector:
                 label = self.object_types[int(rng.integers(len(self.object_types)))]
                 score = float(rng.uniform(*S.false_positive_score))
                 out.append(SimDetection(label, _vec(pt), FALSE_POSITIVE_SIZE_M, _clip_score(score), -1))
+        out.sort(key=lambda d: -d.score)  # as a detector's non-maximum suppression emits them
         return out
 
 
