@@ -111,6 +111,10 @@ def replay_many(
     opts = prepare_options(options, replay_options)
     bundle = prepare_models(models)
     out = Path(out_dir) if out_dir is not None else None
+    if out is not None:  # before any cluster starts: an output folder we cannot make is bad input
+        if out.exists() and not out.is_dir():
+            raise InputError(f"--out {str(out)!r} is a file; give a folder for the per-bag outputs and the report")
+        out.mkdir(parents=True, exist_ok=True)
     keep = out is None if keep_maps is None else bool(keep_maps)
     spec = OutputSpec(png=png and out is not None, markers=markers and out is not None)
     batch = new_batch_id()

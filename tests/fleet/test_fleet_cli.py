@@ -102,6 +102,13 @@ def test_bad_options_are_bad_input(args: list[str], why: str, tmp_path: Path, ca
     assert code == 2 and "error: " in err and why in err
 
 
+def test_out_must_be_a_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str], fleet_cli: None) -> None:
+    (tmp_path / "x.mcap").write_bytes(b"never replayed")
+    (tmp_path / "taken").write_text("a file")
+    code, err = _main(["replay-batch", str(tmp_path / "x.mcap"), "--out", str(tmp_path / "taken")], capsys)
+    assert code == 2 and "is a file; give a folder" in err
+
+
 def test_bad_seeds_are_bad_input(capsys: pytest.CaptureFixture[str], fleet_cli: None) -> None:
     code, err = _main(["evaluate", "apartments", "--seeds", "5-2"], capsys)
     assert code == 2 and "invalid seeds '5-2'" in err
