@@ -118,24 +118,23 @@ def train_layers(
     train = [p for p in places if p.split in params.splits]
     if not train:
         raise InputError(f"no places of split {list(params.splits)} to train on (got {len(places)} places)")
+    def layer(kappa: float, prior: float | None, acceptance: float) -> ConceptModel:
+        return ConceptModel(
+            lam=params.lam,
+            delta=params.delta,
+            kappa=kappa,
+            constrained=constrained,
+            occurrence_mode=params.occurrence_mode,
+            prior=prior,
+            acceptance=acceptance,
+        )
+
     Xg, yg = group_exemplars(train, vocab, free_standing=params.free_standing_negatives)
-    concepts = ConceptModel(
-        lam=params.lam,
-        delta=params.delta,
-        kappa=params.kappa,
-        constrained=constrained,
-        occurrence_mode=params.occurrence_mode,
-        prior=params.prior,
-        acceptance=params.acceptance,
-    ).fit(Xg, yg, classes=vocab.concepts, feature_names=vocab.object_types)
+    concepts = layer(params.kappa, params.prior, params.acceptance).fit(
+        Xg, yg, classes=vocab.concepts, feature_names=vocab.object_types
+    )
     Xp, yp = place_exemplars(train, vocab)
-    place_model = ConceptModel(
-        lam=params.lam,
-        delta=params.delta,
-        kappa=params.place_kappa,
-        constrained=constrained,
-        occurrence_mode=params.occurrence_mode,
-        prior=params.place_prior,
-        acceptance=params.place_acceptance,
-    ).fit(Xp, yp, classes=vocab.place_types, feature_names=vocab.concepts)
+    place_model = layer(params.place_kappa, params.place_prior, params.place_acceptance).fit(
+        Xp, yp, classes=vocab.place_types, feature_names=vocab.concepts
+    )
     return concepts, place_model
