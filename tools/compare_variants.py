@@ -1,6 +1,7 @@
 """How many objects each concept-model variant classifies, over datasets of several seeds and thresholds.
 
     python tools/compare_variants.py --seeds 2007 11 12 13 14 15 --kappa 0.05 0.1 0.2 0.3
+    python tools/compare_variants.py --kappa 0.1 --prior 0.5     # a uniform concept prior instead
 
 Per (κ, seed) it generates the 991-object dataset of that seed (seed 2007 is the committed one), trains both
 variants on its train split and prints, for each variant, the objects classified (correct + incorrect: a
@@ -22,6 +23,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, nargs="+", default=[2007, 11, 12, 13, 14, 15])
     parser.add_argument("--kappa", type=float, nargs="+", default=[TrainParams().kappa])
+    parser.add_argument("--prior", type=float, default=None, help="P(c=1) of every concept (default: frequency)")
+    parser.add_argument("--acceptance", type=float, default=TrainParams().acceptance)
     args = parser.parse_args()
     datasets = {seed: [room.place for room in generate_dataset(seed)] for seed in args.seeds}
     print(f"{'kappa':>5} {'seed':>5} | {'D classified':>12} {'D not cl.':>9} {'D mult.':>7} | {'C classified':>12} "
@@ -29,7 +32,8 @@ def main() -> int:
     for kappa in args.kappa:
         total = 0
         for seed, places in datasets.items():
-            report = evaluate_places(places, train_model_set(places, TrainParams(kappa=kappa)))
+            report = evaluate_places(places, train_model_set(places, TrainParams(kappa=kappa, prior=args.prior,
+                                                                              acceptance=args.acceptance)))
             d = report.conceptualization["distinctiveness"]
             c = report.conceptualization["constrained"]
             d_cl = d["correct"] + d["incorrect"]
@@ -38,7 +42,7 @@ def main() -> int:
             total += c_cl - d_cl
             print(f"{kappa:5.2f} {seed:5d} | {d_cl:12d} {d['not_classified']:9d} {d['multiple_acceptable']:7d} | "
                   f"{c_cl:12d} {c['not_classified']:9d} {c['multiple_acceptable']:7d} {share:13.1%} | "
-                  f"{c_cl - d_cl:+7d}")
+                  f"{c_cl - d_cl:+7d}", flush=True)
         print(f"{kappa:5.2f}   all | gap summed over {len(datasets)} seeds: {total:+d}")
     return 0
 
