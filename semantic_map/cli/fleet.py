@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .apartment_sim import parse_seeds
+from .replay import add_replay_options, replay_kwargs
 
 __all__ = ["EXIT_ALL_FAILED", "EXIT_OK", "EXIT_SOME_FAILED", "exit_code", "register"]
 
@@ -75,16 +76,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--out", default=".", metavar="DIR", help="output folder (default: the current folder)")
     p.add_argument("--markers", action="store_true", help="also write each map's MarkerArray bag (.mcap)")
     p.add_argument("--no-png", action="store_true", help="do not draw the top-down PNGs")
-    p.add_argument("--detections", metavar="TOPIC", help="the Detection3DArray topic (default: found by type)")
-    p.add_argument("--label-map", metavar="FILE", default="coco80",
-                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default), coco80-index, "
-                        "vocabulary (as for `replay`)")  # fmt: skip
-    p.add_argument("--min-score", type=float, default=0.0, metavar="S", help="drop detections scoring below S")
-    p.add_argument("--map-frame", default="map", help="the map frame (default map; falls back to odom if absent)")
-    p.add_argument("--base-frame", default="base_link", help="the robot frame of the trajectory")
-    p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
-                   help="how long a detection may wait for its transform (bag time; default 0.5)")
-    p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
+    add_replay_options(p)
     _cluster_options(p)
     p.set_defaults(func=run_replay_batch)
 
@@ -117,9 +109,7 @@ def run_replay_batch(args: argparse.Namespace) -> int:
     out = Path(args.out)
     report = replay_many(
         args.bags, workers=args.workers, scheduler=args.scheduler, out_dir=out, png=not args.no_png,
-        markers=args.markers, retries=args.retries, models=args.models, progress=not args.quiet,
-        detections_topic=args.detections, label_map=args.label_map, min_score=args.min_score,
-        map_frame=args.map_frame, base_frame=args.base_frame, tf_wait_s=args.tf_wait,
+        markers=args.markers, retries=args.retries, progress=not args.quiet, **replay_kwargs(args),
     )  # fmt: skip
     lines = []
     for r in report.results:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["register", "run_replay"]
+__all__ = ["add_replay_options", "register", "replay_kwargs", "run_replay"]
 
 _DESCRIPTION = """\
 Replay a ROS 1 .bag, a ROS 2 bag folder (sqlite3 or mcap) or a bare .db3/.mcap file into a semantic map.
@@ -17,14 +16,8 @@ Without --out/--markers/--png all three are written beside each other in the cur
 after the bag (<name>_map.json, <name>_markers.mcap, <name>_map.png); with any of them, only those."""
 
 
-def register(top: Any, groups: dict[str, Any]) -> None:
-    p = top.add_parser("replay", help="replay a rosbag into a semantic map", description=_DESCRIPTION,
-                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
-    p.add_argument("bag", help="ROS 1 .bag, ROS 2 bag folder, or .db3/.mcap file")
-    p.add_argument("--out", metavar="MAP.json", help="write the JSON map here")
-    p.add_argument("--markers", metavar="OUT.mcap",
-                   help="write a visualization_msgs/MarkerArray bag here (.mcap default; .bag: ROS 1; .db3: sqlite3)")
-    p.add_argument("--png", metavar="MAP.png", help="write a top-down figure here")
+def add_replay_options(p: argparse.ArgumentParser) -> None:
+    """The options of how a bag is read into a map, shared by ``replay`` and ``replay-batch``."""
     p.add_argument("--detections", metavar="TOPIC", help="the Detection3DArray topic (default: found by type)")
     p.add_argument("--label-map", metavar="FILE", default="coco80",
                    help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default; COCO category ids), "
@@ -35,48 +28,42 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
                    help="how long a detection may wait for its transform (bag time; default 0.5)")
     p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
+
+
+def replay_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """The keyword arguments of ``semantic_map.ros.replay`` from the options of ``add_replay_options``."""
+    return {
+        "models": args.models, "detections_topic": args.detections, "label_map": args.label_map,
+        "min_score": args.min_score, "map_frame": args.map_frame, "base_frame": args.base_frame,
+        "tf_wait_s": args.tf_wait,
+    }  # fmt: skip
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    p = top.add_parser("replay", help="replay a rosbag into a semantic map", description=_DESCRIPTION,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("bag", help="ROS 1 .bag, ROS 2 bag folder, or .db3/.mcap file")
+    p.add_argument("--out", metavar="MAP.json", help="write the JSON map here")
+    p.add_argument("--markers", metavar="OUT.mcap",
+                   help="write a visualization_msgs/MarkerArray bag here (.mcap default; .bag: ROS 1; .db3: sqlite3)")
+    p.add_argument("--png", metavar="MAP.png", help="write a top-down figure here")
+    add_replay_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run_replay)
 
 
 def run_replay(args: argparse.Namespace) -> int:
-    from ..ros import ReplayStats, format_summary, map_document, replay
+    from ..ros import ReplayStats, format_summary, replay
+    from ..ros.outputs import ReplayOutputs, default_outputs, write_replay_outputs
     from ..ros.reader import bag_kind
 
     bag = Path(args.bag)
     bag_kind(bag)  # a clear error before anything else
     outs = (args.out, args.markers, args.png)
-    stem = bag.stem if bag.is_file() else bag.name
-    out: Path | None
-    markers: Path | None
-    png: Path | None
-    if not any(outs):
-        out, markers, png = Path(f"{stem}_map.json"), Path(f"{stem}_markers.mcap"), Path(f"{stem}_map.png")
-    else:
-        out, markers, png = (Path(x) if x else None for x in outs)
+    outputs = ReplayOutputs(*(Path(x) if x else None for x in outs)) if any(outs) else default_outputs(bag)
     stats = ReplayStats()
-    smap = replay(
-        bag, models=args.models, stats=stats, progress=not args.quiet, detections_topic=args.detections,
-        label_map=args.label_map, min_score=args.min_score, map_frame=args.map_frame,
-        base_frame=args.base_frame, tf_wait_s=args.tf_wait,
-    )  # fmt: skip
-    doc = map_document(smap)
-    doc["frame"] = stats.map_frame
-    if out is not None:
-        from ..atomic import atomic_write_text
-
-        atomic_write_text(out, json.dumps(doc, indent=1, sort_keys=False) + "\n")
-    if markers is not None:
-        from ..ros.markers import write_marker_bag
-
-        traj = doc.get("trajectory") or []
-        stamp_ns = round(traj[-1][0] * 1e9) if traj else 0
-        write_marker_bag(markers, doc, stamp_ns)
-    if png is not None:
-        from ..viz.topdown import write_topdown_png
-
-        write_topdown_png(doc, png, title=f"{bag.name}: {stats.objects} objects, {stats.groups} groups")
+    smap = replay(bag, stats=stats, progress=not args.quiet, **replay_kwargs(args))
+    written = write_replay_outputs(bag, smap, stats, outputs)
     sys.stdout.write(format_summary(stats) + "\n")
-    written = [str(p) for p in (out, markers, png) if p is not None]
-    sys.stdout.write("wrote " + ", ".join(written) + "\n")
+    sys.stdout.write("wrote " + ", ".join(str(p) for p in written) + "\n")
     return 0

@@ -72,7 +72,9 @@ def find_bags(arguments: Iterable[str | os.PathLike[str]] | str | os.PathLike[st
 
 def output_stem(bag: Path) -> str:
     """The stem ``semantic-map replay`` names its outputs after (``<stem>_map.json`` ...)."""
-    return bag.stem if bag.is_file() else bag.name
+    from ..ros.outputs import bag_stem
+
+    return bag_stem(bag)
 
 
 def _safe(text: str) -> str:

@@ -102,35 +102,12 @@ def announce_start(batch: str, index: int) -> tuple[str | None, int]:
 
 
 def render_outputs(bag: Path, smap: SemanticMap, stats: ReplayStats, outputs: OutputSpec) -> dict[str, bytes]:
-    """The files ``semantic-map replay BAG --out .. [--png ..] [--markers ..]`` writes, as name -> bytes.
+    """The files ``semantic-map replay BAG`` writes (through the same writer), as name -> bytes."""
+    from ..ros.outputs import default_outputs, write_replay_outputs
 
-    Mirrors ``semantic_map.cli.replay.run_replay`` (the map document with the map frame, ``indent=1``
-    JSON, the marker bag stamped at the trajectory's last pose, the PNG titled with the bag name and
-    counts); a test checks the bytes against the ``replay`` command. To be replaced by a call of a shared
-    writer once ``semantic_map.cli.replay`` exposes one (see the fleet report to the lead).
-    """
-    from ..atomic import atomic_write_text
-    from ..ros import map_document
-
-    stem = output_stem(bag)
-    doc = map_document(smap)
-    doc["frame"] = stats.map_frame
-    names = {"map": f"{stem}_map.json", "png": f"{stem}_map.png", "markers": f"{stem}_markers.mcap"}
     with tempfile.TemporaryDirectory(prefix="semantic_map_fleet_") as tmp:
-        folder = Path(tmp)
-        atomic_write_text(folder / names["map"], json.dumps(doc, indent=1, sort_keys=False) + "\n")
-        if outputs.markers:
-            from ..ros.markers import write_marker_bag
-
-            traj = doc.get("trajectory") or []
-            stamp_ns = round(traj[-1][0] * 1e9) if traj else 0
-            write_marker_bag(folder / names["markers"], doc, stamp_ns)
-        if outputs.png:
-            from ..viz.topdown import write_topdown_png
-
-            title = f"{bag.name}: {stats.objects} objects, {stats.groups} groups"
-            write_topdown_png(doc, folder / names["png"], title=title)
-        return {n: (folder / n).read_bytes() for n in names.values() if (folder / n).is_file()}
+        spec = default_outputs(bag, Path(tmp), markers=outputs.markers, png=outputs.png)
+        return {p.name: p.read_bytes() for p in write_replay_outputs(bag, smap, stats, spec)}
 
 
 def _places(map_json: bytes) -> tuple[PlaceSummary, ...]:
