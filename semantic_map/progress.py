@@ -11,7 +11,12 @@ import time
 from types import TracebackType
 from typing import TextIO
 
-__all__ = ["Progress"]
+__all__ = ["Progress", "format_rate"]
+
+
+def format_rate(per_s: float) -> str:
+    """A rate for the bar: whole numbers from 10/s up (with thousands separators), two decimals below."""
+    return f"{per_s:,.0f}" if per_s >= 10 else f"{per_s:.2f}"
 
 
 class Progress:
@@ -68,10 +73,10 @@ class Progress:
             eta = f"{left:5.0f}s left" if left != float("inf") else "  ?s left"
             text = (
                 f"{self.desc} [{'#' * filled}{'.' * (24 - filled)}] {self.count}/{self.total} {self.unit} "
-                f"{rate:,.0f} {self.unit}/s {eta}"
+                f"{format_rate(rate)} {self.unit}/s {eta}"
             )
         else:
-            text = f"{self.desc} {self.count} {self.unit} {rate:,.0f} {self.unit}/s {elapsed:5.1f}s"
+            text = f"{self.desc} {self.count} {self.unit} {format_rate(rate)} {self.unit}/s {elapsed:5.1f}s"
         return f"{text} {self.note}".rstrip()
 
     def _draw(self, now: float, final: bool) -> None:
