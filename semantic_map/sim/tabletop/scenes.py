@@ -20,45 +20,29 @@ another ball in front; (4) the Table III scene — two cups, two balls, a box an
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import replace
 
 import numpy as np
 
 from ...errors import InputError, SimulationError
 from ...tabletop_data import Axis, FrozenMap, Scene, SceneObject, ScenePair
 from .camera import DepthCamera
-from .formations import horizontal_half_extents
-from .mjcf import Placement, quat_wxyz_from_yaw
+from .layout import Layout, SceneConfig, Slot, ball_fits_cup, fits, place_slots
 from .objects import ObjectSpec, adjectives_of
-from .relations import RelationConfig, axis_clearance_ok, true_axes
-from .trials import TrialConfig, look_at_objects, measure_interaction, spatial_vector
+from .relations import axis_clearance_ok, true_axes
+from .trials import look_at_objects, measure_interaction, spatial_vector
 from .world import TabletopWorld
 
-__all__ = ["CANONICAL_SCENES", "SceneConfig", "Slot", "build_scene", "canonical_scene", "random_scene"]
-
-
-@dataclass(frozen=True)
-class SceneConfig:
-    """Layout and acceptance parameters of test scenes (m, s)."""
-
-    row_x_m: tuple[float, ...] = (0.50, 0.69, 0.88)
-    col_y_m: tuple[float, ...] = (0.19, 0.0, -0.19)
-    jitter_m: float = 0.012
-    stack_jitter_m: float = 0.003
-    settle_s: float = 1.5
-    stack_probability: float = 0.35
-    max_attempts: int = 30
-    relations: RelationConfig = field(default_factory=RelationConfig)
-    trial: TrialConfig = field(default_factory=TrialConfig)
-
-
-@dataclass(frozen=True)
-class Slot:
-    """Where a scene object goes: a grid cell (row, col) or on top of the slot with index ``on``."""
-
-    noun: str
-    cell: tuple[int, int] | None = None
-    on: int | None = None
+__all__ = [
+    "CANONICAL_SCENES",
+    "Layout",
+    "SceneConfig",
+    "Slot",
+    "build_scene",
+    "canonical_scene",
+    "random_scene",
+    "realistic_scene_config",
+]
 
 
 # (row 0 is nearest the robot; col 0 is leftmost, i.e. largest y)
@@ -78,48 +62,6 @@ CANONICAL_SCENES: tuple[tuple[Slot, ...], ...] = (
 )
 
 
-def _placements(
-    specs: Sequence[ObjectSpec], slots: Sequence[Slot], rng: np.random.Generator, cfg: SceneConfig
-) -> list[Placement]:
-    wc = cfg.trial.world
-    table = wc.table_height_m + cfg.trial.drop_height_m
-    out: list[Placement | None] = [None] * len(slots)
-    order = sorted(range(len(slots)), key=lambda k: slots[k].on is not None)
-    for k in order:
-        spec, slot = specs[k], slots[k]
-        span = 0.3 if spec.noun == "tool" else np.pi / 4
-        yaw = float(rng.uniform(-span, span))
-        if slot.on is None:
-            if slot.cell is None:
-                raise InputError(f"slot {k} has neither a cell nor a support")
-            r, c = slot.cell
-            x = cfg.row_x_m[r] + float(rng.uniform(-1, 1)) * cfg.jitter_m
-            y = cfg.col_y_m[c] + float(rng.uniform(-1, 1)) * cfg.jitter_m
-            out[k] = Placement(spec, (x, y, table + spec.height_m / 2), quat_wxyz_from_yaw(yaw))
-        else:
-            base = out[slot.on]
-            if base is None:
-                raise InputError(f"slot {k} stands on slot {slot.on}, which stands on another object")
-            jx, jy = rng.uniform(-1, 1, 2) * cfg.stack_jitter_m
-            z = base.pos[2] + base.spec.height_m / 2 + 0.002 + spec.height_m / 2
-            out[k] = Placement(spec, (base.pos[0] + jx, base.pos[1] + jy, z), quat_wxyz_from_yaw(yaw))
-    return [p for p in out if p is not None]
-
-
-def _fits(placements: Sequence[Placement], slots: Sequence[Slot], cfg: SceneConfig) -> bool:
-    """Objects in neighbouring cells must not overlap (footprints with a 1 cm gap)."""
-    for a in range(len(placements)):
-        for b in range(a + 1, len(placements)):
-            if slots[a].on == b or slots[b].on == a:
-                continue
-            pa, pb = placements[a], placements[b]
-            hxa, hya = horizontal_half_extents(pa.spec, 2 * float(np.arcsin(pa.quat_wxyz[3])))
-            hxb, hyb = horizontal_half_extents(pb.spec, 2 * float(np.arcsin(pb.quat_wxyz[3])))
-            if abs(pa.pos[0] - pb.pos[0]) < hxa + hxb + 0.01 and abs(pa.pos[1] - pb.pos[1]) < hya + hyb + 0.01:
-                return False
-    return True
-
-
 def build_scene(
     scene_id: str,
     specs: Sequence[ObjectSpec],
@@ -132,8 +74,8 @@ def build_scene(
     """Settle, check and measure one layout; None when it is not acceptable (see the module docstring)."""
     cfg = config or SceneConfig()
     rng = np.random.default_rng([seed, 0x5C, attempt])
-    placements = _placements(specs, slots, rng, cfg)
-    if not _fits(placements, slots, cfg):
+    placements = place_slots(specs, slots, rng, cfg)
+    if placements is None or not fits(placements, slots, cfg):
         return None
     world = TabletopWorld(placements, cfg.trial.world)
     world.settle(cfg.settle_s)
@@ -146,10 +88,11 @@ def build_scene(
     for k, slot in enumerate(slots):
         if slot.on is not None and true_axes(world, ids[k], ids[slot.on], cfg.relations)[Axis.VERTICAL] != "on":
             return None
-    for a in range(len(ids)):
-        for b in range(a + 1, len(ids)):
-            if not axis_clearance_ok(world, ids[a], ids[b], cfg.relations):
-                return None
+    if cfg.require_clearance:
+        for a in range(len(ids)):
+            for b in range(a + 1, len(ids)):
+                if not axis_clearance_ok(world, ids[a], ids[b], cfg.relations):
+                    return None
     camera = DepthCamera(world, cfg.trial.noise)
     try:
         seen = look_at_objects(camera, rng, cfg.trial, ids)
@@ -212,7 +155,62 @@ def canonical_scene(
     raise SimulationError(f"canonical scene {index}: no acceptable layout in {cfg.max_attempts} attempts")
 
 
-_SUPPORTS = ("box", "cylinder", "plate")
+def realistic_scene_config(base: SceneConfig | None = None) -> SceneConfig:
+    """The realistic regime over ``base`` (default :class:`SceneConfig`): free placement with no clearance
+    redraw, 40 % of objects set against another, footprints only 3 mm apart otherwise, a stack in half the
+    scenes (cups and tools may carry things too), a ball dropped into a cup when one fits (60 %), and depth
+    noise at the Kinect v1's figure (sigma 1.5 mm x depth^2, Khoshelham & Elberink 2012) instead of the
+    quieter default sensor."""
+    cfg = base or SceneConfig()
+    trial = replace(cfg.trial, noise=replace(cfg.trial.noise, noise_std_at_1m_m=0.0015))
+    return replace(
+        cfg,
+        layout=Layout.FREE,
+        min_gap_m=0.003,
+        touch_probability=0.4,
+        inside_probability=0.6,
+        stack_probability=0.5,
+        support_nouns=("box", "cylinder", "plate", "cup", "tool"),
+        require_clearance=False,
+        trial=trial,
+    )
+
+
+def _stack_slots(specs: Sequence[ObjectSpec], slots: list[Slot], rng: np.random.Generator, cfg: SceneConfig) -> None:
+    """Put one object on a flat-topped support (in place)."""
+    supports = [
+        k
+        for k, s in enumerate(specs)
+        if s.noun in cfg.support_nouns and (s.noun == "plate" or s.min_extent_m >= cfg.min_support_extent_m)
+    ]
+    tops = [k for k, s in enumerate(specs) if s.noun != "plate"]
+    if supports and tops:
+        b = supports[int(rng.integers(len(supports)))]
+        cand = [k for k in tops if k != b]
+        if cand:
+            t = cand[int(rng.integers(len(cand)))]
+            slots[t] = Slot(specs[t].noun, None, b)
+
+
+def _free_slots(specs: Sequence[ObjectSpec], rng: np.random.Generator, cfg: SceneConfig) -> list[Slot]:
+    slots = []
+    for k, s in enumerate(specs):
+        touch = int(rng.integers(k)) if k and rng.random() < cfg.touch_probability else None
+        slots.append(Slot(s.noun, free=True, touch=touch))
+    if rng.random() < cfg.stack_probability:
+        _stack_slots(specs, slots, rng, cfg)
+    if rng.random() < cfg.inside_probability:
+        busy = {k for k, sl in enumerate(slots) if sl.on is not None} | {sl.on for sl in slots if sl.on is not None}
+        pairs = [
+            (b, c)
+            for b in range(len(specs))
+            for c in range(len(specs))
+            if b not in busy and c not in busy and ball_fits_cup(specs[b], specs[c], cfg)
+        ]
+        if pairs:
+            b, c = pairs[int(rng.integers(len(pairs)))]
+            slots[b] = Slot(specs[b].noun, inside=c)
+    return slots
 
 
 def random_scene(
@@ -223,35 +221,31 @@ def random_scene(
     max_objects: int = 6,
     config: SceneConfig | None = None,
 ) -> Scene:
-    """A generated scene: random test objects in random cells, sometimes one stacked on a flat-topped one."""
+    """A generated scene: random test objects in random cells (``grid``) or spots (``free``), sometimes one
+    stacked on a flat-topped one, in the free layout sometimes a ball in a cup."""
     cfg = config or SceneConfig()
-    hi = min(max_objects, len(test_objects), len(cfg.row_x_m) * len(cfg.col_y_m))
+    cells = len(cfg.row_x_m) * len(cfg.col_y_m)
+    hi = min(max_objects, len(test_objects), cells if cfg.layout is Layout.GRID else len(test_objects))
     if not 2 <= min_objects <= hi:
         raise InputError(
             f"objects per scene must satisfy 2 <= min ({min_objects}) <= max ({max_objects}); only {hi} fit "
-            f"({len(test_objects)} test objects, {len(cfg.row_x_m) * len(cfg.col_y_m)} grid cells)"
+            f"({len(test_objects)} test objects, {cells} grid cells)"
         )
     for attempt in range(cfg.max_attempts):
         rng = np.random.default_rng([seed, 0x6E, attempt])
         n = int(rng.integers(min_objects, hi + 1))
         pick = rng.choice(len(test_objects), size=n, replace=False)
         specs = [test_objects[int(k)] for k in pick]
-        cells = rng.choice(len(cfg.row_x_m) * len(cfg.col_y_m), size=n, replace=False)
-        slots = [
-            Slot(s.noun, (int(c) // len(cfg.col_y_m), int(c) % len(cfg.col_y_m)))
-            for s, c in zip(specs, cells, strict=True)
-        ]
-        if rng.random() < cfg.stack_probability:
-            supports = [
-                k for k, s in enumerate(specs) if s.noun == "plate" or (s.noun in _SUPPORTS and s.min_extent_m >= 0.04)
+        if cfg.layout is Layout.FREE:
+            slots = _free_slots(specs, rng, cfg)
+        else:
+            chosen = rng.choice(cells, size=n, replace=False)
+            slots = [
+                Slot(s.noun, (int(c) // len(cfg.col_y_m), int(c) % len(cfg.col_y_m)))
+                for s, c in zip(specs, chosen, strict=True)
             ]
-            tops = [k for k, s in enumerate(specs) if s.noun != "plate"]
-            if supports and tops:
-                b = supports[int(rng.integers(len(supports)))]
-                cand = [k for k in tops if k != b]
-                if cand:
-                    t = cand[int(rng.integers(len(cand)))]
-                    slots[t] = Slot(specs[t].noun, None, b)
+            if rng.random() < cfg.stack_probability:
+                _stack_slots(specs, slots, rng, cfg)
         scene = build_scene(scene_id, specs, slots, seed, attempt, False, cfg)
         if scene is not None:
             return scene
