@@ -24,11 +24,14 @@ committed dataset and development seeds < 1000):
   read '+'/'-' one-sided (``one_sided``) and need a tighter spread for a '0' (``sigma2_zero=0.03``).
 - unaries are calibrated probabilities: a 1-D logistic of distance per concept, fitted on out-of-fold
   distances (``calibration_folds=5``); a formation calibrates only the relations its label decides
-  (``formation_negatives="exclusive"``). Exclusive concepts combine as products of binary evidences.
+  (``formation_negatives="exclusive"``); relations nearly unpenalised (``l2=1e-6``: their training
+  distances are separable). Exclusive concepts combine as products of binary evidences.
 - clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
   being a noun's share among the training objects (``relation_reference="objects"``), kept only where
   the count departs from chance by 3 Poisson sd (``significance_z=3``); "neither" carries no clique.
-  One extra clique per pair penalises "no relation on any axis" (``relation_presence``).
+  One extra clique per pair over its three axis variables penalises "no relation on any axis"
+  (``relation_presence``) and "stacked and beside / behind at once", which no formation ever was
+  (``relation_exclusion``, learned from the joint counts of the states the formations tell).
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
   the decided ones (``QueryEngine(decision="map")``).

@@ -101,6 +101,7 @@ class CliqueTables:
     relation_pair: Mapping[str, tuple[FloatArray, FloatArray]]  # axis -> (N_i, R) (6, 3), (R, N_j) (3, 6)
     relation_triple: Mapping[str, FloatArray]  # axis -> (6, 3, 6)
     relation_presence: FloatArray  # (3, 3, 3) over (vertical, lateral, depth)
+    relation_exclusion: FloatArray  # (3, 3, 3) over (vertical, lateral, depth)
 
 
 class ConceptWeb:
@@ -184,6 +185,14 @@ class ConceptWeb:
         # axis), and how many of those are "neither"
         known_axis = {axis: 0 for axis in AXES}
         neither_axis = {axis: 0 for axis in AXES}
+        # joint (vertical, horizontal) states of the observations that tell both (a stacked formation is
+        # "neither" horizontally; a horizontal formation is not stacked; neither tells the other horizontal axis)
+        vertical_joint = {axis: np.zeros((3, 3)) for axis in ("lateral", "depth")}
+        for _, r, _ in observations:
+            label_axis_r = next(ax for ax, pair in AXES.items() if r in pair)
+            for axis, joint in vertical_joint.items():
+                if label_axis_r in ("vertical", axis):
+                    joint[relation_state("vertical", r), relation_state(axis, r)] += 1
         for a, r, b in observations:
             triple[a, rels[r], b] += 1
             label_axis = next(ax for ax, pair in AXES.items() if r in pair)
@@ -210,6 +219,7 @@ class ConceptWeb:
         self.noun_verb_counts_: FloatArray = nv
         self.relation_triple_counts_: FloatArray = triple  # [first noun, relation, second noun]
         self.axis_triple_counts_: dict[str, FloatArray] = axis_triple  # [first noun, state, second noun]
+        self.vertical_joint_counts_: dict[str, FloatArray] = vertical_joint  # horizontal axis -> [v state, h state]
         return self
 
     @staticmethod
@@ -301,6 +311,25 @@ class ConceptWeb:
         table[2, 2, 2] = self._potential(np.array([float(self.no_relation_count_)]), np.array([expected]))[0]
         return table
 
+    def relation_exclusion_table(self) -> FloatArray:
+        """A (3, 3, 3) clique over the vertical, lateral and depth variables of one pair: at the entries where
+        the pair is stacked (on / below) *and* side by side or one behind the other, the sum over the two
+        horizontal axes of the smoothed log ratio of the training observations in that joint state to the
+        number expected were the axes independent (over the observations that tell both states: stacked and
+        same-axis formations); 0 wherever a state is "neither" (cliques join active concepts only). No
+        formation stands on another *and* beside it, so the web learns that the two exclude each other."""
+        self._check()
+        table = np.zeros((3, 3, 3))
+        for k, axis in enumerate(("lateral", "depth")):
+            joint = self.vertical_joint_counts_[axis]
+            total = max(float(joint.sum()), 1.0)
+            expected = np.outer(joint.sum(axis=1), joint.sum(axis=0)) / total
+            pot = self._potential(joint, expected)
+            pot[2, :] = 0.0
+            pot[:, 2] = 0.0
+            table += pot[:, :, None] if k == 0 else pot[:, None, :]
+        return table
+
     def clique_tables(self) -> CliqueTables:
         """Every table the per-scene hybrid MRF uses, computed once per fit."""
         self._check()
@@ -311,6 +340,7 @@ class ConceptWeb:
                 relation_pair={axis: self.relation_tables(axis) for axis in AXES},
                 relation_triple={axis: self.relation_triple_table(axis) for axis in AXES},
                 relation_presence=self.relation_presence_table(),
+                relation_exclusion=self.relation_exclusion_table(),
             )
         return self._clique_tables
 

@@ -56,12 +56,16 @@ IntArray = npt.NDArray[np.intp]
 #: in a cluttered scene (occluded, stacked, its segment clipped) has a few wild dimensions, which would
 #: otherwise decide its distances; a min-max range is worse still, as near-constant training dimensions
 #: turn every new value into an outlier. Spatial features: min-max onto [-1, 1]; '+'/'-' read one-sided ("at least this
-#: far to the left"); a '0' needs a variance <= 0.03 (a loosely spread cross-axis offset is no requirement).
+#: far to the left"); a '0' needs a variance <= 0.03 (a loosely spread cross-axis offset is no requirement); the
+#: calibration's slope penalty is l2 = 1e-6: members and non-members of a relation are (nearly) separable on the
+#: projective distance, and the default penalty (0.01) flattens the law so far that its 50 % point falls inside the
+#: members ("left" only from 12 cm, when no training non-member stands more than 3 cm aside); nearly unpenalised, the
+#: law steps where the members end and the non-members begin.
 FAMILY_DEFAULTS: dict[str, dict[str, Any]] = {
     "nouns": {"normalisation": "two_sigma", "clip": 0.75},
     "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
     "verbs": {"normalisation": "two_sigma", "clip": 0.75},
-    "relations": {"normalisation": "minmax", "clip": 2.0, "one_sided": True, "sigma2_zero": 0.03},
+    "relations": {"normalisation": "minmax", "clip": 2.0, "one_sided": True, "sigma2_zero": 0.03, "l2": 1e-6},
 }
 
 

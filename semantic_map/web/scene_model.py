@@ -91,6 +91,8 @@ class HybridMRF:
     relation_weight : scale of the relation clique log-potentials (default 1.0).
     relation_presence : add per pair the clique over its three axis variables that penalises "no relation
         on any axis" (:meth:`ConceptWeb.relation_presence_table`; default True).
+    relation_exclusion : add to that clique the learned exclusion of "stacked and beside / behind"
+        (:meth:`ConceptWeb.relation_exclusion_table`; default True).
     drop_flat_cliques : leave out cliques whose table is constant (every entry pruned to 0 by the web's
         significance test): they send uniform messages, so no belief changes, only the work (default True).
     method, damping, tol, max_iter : loopy BP options (defaults sum-product, 0.5, 1e-6, 100).
@@ -103,6 +105,7 @@ class HybridMRF:
         web_weight: float = 1.0,
         relation_weight: float = 1.0,
         relation_presence: bool = True,
+        relation_exclusion: bool = True,
         drop_flat_cliques: bool = True,
         method: Method | str = Method.SUM_PRODUCT,
         damping: float = 0.5,
@@ -114,6 +117,7 @@ class HybridMRF:
         self.web_weight = float(web_weight)
         self.relation_weight = float(relation_weight)
         self.relation_presence = bool(relation_presence)
+        self.relation_exclusion = bool(relation_exclusion)
         self.drop_flat_cliques = bool(drop_flat_cliques)
         self.bp = LoopyBP(method=method, damping=damping, tol=tol, max_iter=max_iter)
 
@@ -177,9 +181,14 @@ class HybridMRF:
                 first, second = tables.relation_pair[axis]
                 add(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
                 add(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
-        if self.relation_presence and n > 1:
+        trio_table = np.zeros((3, 3, 3))
+        if self.relation_presence:
+            trio_table = trio_table + tables.relation_presence
+        if self.relation_exclusion:
+            trio_table = trio_table + tables.relation_exclusion
+        if n > 1 and (self.relation_presence or self.relation_exclusion):
             trio = np.stack([relation_var[axis][iu] for axis in AXES], axis=1)
-            add(trio, self.relation_weight * tables.relation_presence, "R.vertical-R.lateral-R.depth")
+            add(trio, self.relation_weight * trio_table, "R.vertical-R.lateral-R.depth")
 
     def run(
         self,

@@ -56,3 +56,27 @@ def test_ball_seen_on_a_ball_is_dismissed(model_and_dataset: tuple[TabletopWebMo
     assert after.value(first, "vertical", second) == "neither"  # the web dismisses it
     assert after.belief(first, "on", second) < 0.1 < 0.4 < before.belief(first, "on", second)
     assert after.object(first).noun == after.object(second).noun == "ball"  # by overruling the relation
+
+
+def test_stacked_and_beside_at_once_is_resolved_by_the_web(model_and_dataset: tuple[TabletopWebModel, object]) -> None:
+    """A tall object next to a short one: the projective percept says "on" (it is higher) and "left" (it stands
+    aside). The prototypes take both; the web keeps the stronger one only, as no formation stood on another
+    and beside it — and without that learned exclusion it would not."""
+    from semantic_map.web import HybridMRF
+
+    model, ds = model_and_dataset
+    scene = next(s for s in ds.scenes if not any(o.noun == "ball" for o in s.objects))  # type: ignore[attr-defined]
+    u = model.unaries(scene)
+    u.relation["vertical"][0, 1] = np.log([0.55, 0.05, 0.40])  # "0 on 1": more likely than not
+    u.relation["lateral"][0, 1] = np.log([0.90, 0.02, 0.08])  # "0 left of 1": clearly
+    first, second = scene.objects[0].id, scene.objects[1].id  # type: ignore[attr-defined]
+
+    def decide(mrf: HybridMRF, use_web: bool) -> tuple[str, str]:
+        sg = mrf.build(u, model.web if use_web else None)
+        it = read_interpretation(sg, mrf.run(sg))
+        assert it.converged
+        return it.value(first, "vertical", second), it.value(first, "lateral", second)
+
+    assert decide(model.mrf_for(False), False) == ("on", "left")  # the prototypes accept both
+    assert decide(model.mrf, True) == ("neither", "left")  # the web drops the weaker
+    assert decide(HybridMRF(relation_exclusion=False), True) == ("on", "left")  # the mechanism is the exclusion

@@ -105,6 +105,21 @@ def test_relation_presence_penalises_only_the_empty_configuration() -> None:
     np.testing.assert_array_equal(table, 0.0)
 
 
+def test_relation_exclusion_penalises_stacked_and_beside_only() -> None:
+    web = synthetic_web()
+    table = web.relation_exclusion_table()
+    # "on" and "left" never co-occur in a formation although chance expects it: both axes add a penalty
+    assert table[0, 0, 2] < -3.0 and table[1, 1, 2] < -3.0 and table[0, 2, 1] < -3.0
+    assert table[0, 0, 0] == pytest.approx(table[0, 0, 2] + table[0, 2, 0])
+    active = np.zeros((3, 3, 3), dtype=bool)
+    active[:2, :2, :] = True
+    active[:2, :, :2] = True
+    np.testing.assert_array_equal(table[~active], 0.0)  # a "neither" vertical state carries no clique
+    # learned from the joint counts: stacked formations are never beside, beside ones never stacked
+    joint = web.vertical_joint_counts_["lateral"]
+    assert joint[0, 0] == 0 and joint[0, 2] > 0 and joint[2, 0] > 0
+
+
 def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
     g = synthetic_web().to_networkx()
     assert g.nodes["ball"]["kind"] == "noun" and g.nodes["on"]["kind"] == "relation"
@@ -123,9 +138,9 @@ def test_graph_structure_counts() -> None:
     assert pair.graph.n_variables == n + 5 * n + n_rel
     presence = 3 * n_rel // 3  # one (R^v, R^l, R^d) clique per pair: three edges
     assert pair.graph.n_edges == 2 * 5 * n + 2 * 2 * n_rel + presence  # two clique nodes per relation variable
-    triple = HybridMRF(relation_clique="triple", relation_presence=False, drop_flat_cliques=False).build(
-        unaries(["box"] * n), web
-    )
+    triple = HybridMRF(
+        relation_clique="triple", relation_presence=False, relation_exclusion=False, drop_flat_cliques=False
+    ).build(unaries(["box"] * n), web)
     assert triple.graph.n_edges == 2 * 5 * n + 3 * n_rel
     bare = HybridMRF(use_web=False).build(unaries(["box"] * n), web)
     assert bare.graph.n_edges == 0
