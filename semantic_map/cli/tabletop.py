@@ -19,6 +19,14 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument(
         "--scenes", type=int, help="number of scenes: fresh ones with --seed (default 5), else the dataset's first N"
     )
+    e.add_argument(
+        "--regime",
+        choices=("realistic", "clean"),
+        default="realistic",
+        help="fresh scenes (with --seed): 'realistic' (default) places objects freely, touching, stacked on any "
+        "flat top, offsets near the relation margins kept, Kinect v1 depth noise; 'clean' is the 3 x 3 grid clear "
+        "of the margins (the committed dataset's scenes)",
+    )
     e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
@@ -63,8 +71,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         import importlib
 
         sim = importlib.import_module("semantic_map.sim.tabletop")  # mujoco: imported only here
-        scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5)
-        source = f"fresh scenes from seed {args.seed}"
+        scenes_mod = importlib.import_module("semantic_map.sim.tabletop.scenes")
+        config = scenes_mod.realistic_scene_config() if args.regime == "realistic" else scenes_mod.SceneConfig()
+        scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5, config=config)
+        source = f"fresh {args.regime} scenes from seed {args.seed}"
     else:
         scenes = ds.scenes[: args.scenes] if args.scenes else ds.scenes
         ids = {s.id for s in scenes}
@@ -74,7 +84,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     print(f"{report.format_table()}\n(scenes: {source})")
     if args.json is not None:
         doc = report.to_json_dict()
-        doc["source"] = {"seed": args.seed, "data": str(args.data) if args.data else None}
+        doc["source"] = {
+            "seed": args.seed,
+            "regime": args.regime if args.seed is not None else None,
+            "data": str(args.data) if args.data else None,
+        }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
 

@@ -78,3 +78,15 @@ def test_query_on_a_dataset_scene_with_png(tmp_path: Path) -> None:
         "query", "Cup that is on another object?", "--scene", str(DATA / "scenes.json"), "--scene-id", scenes[1]["id"]
     )
     assert pick.returncode == 0, pick.stderr
+
+
+@needs_data
+def test_evaluate_fresh_scenes_names_the_regime(tmp_path: Path) -> None:
+    out = tmp_path / "fresh.json"
+    r = run("evaluate", "tabletop", "--seed", "150", "--scenes", "1", "--json", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "fresh realistic scenes from seed 150" in r.stdout
+    doc = json.loads(out.read_text())
+    assert doc["scenes"] == 1 and doc["source"]["regime"] == "realistic"
+    bad = run("evaluate", "tabletop", "--seed", "150", "--regime", "messy")
+    assert bad.returncode == 2 and "realistic" in bad.stderr and "clean" in bad.stderr
