@@ -10,8 +10,9 @@ Placement, "first REL second":
   set on its top with a small, human-like offset (``stack_offset_m``, Gaussian) and tilt
   (``stack_tilt_rad``), 2 mm above it;
 - left / right / in_front_of / behind: the objects stand apart along the relation's axis with a gap
-  ``gap_m`` (uniform) between their footprints and an offset along the other horizontal axis
-  (``cross_offset_m``, uniform ±).
+  ``gap_m`` (uniform; from touching, 0, to well apart) between their footprints and an offset along the
+  other horizontal axis (``cross_offset_m``, uniform ±). Touching pairs matter: without them no training
+  pair stands closer than ~9 cm, and the learned relations start far beyond the truth's 4 cm margin.
 
 After ``settle_s`` the formation is **kept** when the relation still holds by
 :func:`semantic_map.sim.tabletop.relations.true_axes` and no object toppled (tilt change > ``max_tilt_rad``)
@@ -45,7 +46,7 @@ class FormationConfig:
 
     per_relation: int = 100
     settle_s: float = 1.2
-    gap_m: tuple[float, float] = (0.04, 0.28)
+    gap_m: tuple[float, float] = (0.0, 0.28)  # from touching to well apart, as people set objects down
     cross_offset_m: float = 0.18
     centre_jitter_m: tuple[float, float] = (0.06, 0.10)  # pair centre around the workspace centre (x, y)
     stack_offset_m: float = 0.008
