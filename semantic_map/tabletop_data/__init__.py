@@ -7,7 +7,8 @@ Files (see ``datasets/tabletop/README.md`` for the full format):
 
 - ``objects.json``: ``[{"id", "noun", "adjectives": {"hard|soft": "hard", ...}, "split", "entity": [91],
   "effects": {verb: [66]}}]``
-- ``formations.json``: ``[{"first", "second", "relation", "features": [135]}]`` — "first REL second".
+- ``formations.json``: ``[{"first", "second", "relation", "vertical", "lateral", "depth", "features": [135]}]``
+  — "first REL second" as designed (``relation``) and the physical truth on each axis.
 - ``scenes.json``: ``[{"id", "canonical", "seed", "objects": [...], "pairs": [...]}]``
 - ``queries.json``: ``[{"id", "scene", "text", "form", "first", "relation", "second", "asked", "answer"}]``
 - ``manifest.json``: format version, seeds, parameters and counts.

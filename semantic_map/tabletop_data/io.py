@@ -26,6 +26,7 @@ from .records import (
     TabletopDataset,
     TabletopObject,
     adjective_key,
+    relation_axis,
 )
 
 __all__ = [
@@ -44,7 +45,10 @@ __all__ = [
     "scenes_from_json",
 ]
 
-DATASET_FORMAT = "semantic_map.tabletop_dataset/1"
+#: Version 2: every formation carries its physical truth on all three axes (``vertical``, ``lateral``,
+#: ``depth``) beside its designed ``relation``. Version-1 files (designed relation only) are refused:
+#: regenerate them with ``semantic-map simulate tabletop``.
+DATASET_FORMAT = "semantic_map.tabletop_dataset/2"
 FLOAT_DECIMALS = 6  # numbers in the files are rounded to this many decimals
 
 
@@ -133,21 +137,44 @@ def objects_from_json(doc: Any, path: str = "objects.json") -> tuple[TabletopObj
     return tuple(out)
 
 
+def _axes(raw: Any, path: str, where: str) -> FrozenMap:
+    """The three axis fields of a pair or formation record."""
+    axes: dict[Axis, str] = {}
+    for axis, allowed in AXIS_RELATIONS.items():
+        v = _get(raw, axis.value, path, where)
+        if v not in (*allowed, NEITHER):
+            raise DataFormatError(path, f"{where}.{axis.value}", f"expected one of {(*allowed, NEITHER)}, got {v!r}")
+        axes[axis] = str(v)
+    return FrozenMap(axes)
+
+
 def formations_from_json(doc: Any, path: str = "formations.json") -> tuple[Formation, ...]:
     vocab = load_tabletop_vocabulary()
     if not isinstance(doc, list):
         raise DataFormatError(path, "<document>", "expected a list of formations")
-    return tuple(
-        Formation(
-            first=int(_get(raw, "first", path, f"[{k}]")),
-            second=int(_get(raw, "second", path, f"[{k}]")),
-            relation=_relation(_get(raw, "relation", path, f"[{k}]"), path, f"[{k}].relation"),
-            features=_frozen_vector(
-                _get(raw, "features", path, f"[{k}]"), vocab.spatial_length, path, f"[{k}].features"
-            ),
+    out = []
+    for k, raw in enumerate(doc):
+        w = f"[{k}]"
+        relation = _relation(_get(raw, "relation", path, w), path, f"{w}.relation")
+        axes = _axes(raw, path, w)
+        on_axis = relation_axis(relation)
+        if axes[on_axis] != relation:
+            raise DataFormatError(
+                path,
+                f"{w}.{on_axis.value}",
+                f"the formation is labelled {relation!r}, so its {on_axis.value} axis must hold it, got "
+                f"{axes[on_axis]!r}; regenerate the dataset",
+            )
+        out.append(
+            Formation(
+                first=int(_get(raw, "first", path, w)),
+                second=int(_get(raw, "second", path, w)),
+                relation=relation,
+                features=_frozen_vector(_get(raw, "features", path, w), vocab.spatial_length, path, f"{w}.features"),
+                axes=axes,
+            )
         )
-        for k, raw in enumerate(doc)
-    )
+    return tuple(out)
 
 
 def scenes_from_json(doc: Any, path: str = "scenes.json") -> tuple[Scene, ...]:
@@ -173,19 +200,11 @@ def scenes_from_json(doc: Any, path: str = "scenes.json") -> tuple[Scene, ...]:
         pairs = []
         for m, p in enumerate(_get(raw, "pairs", path, w)):
             wp = f"{w}.pairs[{m}]"
-            axes: dict[Axis, str] = {}
-            for axis, allowed in AXIS_RELATIONS.items():
-                v = _get(p, axis.value, path, wp)
-                if v not in (*allowed, NEITHER):
-                    raise DataFormatError(
-                        path, f"{wp}.{axis.value}", f"expected one of {(*allowed, NEITHER)}, got {v!r}"
-                    )
-                axes[axis] = str(v)
             pairs.append(
                 ScenePair(
                     first=int(_get(p, "first", path, wp)),
                     second=int(_get(p, "second", path, wp)),
-                    axes=FrozenMap(axes),
+                    axes=_axes(p, path, wp),
                     features=_frozen_vector(
                         _get(p, "features", path, wp), vocab.spatial_length, path, f"{wp}.features"
                     ),
@@ -261,7 +280,12 @@ def load_tabletop_dataset(directory: str | Path | None = None) -> TabletopDatase
     manifest = _read_json(d / "manifest.json")
     if not isinstance(manifest, dict) or manifest.get("format") != DATASET_FORMAT:
         got = manifest.get("format") if isinstance(manifest, dict) else manifest
-        raise DataFormatError(str(d / "manifest.json"), "format", f"expected {DATASET_FORMAT!r}, got {got!r}")
+        raise DataFormatError(
+            str(d / "manifest.json"),
+            "format",
+            f"expected {DATASET_FORMAT!r}, got {got!r}; regenerate the dataset with "
+            f"'semantic-map simulate tabletop --seed 0 --out {d}'",
+        )
     objects = objects_from_json(_read_json(d / "objects.json"), str(d / "objects.json"))
     ids = {o.id for o in objects}
     formations = formations_from_json(_read_json(d / "formations.json"), str(d / "formations.json"))
@@ -296,7 +320,13 @@ def dump_objects(objects: Iterable[TabletopObject]) -> list[dict[str, Any]]:
 
 def dump_formations(formations: Iterable[Formation]) -> list[dict[str, Any]]:
     return [
-        {"first": f.first, "second": f.second, "relation": f.relation, "features": _vec_list(f.features)}
+        {
+            "first": f.first,
+            "second": f.second,
+            "relation": f.relation,
+            **{axis.value: f.axes[axis] for axis in Axis},
+            "features": _vec_list(f.features),
+        }
         for f in formations
     ]
 

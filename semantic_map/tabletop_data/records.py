@@ -114,12 +114,45 @@ class TabletopObject:
 
 @dataclass(frozen=True)
 class Formation:
-    """A training formation that stood after simulation: "first REL second" (object ids)."""
+    """A training formation that stood after simulation: "first REL second" (object ids).
+
+    ``relation`` is the relation the formation was *designed* to stand in (it holds: physics kept it);
+    ``axes[axis]`` is the physical truth of "first REL second" on every axis, computed on the settled
+    world exactly as for scene pairs (:func:`semantic_map.sim.tabletop.relations.true_axes`): a "left"
+    formation also holds "in_front_of", "behind" or "neither" on the depth axis. ``axes[relation's axis]``
+    equals ``relation``.
+    """
 
     first: int
     second: int
     relation: str
     features: np.ndarray  # 135 = relative xyz (first − second) | visual(first) | visual(second)
+    axes: Mapping[Axis, str]
+
+    def __post_init__(self) -> None:
+        for axis, allowed in AXIS_RELATIONS.items():
+            if axis not in self.axes or self.axes[axis] not in (*allowed, NEITHER):
+                raise InputError(
+                    f"formation ({self.first}, {self.second}): axis {axis.value!r} must hold one of "
+                    f"{(*allowed, NEITHER)}, got {self.axes.get(axis)!r}"
+                )
+        if self.axes[relation_axis(self.relation)] != self.relation:
+            raise InputError(
+                f"formation ({self.first}, {self.second}) is labelled {self.relation!r} but its "
+                f"{relation_axis(self.relation).value} axis holds {self.axes[relation_axis(self.relation)]!r}; "
+                "a kept formation stands in its designed relation"
+            )
+        if not isinstance(self.axes, FrozenMap):
+            object.__setattr__(self, "axes", FrozenMap({Axis(a): str(v) for a, v in self.axes.items()}))
+
+    def value(self, axis: Axis | str) -> str:
+        """The true relation of "first REL second" on ``axis`` (or ``"neither"``)."""
+        return self.axes[Axis(axis)]
+
+    @property
+    def relations(self) -> tuple[str, ...]:
+        """Every relation that holds as "first REL second" (the designed one among them), axis order."""
+        return tuple(v for v in (self.axes[a] for a in Axis) if v != NEITHER)
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import json
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from semantic_map.tabletop_data import (
     AXIS_RELATIONS,
     NEITHER,
     Axis,
+    Formation,
     FrozenMap,
     QueryForm,
     Scene,
@@ -28,6 +30,7 @@ from semantic_map.tabletop_data import (
     dump_scenes,
     formations_from_json,
     json_text,
+    load_tabletop_dataset,
     objects_from_json,
     parse_query_text,
     queries_from_json,
@@ -170,9 +173,10 @@ def test_loaders_name_the_bad_field() -> None:
         objects_from_json([{**obj, "entity": [0.0] * 90}])
     with pytest.raises(DataFormatError, match=r"hard\|soft"):
         objects_from_json([{**obj, "adjectives": {**ADJ, "hard|soft": "squishy"}}])
+    stacked = {"vertical": "on", "lateral": "neither", "depth": "neither"}
     with pytest.raises(DataFormatError, match="relation"):
-        formations_from_json([{"first": 0, "second": 1, "relation": "inside", "features": [0.0] * 135}])
-    f = formations_from_json([{"first": 0, "second": 1, "relation": "on", "features": [1.0] * 135}])
+        formations_from_json([{"first": 0, "second": 1, "relation": "inside", **stacked, "features": [0.0] * 135}])
+    f = formations_from_json([{"first": 0, "second": 1, "relation": "on", **stacked, "features": [1.0] * 135}])
     assert dump_formations(f)[0]["relation"] == "on"
     with pytest.raises(DataFormatError, match="asked"):
         queries_from_json(
@@ -207,3 +211,45 @@ def test_loaders_name_the_bad_field() -> None:
     )
     assert q[0].answer == {1, 3} and q[0].target == "box" and q[0].reference == "cup"
     assert dump_queries(q)[0]["answer"] == [1, 3]
+
+
+FORMATION = {
+    "first": 3,
+    "second": 7,
+    "relation": "left",
+    "vertical": "neither",
+    "lateral": "left",
+    "depth": "in_front_of",
+    "features": [0.5] * 135,
+}
+
+
+def test_formation_axes_round_trip_through_json() -> None:
+    f = formations_from_json([FORMATION])[0]
+    assert f.relation == "left" and f.value(Axis.DEPTH) == "in_front_of" and f.value("vertical") == NEITHER
+    assert f.relations == ("left", "in_front_of")
+    dumped = dump_formations([f])[0]
+    assert dumped == FORMATION
+    again = formations_from_json(json.loads(json_text([dumped])))[0]
+    assert dict(again.axes) == dict(f.axes) and np.array_equal(again.features, f.features)
+
+
+@pytest.mark.parametrize("missing", ["vertical", "lateral", "depth"])
+def test_a_formation_without_an_axis_is_a_format_error(missing: str) -> None:
+    with pytest.raises(DataFormatError, match=rf"\[0\]\.{missing}.*missing"):
+        formations_from_json([{k: v for k, v in FORMATION.items() if k != missing}])
+
+
+def test_a_formation_must_hold_its_designed_relation_and_valid_states() -> None:
+    with pytest.raises(DataFormatError, match=r"\[0\]\.lateral.*labelled 'left'"):
+        formations_from_json([{**FORMATION, "lateral": "right"}])
+    with pytest.raises(DataFormatError, match=r"\[0\]\.depth.*expected one of"):
+        formations_from_json([{**FORMATION, "depth": "left"}])
+    with pytest.raises(InputError, match="designed relation"):
+        Formation(0, 1, "on", np.zeros(135), {Axis.VERTICAL: NEITHER, Axis.LATERAL: "left", Axis.DEPTH: NEITHER})
+
+
+def test_an_old_format_dataset_is_refused_with_a_hint(tmp_path: Path) -> None:
+    (tmp_path / "manifest.json").write_text(json.dumps({"format": "semantic_map.tabletop_dataset/1"}))
+    with pytest.raises(DataFormatError, match=r"tabletop_dataset/2.*regenerate"):
+        load_tabletop_dataset(tmp_path)

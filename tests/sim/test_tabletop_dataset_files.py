@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from semantic_map.sim.tabletop.objects import adjectives_of, build_catalogue
-from semantic_map.tabletop_data import NEITHER, Axis, answer_pattern, load_tabletop_dataset
+from semantic_map.tabletop_data import NEITHER, Axis, answer_pattern, load_tabletop_dataset, relation_axis
 from semantic_map.vocabulary import load_tabletop_vocabulary
 
 DIR = Path(__file__).resolve().parents[2] / "datasets" / "tabletop"
@@ -46,6 +46,22 @@ def test_physics_prior_nothing_stays_on_a_ball(ds) -> None:  # type: ignore[no-u
     assert not [f for f in ds.formations if f.relation == "below" and noun[f.first] == "ball"]
     per = ds.manifest["counts"]["formations_per_relation"]
     assert per["on"]["discarded"] > 0 and per["below"]["discarded"] > 0
+
+
+def test_formations_carry_the_truth_on_every_axis(ds) -> None:  # type: ignore[no-untyped-def]
+    margin, slack = 0.04, 0.02  # the truth's margins; perceived centres are within a few mm of the true ones
+    other_axis_active = 0
+    for f in ds.formations:
+        assert f.axes[relation_axis(f.relation)] == f.relation
+        if f.axes[Axis.VERTICAL] != NEITHER:
+            assert f.axes[Axis.LATERAL] == NEITHER and f.axes[Axis.DEPTH] == NEITHER
+            continue
+        for axis, k, (pos, neg) in ((Axis.LATERAL, 1, ("left", "right")), (Axis.DEPTH, 0, ("behind", "in_front_of"))):
+            d = float(f.features[k])
+            if abs(abs(d) - margin) > slack:
+                assert f.axes[axis] == (pos if d > margin else neg if d < -margin else NEITHER), (f, axis, d)
+        other_axis_active += len(f.relations) - 1
+    assert other_axis_active > 100  # many side-by-side pairs also stand in front or behind (and vice versa)
 
 
 def test_scene_truth_and_query_answers_are_consistent(ds) -> None:  # type: ignore[no-untyped-def]

@@ -168,3 +168,21 @@ def test_shared_render_context_draws_like_an_own_one() -> None:
     assert np.array_equal(f1.depth_m, f2.depth_m) and np.array_equal(f1.object_ids, f2.object_ids)
     assert set(np.unique(f1.object_ids)) == {-1, a.id, b.id}
     assert np.array_equal(f3.depth_m, f1.depth_m) and np.all(f3.object_ids == -1)
+
+
+def test_formation_attempts_carry_the_physical_truth_on_every_axis() -> None:
+    # "left" attempts stand up to 18 cm apart in depth: their depth axis must follow where the pair stands
+    # (read independently from the perceived relative position, first - second, when clear of the margin).
+    train = [s for s in CAT if s.noun in ("box", "cylinder")][:6]
+    margin, slack = 0.04, 0.02
+    depth_states = []
+    for j in range(4):
+        a = run_formation_attempt("left", j, train, 0, CFG, FormationConfig())
+        assert a.kept and a.axes is not None and a.features is not None
+        assert a.axes[Axis.LATERAL] == "left" and a.axes[Axis.VERTICAL] == NEITHER
+        dx = float(a.features[0])
+        if abs(abs(dx) - margin) > slack:
+            expected = "in_front_of" if dx < -margin else "behind" if dx > margin else NEITHER
+            assert a.axes[Axis.DEPTH] == expected, (j, dx)
+        depth_states.append(a.axes[Axis.DEPTH])
+    assert set(depth_states) - {NEITHER}, "no left formation also stood in front or behind"

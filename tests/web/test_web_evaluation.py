@@ -100,7 +100,8 @@ def synthetic() -> tuple[TabletopWebModel, tuple[Scene, ...], tuple[Query, ...]]
             d = np.array([rng.uniform(-0.25, 0.25), sign * rng.uniform(0.1, 0.3), rng.uniform(-0.1, 0.1)])
         else:
             d = np.array([sign * rng.uniform(0.1, 0.3), rng.uniform(-0.25, 0.25), rng.uniform(-0.1, 0.1)])
-        formations.append(Formation(a.id, b.id, rel, _spatial(d, np.zeros(3), a.entity, b.entity)))
+        truth = _truth(d, np.zeros(3), rel in ("on", "below"))
+        formations.append(Formation(a.id, b.id, rel, _spatial(d, np.zeros(3), a.entity, b.entity), truth))
     test = objects[45:]
     scenes, queries = [], []
     for s in range(4):

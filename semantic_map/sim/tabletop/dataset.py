@@ -25,6 +25,7 @@ from ...errors import InputError, SimulationError
 from ...progress import Progress
 from ...tabletop_data import (
     DATASET_FORMAT,
+    Axis,
     Formation,
     FrozenMap,
     Query,
@@ -219,9 +220,9 @@ def _formations(
                 j += batch
             attempts_all += attempts
             kept_all += [
-                Formation(a.first, a.second, a.relation, _frozen(a.features))
+                Formation(a.first, a.second, a.relation, _frozen(a.features), FrozenMap(a.axes))
                 for a in attempts
-                if a.kept and a.features is not None
+                if a.kept and a.features is not None and a.axes is not None
             ]
     return tuple(kept_all), attempts_all
 
@@ -276,6 +277,12 @@ def _manifest(
             entry["kept" if a.kept else "discarded"] += 1
         per_pair[rel] = dict(sorted(table.items()))
     relations = sum(len(s.pairs) for s in scenes)
+    axis_states: dict[str, dict[str, dict[str, int]]] = {}
+    for rel in vocab.spatial_relations:
+        fr = [f for f in formations if f.relation == rel]
+        axis_states[rel] = {
+            axis.value: dict(sorted(Counter(f.axes[axis] for f in fr).items())) for axis in Axis
+        }
     return {
         "format": DATASET_FORMAT,
         "seed": spec.seed,
@@ -301,6 +308,7 @@ def _manifest(
             "formations_per_relation": per_relation,
             "formation_discard_reasons": reasons,
             "formations_per_relation_and_noun_pair": per_pair,
+            "formation_axis_states": axis_states,
             "scenes": len(scenes),
             "canonical_scenes": sum(s.canonical for s in scenes),
             "scene_pairs": relations,
@@ -351,6 +359,17 @@ def counts_markdown(manifest: dict[str, Any]) -> str:
         pr = c["formations_per_relation"][r]
         why = ", ".join(f"{k} {v}" for k, v in c["formation_discard_reasons"][r].items()) or "-"
         lines.append(f"| {r} | {pr['kept']} | {pr['discarded']} | {why} |")
+    lines += [
+        "",
+        "True state of the kept formations on each axis (designed relation down):",
+        "",
+        "| relation | vertical | lateral | depth |",
+        "|---|---|---|---|",
+    ]
+    for r in vocab.spatial_relations:
+        states = c["formation_axis_states"][r]
+        cells = [", ".join(f"{k} {v}" for k, v in states[a].items()) for a in ("vertical", "lateral", "depth")]
+        lines.append(f"| {r} | " + " | ".join(cells) + " |")
     lines += ["", "Kept / discarded per relation and noun pair (first noun down, second noun across):", ""]
     for r in vocab.spatial_relations:
         table = c["formations_per_relation_and_noun_pair"][r]

@@ -14,8 +14,10 @@ Placement, "first REL second":
   other horizontal axis (``cross_offset_m``, uniform ±). Touching pairs matter: without them no training
   pair stands closer than ~9 cm, and the learned relations start far beyond the truth's 4 cm margin.
 
-After ``settle_s`` the formation is **kept** when the relation still holds by
-:func:`semantic_map.sim.tabletop.relations.true_axes` and no object toppled (tilt change > ``max_tilt_rad``)
+After ``settle_s`` the pair's truth on all three axes is taken by
+:func:`semantic_map.sim.tabletop.relations.true_axes` (as for scene pairs: a "left" formation that also stands
+in front is labelled so on the depth axis); the formation is **kept** when its designed relation still holds
+and no object toppled (tilt change > ``max_tilt_rad``)
 or drifted (> ``max_drift_m``, the top object measured relative to its support); otherwise it is discarded
 with a reason. Kept formations are photographed; an object the camera cannot see discards it too
 ("occluded").
@@ -58,7 +60,9 @@ class FormationConfig:
 
 @dataclass(frozen=True)
 class FormationAttempt:
-    """One attempt; ``features`` is None unless kept."""
+    """One attempt; ``features`` is None unless kept. ``axes`` is the truth of "first REL second" on every
+    axis after settling (:func:`~semantic_map.sim.tabletop.relations.true_axes`; None when the pair did not
+    fit the table and was never simulated)."""
 
     relation: str
     index: int
@@ -67,6 +71,7 @@ class FormationAttempt:
     kept: bool
     reason: str
     features: np.ndarray | None
+    axes: dict[Axis, str] | None = None
 
 
 def horizontal_half_extents(spec: ObjectSpec, yaw_rad: float) -> tuple[float, float]:
@@ -184,18 +189,19 @@ def run_formation_attempt(
     world.sync()
     start = {p.spec.id: (world.centre(p.spec.id), world.tilt_rad(p.spec.id)) for p in placements}
     world.settle(fc.settle_s)
-    reason = _judge(world, first.id, second.id, relation, start, fc)
+    axes = true_axes(world, first.id, second.id, fc.relations)
+    reason = _judge(world, first.id, second.id, relation, axes, start, fc)
     if reason:
-        return FormationAttempt(relation, index, first.id, second.id, False, reason, None)
+        return FormationAttempt(relation, index, first.id, second.id, False, reason, None, axes)
     camera = DepthCamera(world, tc.noise)
     try:
         seen = look_at_objects(camera, rng, tc, [first.id, second.id])
     finally:
         camera.close()
     if first.id not in seen or second.id not in seen:
-        return FormationAttempt(relation, index, first.id, second.id, False, "occluded", None)
+        return FormationAttempt(relation, index, first.id, second.id, False, "occluded", None, axes)
     return FormationAttempt(
-        relation, index, first.id, second.id, True, "", spatial_vector(seen[first.id], seen[second.id])
+        relation, index, first.id, second.id, True, "", spatial_vector(seen[first.id], seen[second.id]), axes
     )
 
 
@@ -204,10 +210,10 @@ def _judge(
     first: int,
     second: int,
     relation: str,
+    axes: dict[Axis, str],
     start: dict[int, tuple[np.ndarray, float]],
     fc: FormationConfig,
 ) -> str:
-    axes = true_axes(world, first, second, fc.relations)
     axis = relation_axis(relation)
     for oid in (first, second):
         rolls = world.spec(oid).noun == "ball"  # a ball turns as it rolls; it cannot topple
