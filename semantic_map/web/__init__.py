@@ -23,22 +23,35 @@ committed dataset and development seeds < 1000):
   prototypes (``exclude_position``); relation prototypes use the projective block (``spatial_blocks``),
   read '+'/'-' one-sided (``one_sided``) and need a tighter spread for a '0' (``sigma2_zero=0.03``).
 - unaries are calibrated probabilities: a 1-D logistic of distance per concept, fitted on out-of-fold
-  distances (``calibration_folds=5``); a formation calibrates only the relations its label decides
-  (``formation_negatives="exclusive"``); relations nearly unpenalised (``l2=1e-6``: their training
-  distances are separable). Exclusive concepts combine as products of binary evidences.
+  distances (``calibration_folds=5``); relation prototypes are made from the formations designed in
+  them, and the calibration learns from every formation's physical truth on all three axes
+  (``formation_labels="axes"``, ``prototype_labels="designed"``): a "left" pair standing 5 cm in front is an
+  "in front" member, one 2 cm in front a non-member; stacked formations do not calibrate the horizontal
+  relations (``stacked_negatives=False``; the exclusion clique says stacked pairs are "neither" there);
+  relations nearly unpenalised (``l2=1e-6``: their training distances are separable). Exclusive concepts
+  combine as products of binary evidences.
 - clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
   being a noun's share among the training objects (``relation_reference="objects"``), kept only where
   the count departs from chance by 3 Poisson sd (``significance_z=3``); "neither" carries no clique.
   One extra clique per pair over its three axis variables penalises "no relation on any axis"
   (``relation_presence``) and "stacked and beside / behind at once", which no formation ever was
-  (``relation_exclusion``, learned from the joint counts of the states the formations tell).
+  (``relation_exclusion``, learned from the joint counts of the formations' per-axis truth;
+  ``ConceptWeb(formation_labels="axes")``).
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
   the decided ones (``QueryEngine(decision="map")``).
 """
 
 from .calibration import ConceptDetector, LogisticCalibrator
-from .concept_web import AXES, ConceptWeb, NeitherPotential, TrainingFormation, TrainingObject, axis_states
+from .concept_web import (
+    AXES,
+    ConceptWeb,
+    FormationLabels,
+    NeitherPotential,
+    TrainingFormation,
+    TrainingObject,
+    axis_states,
+)
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, evidence_from_json, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
@@ -60,6 +73,7 @@ __all__ = [
     "ConceptWeb",
     "FactorGraph",
     "FeatureScaler",
+    "FormationLabels",
     "HybridMRF",
     "LogisticCalibrator",
     "LoopyBP",

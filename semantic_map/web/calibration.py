@@ -176,18 +176,24 @@ class ConceptDetector:
         membership: npt.ArrayLike,
         concepts: Sequence[str],
         known: npt.ArrayLike | None = None,
+        calibration_membership: npt.ArrayLike | None = None,
     ) -> ConceptDetector:
         """Prototypes from the members of each concept; the calibration on the instances whose membership is
-        ``known`` ((n, C) booleans, default all)."""
+        ``known`` ((n, C) booleans, default all), with the labels ``calibration_membership`` ((n, C) booleans,
+        default ``membership``): the prototypes may be made from a concept's typical instances while every
+        instance that is (or is not) a member teaches where membership ends."""
         x = np.asarray(X, dtype=np.float64)
         member = np.asarray(membership, dtype=bool)
+        calib = member if calibration_membership is None else np.asarray(calibration_membership, dtype=bool)
+        if calib.shape != member.shape:
+            raise InputError(f"calibration_membership must have the shape {member.shape}, got {calib.shape}")
         self.scaler_ = FeatureScaler(self.normalisation, self.clip).fit(x)
         self.prototypes_ = self._prototypes().fit(self.scaler_.transform(x), member, concepts)
         self.concepts_: tuple[str, ...] = tuple(concepts)
         dist = self.prototypes_.distances(self.scaler_.transform(x))
         if self.calibration_folds >= 2:
             dist = self._out_of_fold(x, member, dist)
-        self.calibrator_ = LogisticCalibrator(self.l2, shared=self.shared_calibration).fit(dist, member, known)
+        self.calibrator_ = LogisticCalibrator(self.l2, shared=self.shared_calibration).fit(dist, calib, known)
         return self
 
     def _out_of_fold(self, x: FloatArray, member: npt.NDArray[np.bool_], full: FloatArray) -> FloatArray:

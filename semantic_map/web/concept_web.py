@@ -33,6 +33,7 @@ __all__ = [
     "AXES",
     "CliqueTables",
     "ConceptWeb",
+    "FormationLabels",
     "NeitherPotential",
     "TrainingFormation",
     "TrainingObject",
@@ -78,13 +79,61 @@ class TrainingObject:
     verbs: tuple[str, ...] = ()
 
 
+class FormationLabels(StrEnum):
+    """Which labels of a training formation the web (and the relation detectors) learn from."""
+
+    AXES = "axes"  # the physical truth on every axis (a "left" pair also in front is "in_front_of" on depth)
+    DESIGNED = "designed"  # the designed relation only; the other horizontal axis is unknown
+
+
 @dataclass(frozen=True)
 class TrainingFormation:
-    """The labels of one training formation: "first RELATION second" by nouns."""
+    """The labels of one training formation: "first RELATION second" by nouns.
+
+    ``relation`` is the designed relation; ``axes`` (optional) the physical truth of "first STATE second" on
+    each axis (keys ``"vertical"``, ``"lateral"``, ``"depth"``; values a relation of the axis or
+    ``"neither"``). Without ``axes`` only the designed relation is known: the state of its own axis, and for
+    a horizontal relation "not stacked" / for a stacked one "neither" horizontally.
+    """
 
     first: str
     relation: str
     second: str
+    axes: Mapping[str, str] | None = None
+
+    def __post_init__(self) -> None:
+        if self.axes is None:
+            return
+        for axis in AXES:
+            if self.axes.get(axis) not in axis_states(axis):
+                raise InputError(
+                    f"formation {self.first} {self.relation} {self.second}: axis {axis!r} must hold one of "
+                    f"{axis_states(axis)}, got {self.axes.get(axis)!r}"
+                )
+        own = next((ax for ax, pair in AXES.items() if self.relation in pair), None)
+        if own is not None and self.axes[own] != self.relation:
+            raise InputError(
+                f"formation {self.first} {self.relation} {self.second}: its {own} axis holds "
+                f"{self.axes[own]!r}, not the designed relation"
+            )
+
+    def states(self, labels: FormationLabels | str = FormationLabels.AXES) -> dict[str, int | None]:
+        """Per axis the state index of "first STATE second" (:func:`axis_states`), None where unknown."""
+        own = next(ax for ax, pair in AXES.items() if self.relation in pair)
+        if self.axes is not None and FormationLabels(labels) is FormationLabels.AXES:
+            return {axis: axis_states(axis).index(self.axes[axis]) for axis in AXES}
+        return {
+            axis: relation_state(axis, self.relation) if axis == own or "vertical" in (axis, own) else None
+            for axis in AXES
+        }
+
+    def inverse(self, vocabulary: TabletopVocabulary | None = None) -> TrainingFormation:
+        """The same formation read from the second object ("A on B" -> "B below A")."""
+        voc = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+        axes = None
+        if self.axes is not None:
+            axes = {a: v if v == NEITHER else voc.inverse_relation[v] for a, v in self.axes.items()}
+        return TrainingFormation(self.second, voc.inverse_relation[self.relation], self.first, axes)
 
 
 def _pmi(joint: FloatArray, row: FloatArray, col: FloatArray, total: float, alpha: float) -> FloatArray:
@@ -119,6 +168,9 @@ class ConceptWeb:
         physics spoils for a noun (anything on a ball) falls below it. ``"formations"``: the plain PMI
         against the nouns' frequency over all formations (which then also reflects how often *other*
         relations failed for that noun).
+    formation_labels : :class:`FormationLabels` — ``"axes"`` (default): count every formation on every axis
+        by its physical truth (its ``axes``; formations without them fall back to the designed relation);
+        ``"designed"``: the designed relation only (a formation tells its own axis, and stacked vs not).
     significance_z : a clique entry departs from 0 only where its count differs from chance by at least this
         many Poisson standard deviations, ``|n - E| >= z sqrt(E)`` (default 3.0; 0 keeps every entry). Chance
         fluctuations of a few hundred formations would otherwise add up over the many relations of a scene,
@@ -134,8 +186,10 @@ class ConceptWeb:
         neither_potential: NeitherPotential | str = NeitherPotential.ZERO,
         relation_reference: str = "objects",
         significance_z: float = 3.0,
+        formation_labels: FormationLabels | str = FormationLabels.AXES,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
+        self.formation_labels = FormationLabels(formation_labels)
         if smoothing <= 0:
             raise InputError(f"smoothing must be positive (pseudo-counts), got {smoothing!r}")
         self.smoothing = float(smoothing)
@@ -171,37 +225,35 @@ class ConceptWeb:
             aa[np.ix_(a_idx, a_idx)] += 1
             for v in o.verbs:
                 nv[n, self._lookup(verbs, v, "verb", k)] += 1
-        observations = []
+        observations: list[tuple[int, int, dict[str, int | None]]] = []
         for k, f in enumerate(formations):
             a, b = self._lookup(nouns, f.first, "noun", k), self._lookup(nouns, f.second, "noun", k)
             self._lookup(rels, f.relation, "relation", k)
-            observations.append((a, f.relation, b))
+            observations.append((a, b, f.states(self.formation_labels)))
             if self.augment_inverse:
-                observations.append((b, voc.inverse_relation[f.relation], a))
+                observations.append((b, a, f.inverse(voc).states(self.formation_labels)))
         triple = np.zeros((len(nouns), len(rels), len(nouns)))
         axis_triple = {axis: np.zeros((len(nouns), 3, len(nouns))) for axis in AXES}
-        # per axis: observations whose state on the axis the label tells (stacked pairs are "neither" on the
-        # horizontal axes; a horizontal formation is not stacked; it says nothing about the other horizontal
-        # axis), and how many of those are "neither"
+        # per axis: the observations whose state on the axis is known, and how many of those are "neither"
         known_axis = {axis: 0 for axis in AXES}
         neither_axis = {axis: 0 for axis in AXES}
-        # joint (vertical, horizontal) states of the observations that tell both (a stacked formation is
-        # "neither" horizontally; a horizontal formation is not stacked; neither tells the other horizontal axis)
+        # joint (vertical, horizontal) states of the observations that tell both
         vertical_joint = {axis: np.zeros((3, 3)) for axis in ("lateral", "depth")}
-        for _, r, _ in observations:
-            label_axis_r = next(ax for ax, pair in AXES.items() if r in pair)
-            for axis, joint in vertical_joint.items():
-                if label_axis_r in ("vertical", axis):
-                    joint[relation_state("vertical", r), relation_state(axis, r)] += 1
-        for a, r, b in observations:
-            triple[a, rels[r], b] += 1
-            label_axis = next(ax for ax, pair in AXES.items() if r in pair)
-            for axis in AXES:
-                if axis == label_axis or "vertical" in (axis, label_axis):
+        no_relation = 0
+        for a, b, states in observations:
+            for axis, st in states.items():
+                # an unknown state counts as the designed label reads it ("neither" off its axis), as before
+                axis_triple[axis][a, 2 if st is None else st, b] += 1
+                if st is not None:
                     known_axis[axis] += 1
-                    neither_axis[axis] += int(axis != label_axis)
-            for axis in AXES:
-                axis_triple[axis][a, relation_state(axis, r), b] += 1
+                    neither_axis[axis] += int(st == 2)
+                    if st < 2:
+                        triple[a, rels[AXES[axis][st]], b] += 1
+            for axis, joint in vertical_joint.items():
+                s_v, s_h = states["vertical"], states[axis]
+                if s_v is not None and s_h is not None:
+                    joint[s_v, s_h] += 1
+            no_relation += int(all(st == 2 for st in states.values()))
         self._clique_tables: CliqueTables | None = None
         self.nouns_: tuple[str, ...] = voc.nouns
         self.adjectives_: tuple[str, ...] = tuple(adjectives)
@@ -212,7 +264,7 @@ class ConceptWeb:
         self.axis_neither_share_: dict[str, float] = {
             axis: neither_axis[axis] / max(known_axis[axis], 1) for axis in AXES
         }
-        self.no_relation_count_ = 0  # every formation stands in its labelled relation
+        self.no_relation_count_ = no_relation  # observations known to stand in no relation on any axis
         self.noun_counts_: FloatArray = n_count
         self.noun_adjective_counts_: FloatArray = na
         self.adjective_adjective_counts_: FloatArray = aa
@@ -301,8 +353,8 @@ class ConceptWeb:
 
     def relation_presence_table(self) -> FloatArray:
         """A (3, 3, 3) clique over the vertical, lateral and depth variables of one pair: 0 everywhere but
-        at (neither, neither, neither), where it is the smoothed log ratio of the training pairs that stood in
-        no relation (none: every formation stands in its relation) to the number expected if the three axes
+        at (neither, neither, neither), where it is the smoothed log ratio of the training pairs known to stand
+        in no relation (none: every formation stands in its designed relation) to the number expected if the three axes
         were independent, ``N * prod_axis share(neither)`` (shares over the formations whose state on that
         axis is known). Two objects that are neither side by side, nor one behind the other, are stacked."""
         self._check()

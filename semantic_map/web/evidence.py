@@ -25,9 +25,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import DataFormatError, InputError, ModelError
+from ..tabletop_data import NEITHER, Axis
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
-from .concept_web import AXES
+from .concept_web import AXES, FormationLabels
 from .factor_graph import FloatArray
 
 __all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "evidence_from_json", "reverse_spatial"]
@@ -204,11 +205,31 @@ class ConceptDetectors:
         relations, the projective block alone 99.9 %. What shape says about possible relations (nothing
         stands on a ball) enters through the web's noun-relation cliques instead. Pass all three blocks
         (with ``balance_blocks``) for the paper's variant.
-    formation_negatives : which formations count as non-members when a relation detector is calibrated:
-        ``"exclusive"`` (default) — only those whose label excludes the relation (its inverse, and for
-        the horizontal relations the stacked formations, which are "neither" on the other axes); a
-        formation labelled "left" says nothing about whether its pair also stands in front, so it does not
-        count for in_front_of/behind. ``"all"``: every other formation.
+    formation_labels : what a formation teaches the relation detectors (:class:`FormationLabels`).
+        ``"axes"`` (default): the calibration learns from its physical truth on every axis (``Formation.axes``,
+        the truth scene pairs are judged by) — it is a member of every relation that holds ("left" and
+        "in_front_of" at once) and a non-member of all others, so the side-by-side pairs that stand less than
+        the depth margin apart teach where "in front" ends. ``"designed"``: the designed relation only,
+        negatives by ``formation_negatives``.
+    stacked_negatives : under ``formation_labels="axes"``, whether the stacked formations (on / below) count as
+        non-members of the horizontal relations when those are calibrated (default False; True: they are
+        "neither" there by the truth). A stack's perceived horizontal offset is the camera's view of the front
+        of a hidden support (up to 8 cm in depth): calibrated together with the side-by-side pairs, it moves the
+        50 % point of "in front" from 3.8 cm to 4.9 cm (the truth's margin: 4 cm). Left out, the horizontal
+        detectors learn from the pairs that stand side by side, and that a stacked pair is "neither"
+        horizontally is the web's ``relation_exclusion`` clique (learned from the same per-axis truth).
+        Development seeds 100-109 (realistic): relations 97.1 % -> 98.1 % (web), 95.3 % -> 96.0 % (prototypes).
+    prototype_labels : which formations make a relation's prototype under ``formation_labels="axes"``:
+        ``"designed"`` (default) — those designed in it, the typical instances (a "left" pair is built well to
+        the left; one that happens to stand 5 cm in front is a marginal "in front"); ``"axes"`` — every pair in
+        which it holds. Marginal members widen the prototype's spread until its own axis becomes irrelevant
+        ('*', variance > ``sigma2_high``) and the distance stops measuring it. The calibration uses the truth
+        either way.
+    formation_negatives : with ``formation_labels="designed"``, which formations count as non-members when a
+        relation detector is calibrated: ``"exclusive"`` (default) — only those whose label excludes the
+        relation (its inverse, and for the horizontal relations the stacked formations, which are "neither"
+        on the other axes); a formation labelled "left" says nothing about whether its pair also stands in
+        front, so it does not count for in_front_of/behind. ``"all"``: every other formation.
     balance_blocks : weigh the feature blocks equally in a distance (entity: visual / audio / haptic /
         proprioceptive; spatial: the used blocks) instead of by their number of relevant dimensions
         (default False; see :class:`~semantic_map.web.prototypes.PrototypeSet` ``blocks``).
@@ -226,8 +247,14 @@ class ConceptDetectors:
         spatial_blocks: Sequence[str] = ("relative_xyz",),
         balance_blocks: bool = False,
         formation_negatives: str = "exclusive",
+        formation_labels: FormationLabels | str = FormationLabels.AXES,
+        prototype_labels: FormationLabels | str = FormationLabels.DESIGNED,
+        stacked_negatives: bool = False,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
+        self.stacked_negatives = bool(stacked_negatives)
+        self.formation_labels = FormationLabels(formation_labels)
+        self.prototype_labels = FormationLabels(prototype_labels)
         if noun_unary not in ("odds", "proba"):
             raise InputError(f"noun_unary must be 'odds' or 'proba', got {noun_unary!r}")
         self.detector = dict(detector or {})
@@ -281,6 +308,23 @@ class ConceptDetectors:
         same_axis = axis[label] == axis[concept]
         return same_axis or axis[label] == "vertical" or axis[concept] == "vertical"
 
+    def _relation_labels(
+        self, formations: Sequence[Any]
+    ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+        """(prototype membership, calibration membership, known), each (n formations, 6 relations)."""
+        rels = self.vocabulary.spatial_relations
+        designed = np.array([[f.relation == r for r in rels] for f in formations])
+        if self.formation_labels is FormationLabels.DESIGNED:
+            return designed, designed, np.array([[self._known(f.relation, r) for r in rels] for f in formations])
+        truth = np.array([[r in set(f.axes.values()) for r in rels] for f in formations])
+        proto = truth if self.prototype_labels is FormationLabels.AXES else designed
+        known = np.ones(truth.shape, dtype=bool)
+        if not self.stacked_negatives:
+            stacked = np.array([f.axes[Axis.VERTICAL] != NEITHER for f in formations])
+            horizontal = np.array([r not in AXES["vertical"] for r in rels])
+            known[np.ix_(stacked, horizontal)] = False
+        return proto, truth, known
+
     def _detector(self, family: str, blocks: list[IntArray]) -> ConceptDetector:
         kwargs = {**self.detector, **self.families.get(family, {})}
         if kwargs.pop("balance_blocks", self.balance_blocks):
@@ -304,14 +348,15 @@ class ConceptDetectors:
         verb_member = np.tile(np.eye(len(voc.verbs), dtype=bool), (len(objects), 1))
         self.verbs_ = self._detector("verbs", [np.arange(effects.shape[1])]).fit(effects, verb_member, voc.verbs)
         spatial = np.stack([np.asarray(f.features, dtype=np.float64) for f in formations])
-        rel = [f.relation for f in formations]
+        proto_member, rel_member, known = self._relation_labels(formations)
         if self.augment_inverse:
             spatial = np.concatenate([spatial, reverse_spatial(spatial, voc)])
-            rel = rel + [voc.inverse_relation[r] for r in rel]
-        rel_member = np.array([[r == s for s in voc.spatial_relations] for r in rel])
-        known = np.array([[self._known(r, s) for s in voc.spatial_relations] for r in rel])
+            inverse = [voc.spatial_relations.index(voc.inverse_relation[r]) for r in voc.spatial_relations]
+            proto_member = np.concatenate([proto_member, proto_member[:, inverse]])
+            rel_member = np.concatenate([rel_member, rel_member[:, inverse]])
+            known = np.concatenate([known, known[:, inverse]])
         self.relations_ = self._detector("relations", spa_blocks).fit(
-            spatial[:, self.spatial_columns_], rel_member, voc.spatial_relations, known
+            spatial[:, self.spatial_columns_], proto_member, voc.spatial_relations, known, rel_member
         )
         return self
 

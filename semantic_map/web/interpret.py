@@ -151,7 +151,15 @@ class TabletopWebModel:
         verbs = load_tabletop_vocabulary().verbs
         self.web.fit(
             [TrainingObject(o.noun, tuple(o.adjective_labels), verbs) for o in train],
-            [TrainingFormation(by_id[f.first].noun, f.relation, by_id[f.second].noun) for f in forms],
+            [
+                TrainingFormation(
+                    by_id[f.first].noun,
+                    f.relation,
+                    by_id[f.second].noun,
+                    {str(a): str(v) for a, v in f.axes.items()},
+                )
+                for f in forms
+            ],
         )
         self.n_train_objects_ = len(train)
         self.n_formations_ = len(forms)
