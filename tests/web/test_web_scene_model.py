@@ -279,10 +279,10 @@ def test_probability_decision_needs_a_confident_clique() -> None:
         QueryEngine(decision="vote")
 
 
-def test_a_formation_label_says_nothing_about_the_other_horizontal_axis() -> None:
+def test_a_designed_label_alone_says_nothing_about_the_other_horizontal_axis() -> None:
     from semantic_map.web.evidence import ConceptDetectors
 
-    det = ConceptDetectors()
+    det = ConceptDetectors(formation_labels="designed")  # the default learns every axis from Formation.axes
     assert det._known("left", "right") and det._known("left", "on") and det._known("on", "behind")
     assert not det._known("left", "in_front_of") and not det._known("behind", "right")
     assert ConceptDetectors(formation_negatives="all")._known("left", "in_front_of")
