@@ -21,7 +21,8 @@ committed dataset and development seeds < 1000):
   (``FeatureScaler("two_sigma", clip=0.75)``);
   spatial features min-max onto [-1, 1]. Absolute position is left out of noun, adjective and relation
   prototypes (``exclude_position``); relation prototypes use the projective block (``spatial_blocks``),
-  read '+'/'-' one-sided (``one_sided``) and need a tighter spread for a '0' (``sigma2_zero=0.03``).
+  read '+'/'-' one-sided (``one_sided``), need a tighter spread for a '0' (``sigma2_zero=0.03``) and
+  measure distances in each dimension's own standard deviations (``standardise``).
 - unaries are calibrated probabilities: a 1-D logistic of distance per concept, fitted on out-of-fold
   distances (``calibration_folds=5``); relation prototypes are made from the formations designed in
   them, and the calibration learns from every formation's physical truth on all three axes
@@ -33,10 +34,11 @@ committed dataset and development seeds < 1000):
 - clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
   being a noun's share among the training objects (``relation_reference="objects"``), kept only where
   the count departs from chance by 3 Poisson sd (``significance_z=3``); "neither" carries no clique.
-  One extra clique per pair over its three axis variables penalises "no relation on any axis"
-  (``relation_presence``) and "stacked and beside / behind at once", which no formation ever was
+  One extra clique per pair over its three axis variables penalises "stacked and beside / behind at
+  once", which no formation ever was
   (``relation_exclusion``, learned from the joint counts of the formations' per-axis truth;
-  ``ConceptWeb(formation_labels="axes")``).
+  ``ConceptWeb(formation_labels="axes")``); the penalty on "no relation on any axis"
+  (``relation_presence``) is off by default: formations are sampled in a relation, tables are not.
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
   the decided ones (``QueryEngine(decision="map")``).

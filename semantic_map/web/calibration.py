@@ -119,7 +119,7 @@ class ConceptDetector:
     ----------
     normalisation : how features are normalised on the training set (default ``"minmax"``: onto [-1, 1]).
     clip : clipping of normalised features (see :class:`FeatureScaler`, default 2.0).
-    mu_high, mu_low, sigma2_high, min_relevant, one_sided, blocks, sigma2_zero : prototype options (see
+    mu_high, mu_low, sigma2_high, min_relevant, one_sided, blocks, sigma2_zero, standardise : prototype options (see
         :class:`PrototypeSet`).
     l2 : calibrator slope penalty.
     shared_calibration : one logistic law for the whole family (see :class:`LogisticCalibrator`).
@@ -140,6 +140,7 @@ class ConceptDetector:
         one_sided: bool = False,
         blocks: Sequence[Sequence[int]] | None = None,
         sigma2_zero: float | None = None,
+        standardise: bool = False,
         l2: float = 0.01,
         shared_calibration: bool = False,
         calibration_folds: int = 5,
@@ -154,6 +155,7 @@ class ConceptDetector:
         self.one_sided = one_sided
         self.blocks = blocks
         self.sigma2_zero = sigma2_zero
+        self.standardise = bool(standardise)
         self.l2 = l2
         self.shared_calibration = bool(shared_calibration)
         self.calibration_folds = int(calibration_folds)
@@ -168,6 +170,7 @@ class ConceptDetector:
             self.one_sided,
             self.blocks,
             self.sigma2_zero,
+            self.standardise,
         )
 
     def fit(

@@ -62,11 +62,23 @@ IntArray = npt.NDArray[np.intp]
 #: projective distance, and the default penalty (0.01) flattens the law so far that its 50 % point falls inside the
 #: members ("left" only from 12 cm, when no training non-member stands more than 3 cm aside); nearly unpenalised, the
 #: law steps where the members end and the non-members begin.
+#: Relation prototypes also standardise their distance (``standardise``: each relevant dimension's difference over
+#: the concept's own standard deviation, a diagonal Mahalanobis distance): a stack lies within 2 cm horizontally
+#: while its height offset spreads over 10 cm, and in plain Euclidean units a tall object standing 9 cm beside a
+#: flat one was nearer "on" than any training non-member (development seeds 100-109, realistic: relations 98.2 %
+#: -> 99.3 % with the web, 96.0 % -> 99.2 % for the prototypes alone).
 FAMILY_DEFAULTS: dict[str, dict[str, Any]] = {
     "nouns": {"normalisation": "two_sigma", "clip": 0.75},
     "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
     "verbs": {"normalisation": "two_sigma", "clip": 0.75},
-    "relations": {"normalisation": "minmax", "clip": 2.0, "one_sided": True, "sigma2_zero": 0.03, "l2": 1e-6},
+    "relations": {
+        "normalisation": "minmax",
+        "clip": 2.0,
+        "one_sided": True,
+        "sigma2_zero": 0.03,
+        "l2": 1e-6,
+        "standardise": True,
+    },
 }
 
 
@@ -218,7 +230,8 @@ class ConceptDetectors:
         50 % point of "in front" from 3.8 cm to 4.9 cm (the truth's margin: 4 cm). Left out, the horizontal
         detectors learn from the pairs that stand side by side, and that a stacked pair is "neither"
         horizontally is the web's ``relation_exclusion`` clique (learned from the same per-axis truth).
-        Development seeds 100-109 (realistic): relations 97.1 % -> 98.1 % (web), 95.3 % -> 96.0 % (prototypes).
+        Development seeds 100-109 (realistic), relations with the web / prototypes alone: 97.1 / 95.3 % -> 98.1 /
+        96.0 % (plain distances, presence clique on); with the defaults, 97.9 / 97.8 % (True) -> 99.3 / 99.2 %.
     prototype_labels : which formations make a relation's prototype under ``formation_labels="axes"``:
         ``"designed"`` (default) — those designed in it, the typical instances (a "left" pair is built well to
         the left; one that happens to stand 5 cm in front is a marginal "in front"); ``"axes"`` — every pair in

@@ -134,6 +134,11 @@ class PrototypeSet:
         visual / audio / haptic / proprioceptive). With blocks, the squared distance is the mean over the
         blocks that hold relevant dimensions of each block's count-normalised squared distance, so that a
         3-dimensional block weighs as much as a 60-dimensional one. Default None: one block (the paper).
+    standardise : divide each relevant dimension's difference by the concept's own standard deviation there
+        (floored at ``min_sd``), a diagonal Mahalanobis distance (default False: the paper's plain Euclidean
+        distance). A concept tight on one dimension and loose on another (a stack: within 2 cm horizontally,
+        its height offset spread over 10 cm) then weighs a departure by how unusual it is for the concept.
+    min_sd : floor of the standard deviation under ``standardise`` (normalised units, default 0.02).
     """
 
     def __init__(
@@ -145,7 +150,13 @@ class PrototypeSet:
         one_sided: bool = False,
         blocks: Sequence[Sequence[int]] | None = None,
         sigma2_zero: float | None = None,
+        standardise: bool = False,
+        min_sd: float = 0.02,
     ) -> None:
+        if min_sd <= 0:
+            raise InputError(f"min_sd must be positive, got {min_sd!r}")
+        self.standardise = bool(standardise)
+        self.min_sd = float(min_sd)
         if mu_low > mu_high:
             raise InputError(f"mu_low ({mu_low}) must not exceed mu_high ({mu_high})")
         if sigma2_high <= 0:
@@ -182,6 +193,8 @@ class PrototypeSet:
         self.prototypes_: tuple[Prototype, ...] = tuple(protos)
         self.means_: FloatArray = np.stack([p.mean for p in protos])
         self.relevant_: BoolArray = np.stack([p.relevant for p in protos])
+        sd = np.sqrt(np.stack([p.variance for p in protos]))
+        self.inv_sd_: FloatArray = 1.0 / np.maximum(sd, self.min_sd) if self.standardise else np.ones_like(sd)
         codes = np.array([[{"+": 1, "-": -1}.get(c, 0) for c in p.symbols] for p in protos], dtype=np.int8)
         self.sign_: npt.NDArray[np.int8] = codes if self.one_sided else np.zeros_like(codes)
         return self
@@ -206,7 +219,7 @@ class PrototypeSet:
         if self.one_sided:
             sign = self.sign_[None]
             diff = np.where(sign > 0, np.minimum(diff, 0.0), np.where(sign < 0, np.maximum(diff, 0.0), diff))
-        sq = diff**2 * mask[None]
+        sq = (diff * self.inv_sd_[None]) ** 2 * mask[None]
         if self.blocks is None:
             return np.asarray(np.sqrt(sq.sum(axis=2) / mask.sum(axis=1)[None, :]))
         member = np.zeros((len(self.blocks), x.shape[1]))

@@ -90,7 +90,11 @@ class HybridMRF:
     web_weight : scale of the noun-adjective (and noun-verb) clique log-potentials (default 1.0).
     relation_weight : scale of the relation clique log-potentials (default 1.0).
     relation_presence : add per pair the clique over its three axis variables that penalises "no relation
-        on any axis" (:meth:`ConceptWeb.relation_presence_table`; default True).
+        on any axis" (:meth:`ConceptWeb.relation_presence_table`; default False). The formations are made to
+        stand in a relation, so "never in no relation" is how they were sampled, not a regularity of tables:
+        a ball in a cup, or an object leaning on another, stands in none. With the standardised relation
+        distances the clique costs relations on the development seeds 100-109 (realistic: 99.3 % without,
+        98.8 % with; before standardising 98.2 / 98.1).
     relation_exclusion : add to that clique the learned exclusion of "stacked and beside / behind"
         (:meth:`ConceptWeb.relation_exclusion_table`; default True).
     drop_flat_cliques : leave out cliques whose table is constant (every entry pruned to 0 by the web's
@@ -104,7 +108,7 @@ class HybridMRF:
         relation_clique: RelationClique | str = RelationClique.PAIR,
         web_weight: float = 1.0,
         relation_weight: float = 1.0,
-        relation_presence: bool = True,
+        relation_presence: bool = False,
         relation_exclusion: bool = True,
         drop_flat_cliques: bool = True,
         method: Method | str = Method.SUM_PRODUCT,

@@ -191,3 +191,19 @@ def test_shared_calibration_keeps_the_order_of_distances() -> None:
     assert np.ptp(cal.coef_) == 0 and np.ptp(cal.intercept_) == 0
     q = rng.uniform(0, 1, size=(20, 3))
     np.testing.assert_array_equal(cal.proba(q).argmax(axis=1), q.argmin(axis=1))
+
+
+def test_standardised_distance_weighs_a_departure_by_the_concepts_own_spread() -> None:
+    sign = np.tile([1.0, -1.0], 100)
+    x = np.stack([0.01 * sign, 0.2 * np.roll(sign, 1)], axis=1)  # mean 0; sd 0.01 on dim 0, 0.2 on dim 1
+    member = np.ones((200, 1), dtype=bool)
+    plain = PrototypeSet(sigma2_high=1.0, sigma2_zero=1.0).fit(x, member, ["c"])
+    std = PrototypeSet(sigma2_high=1.0, sigma2_zero=1.0, standardise=True, min_sd=1e-3).fit(x, member, ["c"])
+    off_tight, off_loose = np.array([[0.2, 0.0]]), np.array([[0.0, 0.2]])
+    assert np.isclose(plain.distances(off_tight)[0, 0], plain.distances(off_loose)[0, 0])
+    assert np.isclose(std.distances(off_tight)[0, 0], np.sqrt((0.2 / 0.01) ** 2 / 2))
+    assert np.isclose(std.distances(off_loose)[0, 0], np.sqrt((0.2 / 0.2) ** 2 / 2))
+    floored = PrototypeSet(sigma2_high=1.0, sigma2_zero=1.0, standardise=True, min_sd=0.5).fit(x, member, ["c"])
+    assert np.isclose(floored.distances(off_tight)[0, 0] * 0.5, plain.distances(off_tight)[0, 0])
+    with pytest.raises(InputError, match="min_sd"):
+        PrototypeSet(min_sd=0.0)
