@@ -45,15 +45,7 @@ committed dataset and development seeds < 1000):
 """
 
 from .calibration import ConceptDetector, LogisticCalibrator
-from .concept_web import (
-    AXES,
-    ConceptWeb,
-    FormationLabels,
-    NeitherPotential,
-    TrainingFormation,
-    TrainingObject,
-    axis_states,
-)
+from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, evidence_from_json, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
@@ -63,6 +55,7 @@ from .lbp import BPResult, LoopyBP, Method
 from .prototypes import FeatureScaler, Normalisation, Prototype, PrototypeSet
 from .queries import Match, QueryAnswer, QueryEngine, WebQuery
 from .scene_model import HybridMRF, RelationClique, SceneGraph
+from .training_labels import AXES, FormationLabels, TrainingFormation, TrainingObject, axis_states
 
 __all__ = [
     "AXES",

@@ -18,9 +18,9 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from ..progress import Progress
-from .concept_web import AXES
 from .interpret import SceneInterpretation, TabletopWebModel
 from .queries import QueryEngine, WebQuery
+from .training_labels import AXES
 
 __all__ = ["PAPER", "Rates", "TabletopReport", "evaluate_tabletop"]
 

@@ -28,8 +28,8 @@ from ..errors import DataFormatError, InputError, ModelError
 from ..tabletop_data import NEITHER, Axis
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
-from .concept_web import AXES, FormationLabels
 from .factor_graph import FloatArray
+from .training_labels import AXES, FormationLabels
 
 __all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "evidence_from_json", "reverse_spatial"]
 

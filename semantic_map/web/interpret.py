@@ -17,10 +17,11 @@ import numpy as np
 
 from ..errors import InputError
 from ..vocabulary import load_tabletop_vocabulary
-from .concept_web import AXES, ConceptWeb, TrainingFormation, TrainingObject, axis_states
+from .concept_web import ConceptWeb
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries
 from .lbp import BPResult
 from .scene_model import HybridMRF, SceneGraph
+from .training_labels import AXES, TrainingFormation, TrainingObject, axis_states
 
 __all__ = ["ObjectReading", "RelationReading", "SceneInterpretation", "TabletopWebModel"]
 

@@ -25,10 +25,11 @@ from enum import StrEnum
 import numpy as np
 
 from ..errors import InputError
-from .concept_web import AXES, ConceptWeb, axis_states
+from .concept_web import ConceptWeb
 from .evidence import SceneUnaries
 from .factor_graph import CompiledGraph, FactorGraph, FloatArray, IntArray
 from .lbp import BPResult, LoopyBP, Method
+from .training_labels import AXES, axis_states
 
 __all__ = ["HybridMRF", "RelationClique", "SceneGraph"]
 

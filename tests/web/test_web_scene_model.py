@@ -9,12 +9,13 @@ import pytest
 
 from semantic_map.errors import InputError, ModelError
 from semantic_map.vocabulary import load_tabletop_vocabulary
-from semantic_map.web.concept_web import AXES, ConceptWeb, TrainingFormation, TrainingObject
+from semantic_map.web.concept_web import ConceptWeb
 from semantic_map.web.evidence import SceneUnaries
 from semantic_map.web.interpret import read_interpretation
 from semantic_map.web.language import parse_query
 from semantic_map.web.queries import QueryEngine, WebQuery
 from semantic_map.web.scene_model import HybridMRF
+from semantic_map.web.training_labels import AXES, TrainingFormation, TrainingObject
 
 VOC = load_tabletop_vocabulary()
 NOUNS = VOC.nouns
