@@ -49,6 +49,7 @@ from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, evidence_from_json, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
+from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation
 from .language import parse_query, query_text
 from .lbp import BPResult, LoopyBP, Method
@@ -61,6 +62,7 @@ __all__ = [
     "AXES",
     "LOG_ZERO",
     "PAPER",
+    "AzimuthFeatures",
     "BPResult",
     "CompiledGraph",
     "ConceptDetector",
@@ -95,8 +97,10 @@ __all__ = [
     "Variable",
     "WebQuery",
     "axis_states",
+    "azimuth_spectrum",
     "evaluate_tabletop",
     "evidence_from_json",
+    "heading_invariant",
     "parse_query",
     "query_text",
     "read_interpretation",

@@ -29,6 +29,7 @@ from ..tabletop_data import NEITHER, Axis
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
 from .factor_graph import FloatArray
+from .heading import AzimuthFeatures, azimuth_features, heading_invariant
 from .training_labels import AXES, FormationLabels
 
 __all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "evidence_from_json", "reverse_spatial"]
@@ -67,8 +68,15 @@ IntArray = npt.NDArray[np.intp]
 #: while its height offset spreads over 10 cm, and in plain Euclidean units a tall object standing 9 cm beside a
 #: flat one was nearer "on" than any training non-member (development seeds 100-109, realistic: relations 98.2 %
 #: -> 99.3 % with the web, 96.0 % -> 99.2 % for the prototypes alone).
+#: Nouns share one calibration law (``shared_calibration``): with a law per noun, an object seen badly in a
+#: cluttered scene (a thin cylinder of a few hundred points, a box whose top is hidden under a cup) lies far
+#: from every prototype, and the noun with the flattest law — the one whose training members spread widest,
+#: the tools — then wins although another prototype is nearer; a shared law keeps the nearest prototype the most
+#: probable noun. Development seeds 100-109 (realistic, 663 objects), with ``azimuth="none"``: nouns 645 -> 650
+#: (web) and 647 -> 652 (prototypes alone), queries 2907 -> 2921 and 2907 -> 2923 of 3000; the clean regime
+#: (seeds 100-104) 324 -> 325 of 325.
 FAMILY_DEFAULTS: dict[str, dict[str, Any]] = {
-    "nouns": {"normalisation": "two_sigma", "clip": 0.75},
+    "nouns": {"normalisation": "two_sigma", "clip": 0.75, "shared_calibration": True},
     "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
     "verbs": {"normalisation": "two_sigma", "clip": 0.75},
     "relations": {
@@ -210,6 +218,11 @@ class ConceptDetectors:
         table they are; the dataset measures training objects at one place and scenes anywhere, which would
         make position spuriously "relevant". The relative xyz of a pair is kept; verbs keep everything
         (a push changes the position).
+    azimuth : how the normal-azimuth histogram (robot frame) enters the noun and adjective prototypes
+        (:class:`~semantic_map.web.heading.AzimuthFeatures`): ``"none"`` (default) leaves it out — it records
+        the object's heading on the table and the side the camera sees, which a scene redraws for every
+        object; ``"spectrum"`` keeps its heading-invariant Fourier magnitudes; ``"histogram"`` the paper's
+        feature as measured. Relations and verbs are not affected.
     spatial_blocks : the blocks of the 135-vector the relation prototypes use. Default ``("relative_xyz",)``,
         the projective features; the paper also appends both objects' visual vectors, which here are measured
         with both objects in one depth frame (occlusion, a stacked object's segment) and, 132 dimensions
@@ -257,6 +270,7 @@ class ConceptDetectors:
         pair_order_weight: float = 0.5,
         augment_inverse: bool = True,
         exclude_position: bool = True,
+        azimuth: AzimuthFeatures | str = AzimuthFeatures.NONE,
         spatial_blocks: Sequence[str] = ("relative_xyz",),
         balance_blocks: bool = False,
         formation_negatives: str = "exclusive",
@@ -281,6 +295,7 @@ class ConceptDetectors:
         self.pair_order_weight = float(pair_order_weight)
         self.augment_inverse = bool(augment_inverse)
         self.exclude_position = bool(exclude_position)
+        self.azimuth = azimuth_features(azimuth)
         self.vocabulary = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
         unknown = set(spatial_blocks) - set(self.vocabulary.spatial_blocks)
         if unknown or not spatial_blocks:
@@ -311,7 +326,18 @@ class ConceptDetectors:
                     start = voc.spatial_blocks[name][0]
                     cols = spa_blocks[name]
                     spa_blocks[name] = cols[(cols < start + p0) | (cols >= start + p1)]
+        _, dropped = heading_invariant(np.zeros((1, voc.entity_length)), self._azimuth_block(), self.azimuth)
+        ent_blocks["visual"] = ent_blocks["visual"][~np.isin(ent_blocks["visual"], dropped)]
         return (*_flatten(list(ent_blocks.values())), *_flatten(list(spa_blocks.values())))
+
+    def _azimuth_block(self) -> tuple[int, int]:
+        return self.vocabulary.entity_blocks["normal_azimuth_hist"]
+
+    def _entity(self, entity: npt.ArrayLike) -> FloatArray:
+        """Entity vectors as the noun and adjective prototypes read them (the ``azimuth`` option applied),
+        restricted to their columns."""
+        x, _ = heading_invariant(entity, self._azimuth_block(), self.azimuth)
+        return x[:, self.entity_columns_]
 
     def _known(self, label: str, concept: str) -> bool:
         """Whether a formation labelled ``label`` tells if its pair stands in relation ``concept``."""
@@ -351,7 +377,7 @@ class ConceptDetectors:
         if not objects or not formations:
             raise ModelError("detectors need training objects and formations; the training split is empty")
         self.entity_columns_, ent_blocks, self.spatial_columns_, spa_blocks = self._columns()
-        entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects])[:, self.entity_columns_]
+        entity = self._entity(np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects]))
         nouns = np.array([[o.noun == n for n in voc.nouns] for o in objects])
         adjectives = [a for pair in voc.adjective_pairs for a in pair]
         adj = np.array([[a in o.adjective_labels for a in adjectives] for o in objects])
@@ -378,7 +404,7 @@ class ConceptDetectors:
             raise ModelError("ConceptDetectors are not fitted; call fit(train_objects, formations) first")
         voc = self.vocabulary
         n = evidence.n_objects
-        entity = evidence.entity[:, self.entity_columns_]
+        entity = self._entity(evidence.entity)
         lp, lq = self.nouns_.log_proba(entity)
         noun = lp + (lq.sum(axis=1, keepdims=True) - lq) if self.noun_unary == "odds" else lp
         ap, aq = self.adjectives_.log_proba(entity)
