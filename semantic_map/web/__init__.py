@@ -47,7 +47,7 @@ committed dataset and development seeds < 1000):
 from .calibration import ConceptDetector, LogisticCalibrator
 from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
-from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, evidence_from_json, reverse_spatial
+from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
 from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation
@@ -55,6 +55,7 @@ from .language import parse_query, query_text
 from .lbp import BPResult, LoopyBP, Method
 from .prototypes import FeatureScaler, Normalisation, Prototype, PrototypeSet
 from .queries import Match, QueryAnswer, QueryEngine, WebQuery
+from .scene_json import evidence_from_json
 from .scene_model import HybridMRF, RelationClique, SceneGraph
 from .training_labels import AXES, FormationLabels, TrainingFormation, TrainingObject, axis_states
 

@@ -1,0 +1,52 @@
+"""A scene record read from JSON (``datasets/tabletop/scenes.json`` or a user's file) as :class:`SceneEvidence`."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..errors import DataFormatError
+from ..vocabulary import load_tabletop_vocabulary
+from .evidence import SceneEvidence
+
+__all__ = ["evidence_from_json"]
+
+
+def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
+    """A scene record as in ``datasets/tabletop/scenes.json`` (labels, if present, are ignored):
+    ``{"objects": [{"id", "entity": [91]}, ...], "pairs": [{"first", "second", "features": [135],
+    "features_reversed": [135]}, ...]}`` with every unordered pair once."""
+    voc = load_tabletop_vocabulary()
+    if not isinstance(doc, dict) or not isinstance(doc.get("objects"), list) or not isinstance(doc.get("pairs"), list):
+        raise DataFormatError(source, "<scene>", "expected an object with lists 'objects' and 'pairs'")
+    try:
+        ids = tuple(int(o["id"]) for o in doc["objects"])
+        entity = np.array([o["entity"] for o in doc["objects"]], dtype=np.float64)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise DataFormatError(source, "objects", f"every object needs an 'id' and an 'entity' vector ({exc})") from exc
+    n = len(ids)
+    if n < 2:
+        raise DataFormatError(source, "objects", f"a scene needs at least two objects, got {n}")
+    if entity.shape != (n, voc.entity_length) or not np.isfinite(entity).all():
+        raise DataFormatError(source, "objects[].entity", f"expected {voc.entity_length} finite numbers per object")
+    pos = {oid: k for k, oid in enumerate(ids)}
+    pf = np.full((n, n, voc.spatial_length), np.nan)
+    for k, p in enumerate(doc["pairs"]):
+        try:
+            i, j = pos[int(p["first"])], pos[int(p["second"])]
+            pf[i, j] = np.asarray(p["features"], dtype=np.float64)
+            pf[j, i] = np.asarray(p["features_reversed"], dtype=np.float64)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise DataFormatError(
+                source,
+                f"pairs[{k}]",
+                f"needs 'first', 'second' (scene object ids), 'features' and "
+                f"'features_reversed' ({voc.spatial_length} numbers each): {exc}",
+            ) from exc
+    off = ~np.eye(n, dtype=bool)
+    if np.isnan(pf[off]).any():
+        missing = [(ids[i], ids[j]) for i in range(n) for j in range(i + 1, n) if np.isnan(pf[i, j]).any()]
+        raise DataFormatError(source, "pairs", f"missing or non-finite features for pairs {missing[:5]}")
+    pf[~off] = 0.0
+    return SceneEvidence(ids, entity, pf)
