@@ -29,7 +29,8 @@ committed dataset and development seeds < 1000):
   (``formation_labels="axes"``, ``prototype_labels="designed"``): a "left" pair standing 5 cm in front is an
   "in front" member, one 2 cm in front a non-member; stacked formations do not calibrate the horizontal
   relations (``stacked_negatives=False``; the exclusion clique says stacked pairs are "neither" there);
-  relations nearly unpenalised (``l2=1e-6``: their training distances are separable). Exclusive concepts
+  relations nearly unpenalised (``l2=1e-6``: their training distances are separable; it also has the lowest
+  nested out-of-fold log loss, 0.028 against 0.037 / 0.068 / 0.145 for 1e-4 / 1e-3 / 1e-2). Exclusive concepts
   combine as products of binary evidences.
 - clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
   being a noun's share among the training objects (``relation_reference="objects"``), kept only where
@@ -39,6 +40,11 @@ committed dataset and development seeds < 1000):
   (``relation_exclusion``, learned from the joint counts of the formations' per-axis truth;
   ``ConceptWeb(formation_labels="axes")``); the penalty on "no relation on any axis"
   (``relation_presence``) is off by default: formations are sampled in a relation, tables are not.
+- the noun-relation cliques are folded into the relation unaries under the noun detectors' probabilities,
+  ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))``, instead of joining nouns and relations in BP
+  (``HybridMRF(nouns_from_relations=False)``): the web corrects a relation by the nouns (a ball seen on a
+  ball is dismissed) but no relation renames a noun (a ball dropped into a cup, seen as stacked, was
+  renamed a tool, as "a ball carries nothing").
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
   the decided ones (``QueryEngine(decision="map")``).

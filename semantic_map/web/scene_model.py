@@ -14,6 +14,11 @@ Factors: the unaries (:mod:`semantic_map.web.evidence`); the short-term web ``N_
 variable the two clique nodes of the hybrid MRF, (N_i, R_ij) — i as first noun — and (R_ij, N_j) — j as
 second noun — (``relation_clique="pair"``, default) or the single (N_i, R_ij, N_j) table
 (``"triple"``). ``use_web=False`` drops every web factor: the prototypes alone.
+
+By default (``nouns_from_relations=False``) those noun-relation cliques do not enter loopy BP as factors:
+each is folded into its relation variable's unary, averaged over the noun detectors' probabilities of the
+two objects, ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))`` — a relation is read in the light of what
+the objects are seen to be, and a noun is never renamed to fit a relation. See :class:`HybridMRF`.
 """
 
 from __future__ import annotations
@@ -96,6 +101,15 @@ class HybridMRF:
         a ball in a cup, or an object leaning on another, stands in none. With the standardised relation
         distances the clique costs relations on the development seeds 100-109 (realistic: 99.3 % without,
         98.8 % with; before standardising 98.2 / 98.1).
+    nouns_from_relations : whether the noun-relation cliques join the nouns and the relations in loopy BP
+        (True), so that a relation can rename a noun, or are folded into the relation unaries under the noun
+        detectors' probabilities (default False; see the module docstring): the web then corrects a relation
+        by the nouns (a ball seen on a ball is dismissed, Table IV) but never a noun by a relation. A relation
+        unary is no better founded than a noun unary: a ball dropped into a cup is seen as stacked with
+        probability 0.97, and joined, the clique "a ball carries nothing" (-4.15) then renamed a ball seen at
+        0.83 as a tool. Development seeds 100-109 (realistic, 663 objects, 3699 relations, 3000 queries), web
+        with True / False: nouns 650 / 652 (prototypes alone 652), relations 3673 / 3673 (3668), queries
+        2921 / 2925 (2923).
     relation_exclusion : add to that clique the learned exclusion of "stacked and beside / behind"
         (:meth:`ConceptWeb.relation_exclusion_table`; default True).
     drop_flat_cliques : leave out cliques whose table is constant (every entry pruned to 0 by the web's
@@ -111,6 +125,7 @@ class HybridMRF:
         relation_weight: float = 1.0,
         relation_presence: bool = False,
         relation_exclusion: bool = True,
+        nouns_from_relations: bool = False,
         drop_flat_cliques: bool = True,
         method: Method | str = Method.SUM_PRODUCT,
         damping: float = 0.5,
@@ -123,6 +138,7 @@ class HybridMRF:
         self.relation_weight = float(relation_weight)
         self.relation_presence = bool(relation_presence)
         self.relation_exclusion = bool(relation_exclusion)
+        self.nouns_from_relations = bool(nouns_from_relations)
         self.drop_flat_cliques = bool(drop_flat_cliques)
         self.bp = LoopyBP(method=method, damping=damping, tol=tol, max_iter=max_iter)
 
@@ -142,15 +158,42 @@ class HybridMRF:
                     verb_var[i] = g.add_variable(f"V{i}", unaries.verb.shape[1], unaries.verb[i])
         relation_var: dict[str, IntArray] = {}
         iu = np.triu_indices(n, 1)
+        relation = unaries.relation
+        if use_web and not self.nouns_from_relations:
+            assert web is not None
+            relation = self.fold_relation_cliques(unaries, web)
         for axis in AXES:
             rv = np.full((n, n), -1, dtype=np.intp)
             names = [f"R{i},{j}.{axis}" for i, j in zip(*iu, strict=True)]
-            rv[iu] = g.add_variables(names, 3, unaries.relation[axis][iu], axis_states(axis))
+            rv[iu] = g.add_variables(names, 3, relation[axis][iu], axis_states(axis))
             relation_var[axis] = rv
         if use_web:
             assert web is not None
             self._add_web(g, web, noun_var, adjective_var, verb_var, relation_var)
         return SceneGraph(unaries.object_ids, g.compile(), noun_var, adjective_var, verb_var, relation_var, use_web)
+
+    def fold_relation_cliques(self, unaries: SceneUnaries, web: ConceptWeb) -> dict[str, FloatArray]:
+        """The relation unaries (axis -> (n, n, 3), read "i STATE j") with the noun-relation cliques folded in
+        under the noun unaries' probabilities ``P_i``: ``+ log sum_a P_i(a) exp(w psi_1(a, R))
+        + log sum_b P_j(b) exp(w psi_2(R, b))`` (pair cliques) or ``+ log sum_{a,b} P_i(a) P_j(b)
+        exp(w psi(a, R, b))`` (triple), ``w`` = ``relation_weight``."""
+        tables = web.clique_tables()
+        noun = np.asarray(unaries.noun, dtype=np.float64)
+        p = np.exp(noun - noun.max(axis=1, keepdims=True))
+        p /= p.sum(axis=1, keepdims=True)
+        w = self.relation_weight
+        out: dict[str, FloatArray] = {}
+        for axis, rel in unaries.relation.items():
+            if self.relation_clique is RelationClique.TRIPLE:
+                t = np.exp(w * tables.relation_triple[axis])  # (6, 3, 6)
+                extra = np.log(np.einsum("ia,arb,jb->ijr", p, t, p))
+            else:
+                first, second = tables.relation_pair[axis]
+                a = np.log(p @ np.exp(w * first))  # (n, 3): i as first noun
+                b = np.log(p @ np.exp(w * second).T)  # (n, 3): j as second noun
+                extra = a[:, None, :] + b[None, :, :]
+            out[axis] = np.asarray(rel + extra)
+        return out
 
     def _add_web(
         self,
@@ -177,7 +220,7 @@ class HybridMRF:
             have = np.flatnonzero(verb_var >= 0)
             add(np.stack([noun_var[have], verb_var[have]], axis=1), nv, "N-V")
         iu = np.triu_indices(n, 1)
-        for axis, rv in relation_var.items():
+        for axis, rv in relation_var.items() if self.nouns_from_relations else ():
             r, ni, nj = rv[iu], noun_var[iu[0]], noun_var[iu[1]]
             if self.relation_clique is RelationClique.TRIPLE:
                 triple = self.relation_weight * tables.relation_triple[axis]

@@ -134,15 +134,21 @@ def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
 def test_graph_structure_counts() -> None:
     web = synthetic_web()
     n = 5
-    pair = HybridMRF(drop_flat_cliques=False).build(unaries(["box"] * n), web)
+    pair = HybridMRF(drop_flat_cliques=False, nouns_from_relations=True).build(unaries(["box"] * n), web)
     n_rel = 3 * n * (n - 1) // 2
     assert pair.graph.n_variables == n + 5 * n + n_rel
     presence = 3 * n_rel // 3  # one (R^v, R^l, R^d) clique per pair: three edges
     assert pair.graph.n_edges == 2 * 5 * n + 2 * 2 * n_rel + presence  # two clique nodes per relation variable
     triple = HybridMRF(
-        relation_clique="triple", relation_presence=False, relation_exclusion=False, drop_flat_cliques=False
+        relation_clique="triple",
+        relation_presence=False,
+        relation_exclusion=False,
+        drop_flat_cliques=False,
+        nouns_from_relations=True,
     ).build(unaries(["box"] * n), web)
     assert triple.graph.n_edges == 2 * 5 * n + 3 * n_rel
+    folded = HybridMRF(drop_flat_cliques=False).build(unaries(["box"] * n), web)  # no noun-relation factor
+    assert folded.graph.n_edges == 2 * 5 * n + presence
     bare = HybridMRF(use_web=False).build(unaries(["box"] * n), web)
     assert bare.graph.n_edges == 0
 
@@ -151,7 +157,8 @@ def test_dropping_flat_cliques_changes_no_belief() -> None:
     web = synthetic_web()
     u = unaries(["cup", "box", "ball", "plate"])
     set_rel(u, 0, 1, "vertical", (0.5, 0.1, 0.4))
-    full, lean = HybridMRF(drop_flat_cliques=False), HybridMRF()
+    full = HybridMRF(drop_flat_cliques=False, nouns_from_relations=True)
+    lean = HybridMRF(nouns_from_relations=True)
     a, b = full.build(u, web), lean.build(u, web)
     assert b.graph.n_edges < a.graph.n_edges
     np.testing.assert_allclose(np.exp(full.run(a).log_beliefs), np.exp(lean.run(b).log_beliefs), atol=1e-5)
