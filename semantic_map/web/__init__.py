@@ -40,11 +40,11 @@ committed dataset and development seeds < 1000):
   (``relation_exclusion``, learned from the joint counts of the formations' per-axis truth;
   ``ConceptWeb(formation_labels="axes")``); the penalty on "no relation on any axis"
   (``relation_presence``) is off by default: formations are sampled in a relation, tables are not.
-- the noun-relation cliques are folded into the relation unaries under the noun detectors' probabilities,
-  ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))``, instead of joining nouns and relations in BP
-  (``HybridMRF(nouns_from_relations=False)``): the web corrects a relation by the nouns (a ball seen on a
-  ball is dismissed) but no relation renames a noun (a ball dropped into a cup, seen as stacked, was
-  renamed a tool, as "a ball carries nothing").
+- the noun-relation cliques join nouns and relations in BP (``HybridMRF(nouns_from_relations=True)``, the
+  paper's hybrid MRF). The option ``False`` folds them into the relation unaries under the noun detectors'
+  probabilities, ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))``: the web then corrects a relation by the
+  nouns (a ball seen on a ball is dismissed) but no relation renames a noun (joined, a ball dropped into a
+  cup, seen as stacked, can be renamed a tool, as "a ball carries nothing").
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
   the decided ones (``QueryEngine(decision="map")``).

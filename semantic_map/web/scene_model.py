@@ -15,10 +15,11 @@ variable the two clique nodes of the hybrid MRF, (N_i, R_ij) — i as first noun
 second noun — (``relation_clique="pair"``, default) or the single (N_i, R_ij, N_j) table
 (``"triple"``). ``use_web=False`` drops every web factor: the prototypes alone.
 
-By default (``nouns_from_relations=False``) those noun-relation cliques do not enter loopy BP as factors:
-each is folded into its relation variable's unary, averaged over the noun detectors' probabilities of the
-two objects, ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))`` — a relation is read in the light of what
-the objects are seen to be, and a noun is never renamed to fit a relation. See :class:`HybridMRF`.
+By default (``nouns_from_relations=True``) those noun-relation cliques are factors of loopy BP joining the
+nouns and the relations, as in the paper's hybrid MRF. As an option (``False``) each is folded into its
+relation variable's unary instead, averaged over the noun detectors' probabilities of the two objects,
+``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))`` — a relation is read in the light of what the objects are
+seen to be, and a noun is never renamed to fit a relation. See :class:`HybridMRF`.
 """
 
 from __future__ import annotations
@@ -102,9 +103,10 @@ class HybridMRF:
         distances the clique costs relations on the development seeds 100-109 (realistic: 99.3 % without,
         98.8 % with; before standardising 98.2 / 98.1).
     nouns_from_relations : whether the noun-relation cliques join the nouns and the relations in loopy BP
-        (True), so that a relation can rename a noun, or are folded into the relation unaries under the noun
-        detectors' probabilities (default False; see the module docstring): the web then corrects a relation
-        by the nouns (a ball seen on a ball is dismissed, Table IV) but never a noun by a relation. A relation
+        (default True: the hybrid MRF of the paper and DESIGN.md, the directed cliques as factor nodes), so
+        that a relation can rename a noun, or are folded into the relation unaries under the noun detectors'
+        probabilities (False; see the module docstring): the web then corrects a relation by the nouns (a ball
+        seen on a ball is dismissed, Table IV) but never a noun by a relation. A relation
         unary is no better founded than a noun unary: a ball dropped into a cup is seen as stacked with
         probability 0.97, and joined, the clique "a ball carries nothing" (-4.15) then renamed a ball seen at
         0.83 as a tool. Development seeds 100-109 (realistic, 663 objects, 3699 relations, 3000 queries), web
@@ -125,7 +127,7 @@ class HybridMRF:
         relation_weight: float = 1.0,
         relation_presence: bool = False,
         relation_exclusion: bool = True,
-        nouns_from_relations: bool = False,
+        nouns_from_relations: bool = True,
         drop_flat_cliques: bool = True,
         method: Method | str = Method.SUM_PRODUCT,
         damping: float = 0.5,

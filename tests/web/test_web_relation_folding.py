@@ -1,5 +1,5 @@
-"""Noun-relation cliques folded into the relation unaries (HybridMRF nouns_from_relations=False): a relation is
-corrected by the nouns, a noun is never renamed by a relation."""
+"""The option of folding the noun-relation cliques into the relation unaries (HybridMRF nouns_from_relations=False):
+a relation is corrected by the nouns, a noun is never renamed by a relation."""
 
 from __future__ import annotations
 
@@ -28,12 +28,12 @@ def test_a_ball_seen_under_a_cup_keeps_its_name() -> None:
     set_rel(u, 0, 1, "vertical", (0.015, 0.97, 0.015))  # "ball below cup"
     alone = _decide(HybridMRF(use_web=False), u, None)
     assert alone == ("ball", "cup", "below")
-    joint = _decide(HybridMRF(nouns_from_relations=True), u, web)
-    assert joint[0] != "ball"  # the old behaviour: the relation renames the noun
-    folded = _decide(HybridMRF(), u, web)
+    joint = _decide(HybridMRF(), u, web)
+    assert joint[0] != "ball"  # the default hybrid MRF: the relation renames the noun
+    folded = _decide(HybridMRF(nouns_from_relations=False), u, web)
     assert folded[:2] == ("ball", "cup")
-    sg = HybridMRF().build(u, web)
-    res = HybridMRF().run(sg)
+    sg = HybridMRF(nouns_from_relations=False).build(u, web)
+    res = HybridMRF(nouns_from_relations=False).run(sg)
     var, state = sg.relation_slot(0, 1, "below")
     assert np.exp(res.log_beliefs[var, state]) < 0.97  # the web lowers the impossible relation
 
@@ -72,7 +72,7 @@ def test_folding_leaves_no_noun_relation_factor_so_nouns_follow_their_own_clique
     set_rel(u, 0, 1, "vertical", (0.01, 0.98, 0.01))
     set_rel(u, 1, 2, "vertical", (0.01, 0.98, 0.01))
     plain = unaries(["ball", "plate", "cup"], strength=1.0)
-    mrf = HybridMRF()
+    mrf = HybridMRF(nouns_from_relations=False)
     a, b = mrf.build(u, web), mrf.build(plain, web)
     ra, rb = mrf.run(a), mrf.run(b)
     np.testing.assert_allclose(ra.log_beliefs[a.noun_var], rb.log_beliefs[b.noun_var], atol=1e-6)

@@ -134,7 +134,7 @@ def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
 def test_graph_structure_counts() -> None:
     web = synthetic_web()
     n = 5
-    pair = HybridMRF(drop_flat_cliques=False, nouns_from_relations=True).build(unaries(["box"] * n), web)
+    pair = HybridMRF(drop_flat_cliques=False).build(unaries(["box"] * n), web)  # the default hybrid MRF
     n_rel = 3 * n * (n - 1) // 2
     assert pair.graph.n_variables == n + 5 * n + n_rel
     presence = 3 * n_rel // 3  # one (R^v, R^l, R^d) clique per pair: three edges
@@ -147,7 +147,7 @@ def test_graph_structure_counts() -> None:
         nouns_from_relations=True,
     ).build(unaries(["box"] * n), web)
     assert triple.graph.n_edges == 2 * 5 * n + 3 * n_rel
-    folded = HybridMRF(drop_flat_cliques=False).build(unaries(["box"] * n), web)  # no noun-relation factor
+    folded = HybridMRF(drop_flat_cliques=False, nouns_from_relations=False).build(unaries(["box"] * n), web)
     assert folded.graph.n_edges == 2 * 5 * n + presence
     bare = HybridMRF(use_web=False).build(unaries(["box"] * n), web)
     assert bare.graph.n_edges == 0
