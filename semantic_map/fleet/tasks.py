@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import SemanticMapError
-from .discover import output_stem
+from ..ros.outputs import default_outputs, write_replay_outputs
 from .report import BagResult, BagStatus, PlaceSummary
 
 if TYPE_CHECKING:
@@ -103,8 +103,6 @@ def announce_start(batch: str, index: int) -> tuple[str | None, int]:
 
 def render_outputs(bag: Path, smap: SemanticMap, stats: ReplayStats, outputs: OutputSpec) -> dict[str, bytes]:
     """The files ``semantic-map replay BAG`` writes (through the same writer), as name -> bytes."""
-    from ..ros.outputs import default_outputs, write_replay_outputs
-
     with tempfile.TemporaryDirectory(prefix="semantic_map_fleet_") as tmp:
         spec = default_outputs(bag, Path(tmp), markers=outputs.markers, png=outputs.png)
         return {p.name: p.read_bytes() for p in write_replay_outputs(bag, smap, stats, spec)}
@@ -131,8 +129,9 @@ def replay_bag(task: BagTask) -> TaskOutput:
                            wall_s=time.perf_counter() - start, cpu_s=time.process_time() - cpu, worker=worker,
                            pid=pid)  # fmt: skip
         return TaskOutput(failed)
-    map_name = f"{output_stem(bag)}_map.json"
-    map_bytes = files[map_name]
+    map_path = default_outputs(bag).map_json
+    assert map_path is not None  # default_outputs always names the map
+    map_bytes = files[map_path.name]
     result = BagResult(
         task.index, task.bag, task.folder, BagStatus.OK,
         places=_places(map_bytes), objects=stats.objects, groups=stats.groups, messages=stats.messages_read,

@@ -29,7 +29,7 @@ from ..tabletop_data import NEITHER, Axis
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
 from .factor_graph import FloatArray
-from .heading import AzimuthFeatures, azimuth_features, heading_invariant
+from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading_invariant
 from .training_labels import AXES, FormationLabels
 
 __all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "reverse_spatial"]
@@ -287,7 +287,7 @@ class ConceptDetectors:
                     start = voc.spatial_blocks[name][0]
                     cols = spa_blocks[name]
                     spa_blocks[name] = cols[(cols < start + p0) | (cols >= start + p1)]
-        _, dropped = heading_invariant(np.zeros((1, voc.entity_length)), self._azimuth_block(), self.azimuth)
+        dropped = dropped_columns(self._azimuth_block(), self.azimuth)
         ent_blocks["visual"] = ent_blocks["visual"][~np.isin(ent_blocks["visual"], dropped)]
         return (*_flatten(list(ent_blocks.values())), *_flatten(list(spa_blocks.values())))
 

@@ -33,7 +33,7 @@ import numpy.typing as npt
 from ..errors import InputError
 from .factor_graph import FloatArray
 
-__all__ = ["AzimuthFeatures", "azimuth_features", "azimuth_spectrum", "heading_invariant"]
+__all__ = ["AzimuthFeatures", "azimuth_features", "azimuth_spectrum", "dropped_columns", "heading_invariant"]
 
 
 class AzimuthFeatures(StrEnum):
@@ -61,6 +61,17 @@ def azimuth_spectrum(histograms: npt.ArrayLike) -> FloatArray:
     return np.asarray(np.abs(np.fft.rfft(h, axis=1))[:, 1 : h.shape[1] // 2 + 1])
 
 
+def dropped_columns(block: tuple[int, int], mode: AzimuthFeatures | str) -> npt.NDArray[np.intp]:
+    """The columns of the azimuth block ``[a, b)`` the prototypes leave out under ``mode``."""
+    a, b = block
+    m = azimuth_features(mode)
+    if m is AzimuthFeatures.HISTOGRAM:
+        return np.arange(0, dtype=np.intp)
+    if m is AzimuthFeatures.NONE:
+        return np.arange(a, b, dtype=np.intp)
+    return np.arange(a + (b - a) // 2, b, dtype=np.intp)
+
+
 def heading_invariant(
     entity: npt.ArrayLike, block: tuple[int, int], mode: AzimuthFeatures | str
 ) -> tuple[FloatArray, npt.NDArray[np.intp]]:
@@ -68,13 +79,10 @@ def heading_invariant(
     returns the vectors (same width; under ``"spectrum"`` the harmonics fill columns a .. a + (b - a) // 2 and
     the rest of the block is zero) and the columns of the block to drop from the prototypes."""
     x = np.array(np.atleast_2d(np.asarray(entity, dtype=np.float64)))
-    a, b = block
-    m = azimuth_features(mode)
-    if m is AzimuthFeatures.HISTOGRAM:
-        return x, np.arange(0, dtype=np.intp)
-    if m is AzimuthFeatures.NONE:
-        return x, np.arange(a, b, dtype=np.intp)
-    k = (b - a) // 2
-    x[:, a : a + k] = azimuth_spectrum(x[:, a:b])
-    x[:, a + k : b] = 0.0
-    return x, np.arange(a + k, b, dtype=np.intp)
+    dropped = dropped_columns(block, mode)
+    if azimuth_features(mode) is AzimuthFeatures.SPECTRUM:
+        a, b = block
+        k = (b - a) // 2
+        x[:, a : a + k] = azimuth_spectrum(x[:, a:b])
+        x[:, a + k : b] = 0.0
+    return x, dropped
