@@ -8,15 +8,63 @@ variants on its train split and prints, for each variant, the objects classified
 single accepted concept), not classified and multiple acceptable, the constrained model's correct share of
 the classified, and the gap "constrained classified − distinctiveness classified" (the paper's Tables II/III
 have it positive, +136). A last line per κ sums the gaps. Nothing is written.
+
+    python tools/compare_variants.py --fused-pairs           # where the constraint would help
+
+``--fused-pairs`` adds, per (κ, seed), the mechanism behind the gap: of the predicted groups, how many one
+variant classifies (a single accepted concept) and the other does not; and the same over the union of every
+pair of true groups of different concepts in one place — the fused groups a clusterer would make if it merged
+two neighbouring groups. The constraint drops negative entries of the sparse concepts, so it can only turn a
+"no" into a "yes" where such an object is present: in a fused group, not in a group a training place holds.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
+from collections import defaultdict
+from collections.abc import Sequence
 
-from semantic_map.concepts import TrainParams, train_model_set
-from semantic_map.evaluation import evaluate_places
+from semantic_map.concepts import ModelSet, TrainParams, train_model_set
+from semantic_map.evaluation import PlacesReport, evaluate_places
 from semantic_map.layout import generate_dataset
+from semantic_map.records import LabelledPlace, Outcome
+
+
+def only_one_classifies(report: PlacesReport) -> tuple[int, int]:
+    """(predicted groups classified by the constrained model only, by the distinctiveness-only model only)."""
+    c_only = d_only = 0
+    for result in report.results:
+        for g, dec_c in result.group_decisions["constrained"].items():
+            c_yes = dec_c.outcome is Outcome.CLASSIFIED
+            d_yes = result.group_decisions["distinctiveness"][g].outcome is Outcome.CLASSIFIED
+            c_only += c_yes and not d_yes
+            d_only += d_yes and not c_yes
+    return c_only, d_only
+
+
+def fused_pairs(places: Sequence[LabelledPlace], models: ModelSet) -> tuple[int, int, int]:
+    """Over unions of two true groups of different concepts in one place: (pairs, C-only, D-only classified)."""
+    c_model = models.bundle("constrained").concepts
+    d_model = models.bundle("distinctiveness").concepts
+    pairs = c_only = d_only = 0
+    for place in places:
+        members: dict[int, list[str]] = defaultdict(list)
+        concept: dict[int, str | None] = {}
+        for obj in place.objects:
+            if obj.group is not None:
+                members[obj.group].append(obj.label)
+                concept[obj.group] = obj.concept
+        for a, b in itertools.combinations(sorted(members), 2):
+            if concept[a] == concept[b]:
+                continue
+            x = c_model.counts(members[a] + members[b])
+            c_yes = c_model.decide(x).outcome is Outcome.CLASSIFIED
+            d_yes = d_model.decide(x).outcome is Outcome.CLASSIFIED
+            pairs += 1
+            c_only += c_yes and not d_yes
+            d_only += d_yes and not c_yes
+    return pairs, c_only, d_only
 
 
 def main() -> int:
@@ -25,6 +73,8 @@ def main() -> int:
     parser.add_argument("--kappa", type=float, nargs="+", default=[TrainParams().kappa])
     parser.add_argument("--prior", type=float, default=None, help="P(c=1) of every concept (default: frequency)")
     parser.add_argument("--acceptance", type=float, default=TrainParams().acceptance)
+    parser.add_argument("--fused-pairs", action="store_true",
+                        help="also count the groups only one variant classifies, predicted and fused pairs")
     args = parser.parse_args()
     datasets = {seed: [room.place for room in generate_dataset(seed)] for seed in args.seeds}
     print(f"{'kappa':>5} {'seed':>5} | {'D classified':>12} {'D not cl.':>9} {'D mult.':>7} | {'C classified':>12} "
@@ -32,8 +82,8 @@ def main() -> int:
     for kappa in args.kappa:
         total = 0
         for seed, places in datasets.items():
-            report = evaluate_places(places, train_model_set(places, TrainParams(kappa=kappa, prior=args.prior,
-                                                                              acceptance=args.acceptance)))
+            models = train_model_set(places, TrainParams(kappa=kappa, prior=args.prior, acceptance=args.acceptance))
+            report = evaluate_places(places, models)
             d = report.conceptualization["distinctiveness"]
             c = report.conceptualization["constrained"]
             d_cl = d["correct"] + d["incorrect"]
@@ -43,6 +93,11 @@ def main() -> int:
             print(f"{kappa:5.2f} {seed:5d} | {d_cl:12d} {d['not_classified']:9d} {d['multiple_acceptable']:7d} | "
                   f"{c_cl:12d} {c['not_classified']:9d} {c['multiple_acceptable']:7d} {share:13.1%} | "
                   f"{c_cl - d_cl:+7d}", flush=True)
+            if args.fused_pairs:
+                c_only, d_only = only_one_classifies(report)
+                pairs, fc_only, fd_only = fused_pairs(places, models)
+                print(f"{'':11} predicted groups classified by C only {c_only}, by D only {d_only}; "
+                      f"fused pairs of true groups ({pairs}): by C only {fc_only}, by D only {fd_only}", flush=True)
         print(f"{kappa:5.2f}   all | gap summed over {len(datasets)} seeds: {total:+d}")
     return 0
 
