@@ -15,6 +15,7 @@ rosbags, mujoco, open3d or matplotlib.
 from ._version import __version__
 from .concepts import (
     ConceptModel,
+    ConstraintPositives,
     Decision,
     ModelBundle,
     ModelSet,
@@ -43,6 +44,7 @@ from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabu
 __all__ = [
     "BagError",
     "ConceptModel",
+    "ConstraintPositives",
     "DataFormatError",
     "Decision",
     "Detection",

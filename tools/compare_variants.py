@@ -2,6 +2,7 @@
 
     python tools/compare_variants.py --seeds 2007 11 12 13 14 15 --kappa 0.05 0.1 0.2 0.3
     python tools/compare_variants.py --kappa 0.1 --prior 0.5     # a uniform concept prior instead
+    python tools/compare_variants.py --kappa 0.1 --constraint-positives distinctive   # the earlier reading
 
 Per (κ, seed) it generates the 991-object dataset of that seed (seed 2007 is the committed one), trains both
 variants on its train split and prints, for each variant, the objects classified (correct + incorrect: a
@@ -73,6 +74,9 @@ def main() -> int:
     parser.add_argument("--kappa", type=float, nargs="+", default=[TrainParams().kappa])
     parser.add_argument("--prior", type=float, default=None, help="P(c=1) of every concept (default: frequency)")
     parser.add_argument("--acceptance", type=float, default=TrainParams().acceptance)
+    parser.add_argument("--constraint-positives", choices=["all", "distinctive"],
+                        default=TrainParams().constraint_positives,
+                        help="positive entries the constrained model keeps (default %(default)s)")
     parser.add_argument("--fused-pairs", action="store_true",
                         help="also count the groups only one variant classifies, predicted and fused pairs")
     args = parser.parse_args()
@@ -82,7 +86,9 @@ def main() -> int:
     for kappa in args.kappa:
         total = 0
         for seed, places in datasets.items():
-            models = train_model_set(places, TrainParams(kappa=kappa, prior=args.prior, acceptance=args.acceptance))
+            params = TrainParams(kappa=kappa, prior=args.prior, acceptance=args.acceptance,
+                                 constraint_positives=args.constraint_positives)
+            models = train_model_set(places, params)
             report = evaluate_places(places, models)
             d = report.conceptualization["distinctiveness"]
             c = report.conceptualization["constrained"]

@@ -20,6 +20,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     t.add_argument("--kappa", type=float, help="distinctiveness threshold of the concept layer")
     t.add_argument("--place-kappa", type=float, help="distinctiveness threshold of the place layer")
     t.add_argument("--occurrence-mode", choices=["presence", "repeat", "poisson"], help="how k occurrences count")
+    t.add_argument("--constraint-positives", choices=["all", "distinctive"],
+                   help="positive entries the constrained model keeps: all (default) or only the distinctive ones")
     t.add_argument("--acceptance", type=float, help="posterior at which a concept is accepted")
     t.set_defaults(func=_train)
 
@@ -52,6 +54,7 @@ def _train_params(args: argparse.Namespace) -> Any:
             "kappa": getattr(args, "kappa", None),
             "place_kappa": getattr(args, "place_kappa", None),
             "occurrence_mode": getattr(args, "occurrence_mode", None),
+            "constraint_positives": getattr(args, "constraint_positives", None),
             "acceptance": getattr(args, "acceptance", None),
         }.items()
         if v is not None

@@ -13,7 +13,7 @@ from .bundle import (
 )
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
 from .model import ConceptModel, Decision, OccurrenceMode
-from .selection import constrain, distinctive
+from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
 from .training import TrainParams, group_exemplars, place_exemplars, train_layers
 
 __all__ = [
@@ -22,12 +22,14 @@ __all__ = [
     "MODELS_FORMAT",
     "VARIANTS",
     "ConceptModel",
+    "ConstraintPositives",
     "Decision",
     "ModelBundle",
     "ModelSet",
     "OccurrenceMode",
     "TrainParams",
     "constrain",
+    "constraint_candidates",
     "data_digest",
     "distinctive",
     "group_exemplars",

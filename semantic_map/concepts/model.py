@@ -20,7 +20,7 @@ from ..errors import InputError, ModelError, UnknownLabelError
 from ..records import Outcome
 from ..vocabulary import nearest
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
-from .selection import constrain, distinctive
+from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
 
 __all__ = ["ConceptModel", "Decision", "OccurrenceMode"]
 
@@ -58,6 +58,8 @@ class ConceptModel:
     delta : δ of x = (n + δ)/(N + 2δ).
     kappa : distinctiveness threshold κ: an entry is kept only if |P(o=1|c=1) − P(o=1|c=0)| ≥ κ.
     constrained : apply the constraint Σ P(o_i=1|c=1) ≥ Σ P(o_i=1|c=0) (the constrained model).
+    constraint_positives : which positive entries the constrained model keeps (see
+        :class:`~semantic_map.concepts.selection.ConstraintPositives`); ignored when ``constrained`` is False.
     occurrence_mode : see :class:`OccurrenceMode`.
     prior : P(c=1) for every class; ``None`` uses the smoothed exemplar frequency (n_t + δ)/(n + 2δ).
     acceptance : a class is accepted when P(c=1 | x) ≥ ``acceptance``.
@@ -70,6 +72,7 @@ class ConceptModel:
         delta: float = DEFAULT_DELTA,
         kappa: float = 0.1,
         constrained: bool = True,
+        constraint_positives: ConstraintPositives | str = ConstraintPositives.ALL,
         occurrence_mode: OccurrenceMode | str = OccurrenceMode.POISSON,
         prior: float | None = None,
         acceptance: float = 0.5,
@@ -78,6 +81,7 @@ class ConceptModel:
         self.delta = delta
         self.kappa = kappa
         self.constrained = constrained
+        self.constraint_positives = constraint_positives
         self.occurrence_mode = occurrence_mode
         self.prior = prior
         self.acceptance = acceptance
@@ -90,6 +94,7 @@ class ConceptModel:
             "delta": self.delta,
             "kappa": self.kappa,
             "constrained": self.constrained,
+            "constraint_positives": ConstraintPositives(self.constraint_positives).value,
             "occurrence_mode": mode,
             "prior": self.prior,
             "acceptance": self.acceptance,
@@ -106,6 +111,13 @@ class ConceptModel:
             raise InputError(f"prior must lie in (0, 1) or be None, got {self.prior!r}")
         if not (0.0 < self.acceptance < 1.0):
             raise InputError(f"acceptance must lie in (0, 1), got {self.acceptance!r}")
+        try:
+            ConstraintPositives(self.constraint_positives)
+        except ValueError as exc:
+            choices = ", ".join(m.value for m in ConstraintPositives)
+            raise InputError(
+                f"constraint_positives {self.constraint_positives!r} unknown; use one of {choices}"
+            ) from exc
         try:
             OccurrenceMode(self.occurrence_mode)
         except ValueError as exc:
@@ -181,7 +193,8 @@ class ConceptModel:
         self.p_neg_ = likelihood(self.x_neg_, self.lam)  # P(o_i=1 | c=0)
         kept = distinctive(self.p_pos_, self.p_neg_, self.kappa)
         if self.constrained:
-            kept = constrain(self.p_pos_, self.p_neg_, kept)
+            candidates = constraint_candidates(self.p_pos_, self.p_neg_, kept, self.constraint_positives)
+            kept = constrain(self.p_pos_, self.p_neg_, candidates)
         self.kept_ = kept
         if self.prior is None:
             prior = smoothed_ratio(n_pos, n_pos + n_neg, self.delta)
@@ -299,6 +312,8 @@ class ConceptModel:
     def from_dict(cls, doc: Mapping[str, Any]) -> ConceptModel:
         """Rebuild a fitted model from :meth:`to_dict` output (raises KeyError/ValueError on bad input)."""
         hp = dict(doc["hyperparameters"])
+        # Files written before the parameter existed kept only the distinctive positive entries.
+        hp.setdefault("constraint_positives", ConstraintPositives.DISTINCTIVE.value)
         model = cls(**hp)
         classes = tuple(str(c) for c in doc["classes"])
         features = tuple(str(f) for f in doc["features"])

@@ -6,15 +6,42 @@ mask of kept entries.
 
 from __future__ import annotations
 
+from enum import StrEnum
+
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["constrain", "distinctive"]
+__all__ = ["ConstraintPositives", "constrain", "constraint_candidates", "distinctive"]
+
+
+class ConstraintPositives(StrEnum):
+    """Which positively contributing entries the constrained model starts from (the paper leaves it open).
+
+    - ``all``: every entry with P(o_i=1|c=1) > P(o_i=1|c=0), whatever its distinctiveness — the paper's "the
+      model now only comprised of those elements that contribute positively to the occurrence of the concept
+      and the most distinctive of those which contribute negatively" (IV.D); κ selects the negative ones.
+    - ``distinctive``: only the positive entries that pass the distinctiveness threshold κ.
+    """
+
+    ALL = "all"
+    DISTINCTIVE = "distinctive"
 
 
 def distinctive(p_pos: NDArray[np.float64], p_neg: NDArray[np.float64], kappa: float) -> NDArray[np.bool_]:
     """Keep entry i of concept c only if |P(o_i=1|c=1) − P(o_i=1|c=0)| ≥ κ."""
     return np.abs(p_pos - p_neg) >= kappa
+
+
+def constraint_candidates(
+    p_pos: NDArray[np.float64],
+    p_neg: NDArray[np.float64],
+    distinctive_mask: NDArray[np.bool_],
+    positives: ConstraintPositives | str = ConstraintPositives.ALL,
+) -> NDArray[np.bool_]:
+    """The entries the constraint chooses from: the distinctive ones, plus every positive one under ``all``."""
+    if ConstraintPositives(positives) is ConstraintPositives.ALL:
+        return distinctive_mask | (p_pos > p_neg)
+    return distinctive_mask.copy()
 
 
 def constrain(

@@ -20,6 +20,7 @@ from ..records import LabelledPlace
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA
 from .model import ConceptModel, OccurrenceMode
+from .selection import ConstraintPositives
 
 __all__ = ["TrainParams", "group_exemplars", "place_exemplars", "train_layers"]
 
@@ -29,10 +30,12 @@ class TrainParams:
     """Every training choice, with its default.
 
     lam, delta: the likelihood f(x) = 1 − exp(−λx), x = (n + δ)/(N + 2δ) (paper: ln 4, 0.001).
-    kappa: distinctiveness threshold of the concept layer (the paper's value is not given; 0.1 chosen on the
-        train split of datasets/places, see place_models/README.md).
+    kappa: distinctiveness threshold of the concept layer (the paper's value is not given; 0.4 chosen on the
+        datasets of seeds 2007 and 11–15, see place_models/README.md).
     place_kappa: distinctiveness threshold of the place layer.
     occurrence_mode: how k occurrences enter the likelihood (see OccurrenceMode).
+    constraint_positives: which positive entries the constrained model keeps (see ConstraintPositives): "all"
+        (every positively contributing entry, the paper's IV.D) or "distinctive" (those passing κ).
     prior: P(c=1) of every concept, or None for the smoothed exemplar frequency.
     place_prior: P(type=1) of every place type, or None for the smoothed exemplar frequency.
     acceptance: a concept is accepted when P(c=1 | objects) ≥ acceptance.
@@ -43,9 +46,10 @@ class TrainParams:
 
     lam: float = DEFAULT_LAMBDA
     delta: float = DEFAULT_DELTA
-    kappa: float = 0.1
+    kappa: float = 0.4
     place_kappa: float = 0.05
     occurrence_mode: str = OccurrenceMode.POISSON.value
+    constraint_positives: str = ConstraintPositives.ALL.value
     prior: float | None = None
     place_prior: float | None = None
     acceptance: float = 0.5
@@ -124,6 +128,7 @@ def train_layers(
             delta=params.delta,
             kappa=kappa,
             constrained=constrained,
+            constraint_positives=params.constraint_positives,
             occurrence_mode=params.occurrence_mode,
             prior=prior,
             acceptance=acceptance,

@@ -125,6 +125,8 @@ def test_errors_name_the_problem():
         ConceptModel().posterior(np.zeros(3))
     with pytest.raises(InputError, match="occurrence_mode 'many' unknown"):
         fitted(occurrence_mode="many")
+    with pytest.raises(InputError, match="constraint_positives 'some' unknown; use one of all, distinctive"):
+        fitted(constraint_positives="some")
     with pytest.raises(UnknownLabelError, match="nearest names: monitor"):
         fitted().counts(["moniter"])
     with pytest.raises(InputError, match="non-negative"):
@@ -144,3 +146,23 @@ def test_posteriors_are_probabilities(X, y, kappa):
     post = model.posterior(X)
     assert np.all((post >= 0) & (post <= 1))
     assert np.all(np.isfinite(model.log_posterior(X)))
+
+
+def test_constraint_positives_all_keeps_the_weak_positive_entries():
+    # kappa above every distinctiveness of these tables: the pruned model keeps nothing, the constrained
+    # model under "all" still keeps each positively contributing entry, under "distinctive" none
+    strict = fitted(kappa=0.99, constrained=False)
+    assert not strict.kept_.any()
+    everything = fitted(kappa=0.99, constrained=True, constraint_positives="all")
+    assert everything.kept_.any()
+    np.testing.assert_array_equal(everything.kept_, everything.p_pos_ > everything.p_neg_)
+    assert not fitted(kappa=0.99, constrained=True, constraint_positives="distinctive").kept_.any()
+
+
+def test_a_model_file_without_constraint_positives_loads_as_written_then():
+    model = fitted(kappa=0.3, constrained=True, constraint_positives="distinctive")
+    doc = model.to_dict()
+    del doc["hyperparameters"]["constraint_positives"]
+    again = ConceptModel.from_dict(doc)
+    assert again.get_params()["constraint_positives"] == "distinctive"
+    np.testing.assert_array_equal(again.kept_, model.kept_)

@@ -3,7 +3,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from semantic_map.concepts import constrain, distinctive
+from semantic_map.concepts import ConstraintPositives, constrain, constraint_candidates, distinctive
 
 probs = hnp.arrays(np.float64, (3, 7), elements=st.floats(0.0005, 0.9995))
 
@@ -46,3 +46,32 @@ def test_constraint_example():
     kept = constrain(p_pos, p_neg, np.ones_like(p_pos, dtype=bool))
     # margin 0.6 after the positive entry; -0.5 (entry 1) fits, -0.2 (entry 2) would not; entry 3 carries nothing
     assert kept.tolist() == [[True, True, False, False]]
+
+
+@settings(max_examples=300, deadline=None)
+@given(probs, probs, st.floats(0.0, 0.6))
+def test_all_positives_reading_keeps_every_positive_entry_whatever_kappa(p_pos, p_neg, kappa):
+    dist = distinctive(p_pos, p_neg, kappa)
+    cand = constraint_candidates(p_pos, p_neg, dist, ConstraintPositives.ALL)
+    kept = constrain(p_pos, p_neg, cand)
+    # every positively contributing entry, distinctive or not
+    assert np.array_equal(kept & (p_pos > p_neg), p_pos > p_neg)
+    # negatives only among the distinctive ones
+    assert not np.any(kept & (p_pos < p_neg) & ~dist)
+    for c in range(p_pos.shape[0]):
+        assert p_pos[c, kept[c]].sum() >= p_neg[c, kept[c]].sum() - 1e-12
+    # the distinctive reading is the old one: candidates are exactly the distinctive entries
+    assert np.array_equal(constraint_candidates(p_pos, p_neg, dist, "distinctive"), dist)
+
+
+def test_all_positives_reading_example():
+    # entry 0 positive and distinctive, entry 1 positive but below κ = 0.3, entry 2 a distinctive negative
+    p_pos = np.array([[0.8, 0.35, 0.1]])
+    p_neg = np.array([[0.2, 0.25, 0.75]])
+    dist = distinctive(p_pos, p_neg, 0.3)
+    assert dist.tolist() == [[True, False, True]]
+    # distinctive reading: margin 0.6, the negative (-0.65) would break it
+    assert constrain(p_pos, p_neg, dist).tolist() == [[True, False, False]]
+    # all positives: margin 0.6 + 0.1 = 0.7, the negative fits
+    all_pos = constraint_candidates(p_pos, p_neg, dist, ConstraintPositives.ALL)
+    assert constrain(p_pos, p_neg, all_pos).tolist() == [[True, True, True]]

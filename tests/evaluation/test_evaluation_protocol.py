@@ -37,9 +37,12 @@ def test_places_all_typed_with_the_constrained_model(report):
     assert report.places["constrained"] == {"office": [11, 11], "kitchen": [8, 8]}
 
 
-def test_the_constraint_removes_errors(report):
+def test_the_constrained_model_classifies_more_objects(report):
+    # as in the paper (Tables II/III: 493 classified without the constraint, 597 with it)
     c = report.conceptualization
-    assert c["constrained"]["incorrect"] <= c["distinctiveness"]["incorrect"]
+    classified = {v: c[v]["correct"] + c[v]["incorrect"] for v in c}
+    assert classified["constrained"] > classified["distinctiveness"]
+    assert c["constrained"]["not_classified"] < c["distinctiveness"]["not_classified"]
 
 
 def test_tables_print_ours_beside_the_paper(report):
