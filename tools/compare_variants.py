@@ -23,49 +23,45 @@ from __future__ import annotations
 
 import argparse
 import itertools
-from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterable, Iterator, Sequence
 
-from semantic_map.concepts import ModelSet, TrainParams, train_model_set
+from semantic_map.concepts import Decision, ModelSet, TrainParams, group_exemplars, train_model_set
 from semantic_map.evaluation import PlacesReport, evaluate_places
 from semantic_map.layout import generate_dataset
 from semantic_map.records import LabelledPlace, Outcome
+from semantic_map.vocabulary import load_places_vocabulary
 
 
-def only_one_classifies(report: PlacesReport) -> tuple[int, int]:
-    """(predicted groups classified by the constrained model only, by the distinctiveness-only model only)."""
-    c_only = d_only = 0
+def one_sided(pairs: Iterable[tuple[Decision, Decision]]) -> tuple[int, int, int]:
+    """Over (constrained, distinctiveness-only) decisions of the same groups: (groups, C-only, D-only classified)."""
+    n = c_only = d_only = 0
+    for dec_c, dec_d in pairs:
+        c_yes = dec_c.outcome is Outcome.CLASSIFIED
+        d_yes = dec_d.outcome is Outcome.CLASSIFIED
+        n += 1
+        c_only += c_yes and not d_yes
+        d_only += d_yes and not c_yes
+    return n, c_only, d_only
+
+
+def predicted_groups(report: PlacesReport) -> Iterator[tuple[Decision, Decision]]:
+    """Both variants' decisions on every predicted group."""
     for result in report.results:
         for g, dec_c in result.group_decisions["constrained"].items():
-            c_yes = dec_c.outcome is Outcome.CLASSIFIED
-            d_yes = result.group_decisions["distinctiveness"][g].outcome is Outcome.CLASSIFIED
-            c_only += c_yes and not d_yes
-            d_only += d_yes and not c_yes
-    return c_only, d_only
+            yield dec_c, result.group_decisions["distinctiveness"][g]
 
 
-def fused_pairs(places: Sequence[LabelledPlace], models: ModelSet) -> tuple[int, int, int]:
-    """Over unions of two true groups of different concepts in one place: (pairs, C-only, D-only classified)."""
+def fused_pairs(places: Sequence[LabelledPlace], models: ModelSet) -> Iterator[tuple[Decision, Decision]]:
+    """Both variants' decisions on the union of every two true groups of different concepts in one place."""
     c_model = models.bundle("constrained").concepts
     d_model = models.bundle("distinctiveness").concepts
-    pairs = c_only = d_only = 0
+    vocab = load_places_vocabulary()
     for place in places:
-        members: dict[int, list[str]] = defaultdict(list)
-        concept: dict[int, str | None] = {}
-        for obj in place.objects:
-            if obj.group is not None:
-                members[obj.group].append(obj.label)
-                concept[obj.group] = obj.concept
-        for a, b in itertools.combinations(sorted(members), 2):
-            if concept[a] == concept[b]:
-                continue
-            x = c_model.counts(members[a] + members[b])
-            c_yes = c_model.decide(x).outcome is Outcome.CLASSIFIED
-            d_yes = d_model.decide(x).outcome is Outcome.CLASSIFIED
-            pairs += 1
-            c_only += c_yes and not d_yes
-            d_only += d_yes and not c_yes
-    return pairs, c_only, d_only
+        counts, concepts = group_exemplars([place], vocab, free_standing=False)
+        for a, b in itertools.combinations(range(len(concepts)), 2):
+            if concepts[a] != concepts[b]:
+                union = counts[a] + counts[b]
+                yield c_model.decide(union), d_model.decide(union)
 
 
 def main() -> int:
@@ -100,8 +96,8 @@ def main() -> int:
                   f"{c_cl:12d} {c['not_classified']:9d} {c['multiple_acceptable']:7d} {share:13.1%} | "
                   f"{c_cl - d_cl:+7d}", flush=True)
             if args.fused_pairs:
-                c_only, d_only = only_one_classifies(report)
-                pairs, fc_only, fd_only = fused_pairs(places, models)
+                _, c_only, d_only = one_sided(predicted_groups(report))
+                pairs, fc_only, fd_only = one_sided(fused_pairs(places, models))
                 print(f"{'':11} predicted groups classified by C only {c_only}, by D only {d_only}; "
                       f"fused pairs of true groups ({pairs}): by C only {fc_only}, by D only {fd_only}", flush=True)
         print(f"{kappa:5.2f}   all | gap summed over {len(datasets)} seeds: {total:+d}")

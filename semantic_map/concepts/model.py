@@ -39,6 +39,15 @@ class OccurrenceMode(StrEnum):
     POISSON = "poisson"
 
 
+def _check_choice(name: str, value: str, choices: type[StrEnum]) -> None:
+    """Raise InputError naming ``value`` and the valid choices unless it is one of ``choices``."""
+    try:
+        choices(value)
+    except ValueError as exc:
+        valid = ", ".join(m.value for m in choices)
+        raise InputError(f"{name} {value!r} unknown; use one of {valid}") from exc
+
+
 @dataclass(frozen=True)
 class Decision:
     """The outcome of one classification: the classes accepted and every posterior P(c=1 | x)."""
@@ -111,18 +120,8 @@ class ConceptModel:
             raise InputError(f"prior must lie in (0, 1) or be None, got {self.prior!r}")
         if not (0.0 < self.acceptance < 1.0):
             raise InputError(f"acceptance must lie in (0, 1), got {self.acceptance!r}")
-        try:
-            ConstraintPositives(self.constraint_positives)
-        except ValueError as exc:
-            choices = ", ".join(m.value for m in ConstraintPositives)
-            raise InputError(
-                f"constraint_positives {self.constraint_positives!r} unknown; use one of {choices}"
-            ) from exc
-        try:
-            OccurrenceMode(self.occurrence_mode)
-        except ValueError as exc:
-            choices = ", ".join(m.value for m in OccurrenceMode)
-            raise InputError(f"occurrence_mode {self.occurrence_mode!r} unknown; use one of {choices}") from exc
+        _check_choice("constraint_positives", self.constraint_positives, ConstraintPositives)
+        _check_choice("occurrence_mode", self.occurrence_mode, OccurrenceMode)
 
     # -- training ----------------------------------------------------------------------------------
     def fit(

@@ -41,7 +41,7 @@ def constraint_candidates(
     """The entries the constraint chooses from: the distinctive ones, plus every positive one under ``all``."""
     if ConstraintPositives(positives) is ConstraintPositives.ALL:
         return distinctive_mask | (p_pos > p_neg)
-    return distinctive_mask.copy()
+    return distinctive_mask
 
 
 def constrain(
