@@ -15,8 +15,8 @@ have it positive, +136). A last line per κ sums the gaps. Nothing is written.
 ``--fused-pairs`` adds, per (κ, seed), the mechanism behind the gap: of the predicted groups, how many one
 variant classifies (a single accepted concept) and the other does not; and the same over the union of every
 pair of true groups of different concepts in one place — the fused groups a clusterer would make if it merged
-two neighbouring groups. The constraint drops negative entries of the sparse concepts, so it can only turn a
-"no" into a "yes" where such an object is present: in a fused group, not in a group a training place holds.
+two neighbouring groups. Under ``--constraint-positives distinctive`` the constraint only drops negative entries
+of the sparse concepts, so it can turn a "no" into a "yes" only where such an object is present.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import argparse
 import itertools
 from collections.abc import Iterable, Iterator, Sequence
 
-from semantic_map.concepts import Decision, ModelSet, TrainParams, group_exemplars, train_model_set
+from semantic_map.concepts import ConstraintPositives, Decision, ModelSet, TrainParams, group_exemplars, train_model_set
 from semantic_map.evaluation import PlacesReport, evaluate_places
 from semantic_map.layout import generate_dataset
 from semantic_map.records import LabelledPlace, Outcome
@@ -70,7 +70,7 @@ def main() -> int:
     parser.add_argument("--kappa", type=float, nargs="+", default=[TrainParams().kappa])
     parser.add_argument("--prior", type=float, default=None, help="P(c=1) of every concept (default: frequency)")
     parser.add_argument("--acceptance", type=float, default=TrainParams().acceptance)
-    parser.add_argument("--constraint-positives", choices=["all", "distinctive"],
+    parser.add_argument("--constraint-positives", choices=[m.value for m in ConstraintPositives],
                         default=TrainParams().constraint_positives,
                         help="positive entries the constrained model keeps (default %(default)s)")
     parser.add_argument("--fused-pairs", action="store_true",

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..concepts import ConstraintPositives, OccurrenceMode
 from ..errors import InputError
 
 DEFAULT_DATA = Path("datasets/places")
@@ -19,8 +20,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     t.add_argument("--out", type=Path, required=True, help="model file to write (JSON, written atomically)")
     t.add_argument("--kappa", type=float, help="distinctiveness threshold of the concept layer")
     t.add_argument("--place-kappa", type=float, help="distinctiveness threshold of the place layer")
-    t.add_argument("--occurrence-mode", choices=["presence", "repeat", "poisson"], help="how k occurrences count")
-    t.add_argument("--constraint-positives", choices=["all", "distinctive"],
+    t.add_argument("--occurrence-mode", choices=[m.value for m in OccurrenceMode], help="how k occurrences count")
+    t.add_argument("--constraint-positives", choices=[m.value for m in ConstraintPositives],
                    help="positive entries the constrained model keeps: all (default) or only the distinctive ones")
     t.add_argument("--acceptance", type=float, help="posterior at which a concept is accepted")
     t.set_defaults(func=_train)
