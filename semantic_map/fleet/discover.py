@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..errors import InputError
 
-__all__ = ["BAG_SUFFIXES", "RESERVED_NAMES", "find_bags", "folder_names", "output_stem"]
+__all__ = ["BAG_SUFFIXES", "RESERVED_NAMES", "find_bags", "folder_names"]
 
 BAG_SUFFIXES = frozenset({".bag", ".mcap", ".db3"})
 RESERVED_NAMES = frozenset({"report.json", "report.csv"})  # the batch's own files under --out
@@ -68,13 +68,6 @@ def find_bags(arguments: Iterable[str | os.PathLike[str]] | str | os.PathLike[st
         raise InputError(f"no bags found in {where}; expected .bag, .mcap or .db3 files or ROS 2 bag folders "
                          "(holding metadata.yaml)")  # fmt: skip
     return bags
-
-
-def output_stem(bag: Path) -> str:
-    """The stem ``semantic-map replay`` names its outputs after (``<stem>_map.json`` ...)."""
-    from ..ros.outputs import bag_stem
-
-    return bag_stem(bag)
 
 
 def _safe(text: str) -> str:

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from semantic_map.errors import InputError
 from semantic_map.fleet import find_bags, folder_names
-from semantic_map.fleet.discover import RESERVED_NAMES, output_stem
+from semantic_map.fleet.discover import RESERVED_NAMES
 
 
 def _touch(path: Path) -> Path:
@@ -73,11 +73,6 @@ def test_folder_names_follow_the_bag_names_and_never_collide() -> None:
 
 def test_folder_names_of_paths_alike_but_for_case_fall_back_to_numbers() -> None:
     assert folder_names([Path("/A/x.mcap"), Path("/a/x.mcap")]) == ["A_x_mcap", "a_x_mcap-2"]
-
-
-def test_output_stem_is_the_stem_replay_uses(tmp_path: Path) -> None:
-    assert output_stem(_touch(tmp_path / "walk.mcap")) == "walk"
-    assert output_stem(_ros2_dir(tmp_path / "walk_sqlite3")) == "walk_sqlite3"
 
 
 _part = st.text(alphabet="abcAB._- #é", min_size=1, max_size=6).filter(lambda s: s not in (".", ".."))

@@ -21,11 +21,14 @@ def _map() -> SemanticMap:
 def test_default_outputs_are_named_after_the_bag(tmp_path: Path) -> None:
     bag = tmp_path / "walk.mcap"
     bag.write_bytes(b"")
+    assert bag_stem(bag) == "walk"
     folder = tmp_path / "out"
     got = default_outputs(bag, folder, markers=False)
     assert got == ReplayOutputs(folder / "walk_map.json", None, folder / "walk_map.png")
     ros2 = tmp_path / "walk_sqlite3"
     ros2.mkdir()
+    (ros2 / "metadata.yaml").write_text("")
+    (ros2 / "walk_sqlite3_0.db3").write_bytes(b"x")
     assert bag_stem(ros2) == "walk_sqlite3"
 
 
