@@ -66,6 +66,7 @@ class Progress:
         now = time.perf_counter() if now is None else now
         elapsed = max(now - self._start, 1e-9)
         rate = self.count / elapsed
+        speed = f"{format_rate(rate)} {self.unit}/s"
         if self.total:
             frac = min(self.count / self.total, 1.0)
             filled = round(24 * frac)
@@ -73,10 +74,10 @@ class Progress:
             eta = f"{left:5.0f}s left" if left != float("inf") else "  ?s left"
             text = (
                 f"{self.desc} [{'#' * filled}{'.' * (24 - filled)}] {self.count}/{self.total} {self.unit} "
-                f"{format_rate(rate)} {self.unit}/s {eta}"
+                f"{speed} {eta}"
             )
         else:
-            text = f"{self.desc} {self.count} {self.unit} {format_rate(rate)} {self.unit}/s {elapsed:5.1f}s"
+            text = f"{self.desc} {self.count} {self.unit} {speed} {elapsed:5.1f}s"
         return f"{text} {self.note}".rstrip()
 
     def _draw(self, now: float, final: bool) -> None:
