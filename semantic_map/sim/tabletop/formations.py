@@ -39,7 +39,7 @@ from .relations import RelationConfig, true_axes
 from .trials import TrialConfig, look_at_objects, spatial_vector
 from .world import TabletopWorld
 
-__all__ = ["FormationAttempt", "FormationConfig", "horizontal_half_extents", "run_formation_attempt"]
+__all__ = ["FormationAttempt", "FormationConfig", "horizontal_half_extents", "random_yaw", "run_formation_attempt"]
 
 
 @dataclass(frozen=True)
@@ -83,7 +83,8 @@ def horizontal_half_extents(spec: ObjectSpec, yaw_rad: float) -> tuple[float, fl
     return 0.5 * (spec.length_m * c + spec.width_m * s), 0.5 * (spec.length_m * s + spec.width_m * c)
 
 
-def _yaw(spec: ObjectSpec, rng: np.random.Generator) -> float:
+def random_yaw(spec: ObjectSpec, rng: np.random.Generator) -> float:
+    """A uniform yaw for setting ``spec`` down: within ±0.3 rad for a tool, ±π/4 otherwise."""
     span = 0.3 if spec.noun == "tool" else math.pi / 4
     return float(rng.uniform(-span, span))
 
@@ -120,7 +121,7 @@ def place_pair(
     cx = wc.table_centre_x_m - 0.02 + float(rng.uniform(-1, 1)) * config.centre_jitter_m[0]
     cy = float(rng.uniform(-1, 1)) * config.centre_jitter_m[1]
     table = wc.table_height_m + trial.drop_height_m
-    yaw1, yaw2 = _yaw(first, rng), _yaw(second, rng)
+    yaw1, yaw2 = random_yaw(first, rng), random_yaw(second, rng)
     if relation in ("on", "below"):
         base, top = (second, first) if relation == "on" else (first, second)
         yb, yt = (yaw2, yaw1) if relation == "on" else (yaw1, yaw2)

@@ -25,13 +25,13 @@ from enum import StrEnum
 import numpy as np
 
 from ...errors import InputError
-from .formations import horizontal_half_extents
+from .formations import horizontal_half_extents, random_yaw
 from .mjcf import Placement, quat_wxyz_from_yaw
 from .objects import ObjectSpec
 from .relations import RelationConfig
 from .trials import TrialConfig
 
-__all__ = ["Layout", "SceneConfig", "Slot", "fits", "place_slots", "yaw_of"]
+__all__ = ["Layout", "SceneConfig", "Slot", "ball_fits_cup", "fits", "place_slots", "yaw_of"]
 
 
 class Layout(StrEnum):
@@ -121,7 +121,6 @@ def _overlap(a: tuple[float, float, float, float], b: tuple[float, float, float,
 
 
 def _free_spot(
-    k: int,
     hx: float,
     hy: float,
     slot: Slot,
@@ -130,9 +129,10 @@ def _free_spot(
     cfg: SceneConfig,
 ) -> tuple[float, float] | None:
     (x0, x1), (y0, y1) = cfg.free_x_m, cfg.free_y_m
+    against = placed.get(slot.touch) if slot.touch is not None else None
     for _ in range(cfg.placement_tries):
-        if slot.touch is not None and slot.touch in placed:
-            bx, by, bhx, bhy = placed[slot.touch]
+        if against is not None:
+            bx, by, bhx, bhy = against
             ang = float(rng.uniform(-math.pi, math.pi))
             ux, uy = math.cos(ang), math.sin(ang)
             g = cfg.touch_gap_m
@@ -156,7 +156,7 @@ def _free_spot(
 def _cup_centre_xy(p: Placement) -> tuple[float, float]:
     """The centre of a cup's body (its bounding box includes the handle on the body's +y side)."""
     yaw = yaw_of(p)
-    off = -p.spec.handle_m / 2  # body y offset in the cup's frame
+    off = p.spec.body_offset_y_m  # body y offset in the cup's frame
     return p.pos[0] - math.sin(yaw) * off, p.pos[1] + math.cos(yaw) * off
 
 
@@ -165,7 +165,7 @@ def ball_fits_cup(ball: ObjectSpec, cup: ObjectSpec, cfg: SceneConfig) -> bool:
     return (
         ball.noun == "ball"
         and cup.noun == "cup"
-        and ball.width_m <= cup.length_m - 2 * cup.wall_m - (cfg.inside_clearance_m)
+        and ball.width_m <= cup.length_m - 2 * cup.wall_m - cfg.inside_clearance_m
     )
 
 
@@ -180,8 +180,7 @@ def place_slots(
     order = sorted(range(len(slots)), key=lambda k: slots[k].supported_by is not None)
     for k in order:
         spec, slot = specs[k], slots[k]
-        span = 0.3 if spec.noun == "tool" else np.pi / 4
-        yaw = float(rng.uniform(-span, span))
+        yaw = random_yaw(spec, rng)
         base_k = slot.supported_by
         if base_k is None:
             if slot.free:
@@ -189,7 +188,7 @@ def place_slots(
                 for top in (j for j, other in enumerate(slots) if other.on == k):
                     reach = specs[top].footprint_radius_m + cfg.stack_jitter_m  # what stands on it may overhang
                     hx, hy = max(hx, reach), max(hy, reach)
-                xy = _free_spot(k, hx, hy, slot, feet, rng, cfg)
+                xy = _free_spot(hx, hy, slot, feet, rng, cfg)
                 if xy is None:
                     return None
                 x, y = xy
@@ -216,19 +215,18 @@ def fits(placements: Sequence[Placement], slots: Sequence[Slot], cfg: SceneConfi
     """Objects must not overlap: footprints ``min_gap_m`` apart (``touch_gap_m`` for a pair set against each
     other), except an object and its support; in a free layout a supported object may reach over a lower
     neighbour."""
+    feet = [(p.pos[0], p.pos[1], *horizontal_half_extents(p.spec, yaw_of(p))) for p in placements]
     for a in range(len(placements)):
         for b in range(a + 1, len(placements)):
             if slots[a].supported_by == b or slots[b].supported_by == a:
                 continue
             pa, pb = placements[a], placements[b]
-            if cfg.layout is Layout.FREE and (slots[a].supported_by is not None or slots[b].supported_by is not None):
-                za, zb = pa.pos[2], pb.pos[2]
-                if abs(za - zb) >= 0.5 * (pa.spec.height_m + pb.spec.height_m):
-                    continue  # a supported object may reach over a lower neighbour
+            supported = slots[a].supported_by is not None or slots[b].supported_by is not None
+            above = abs(pa.pos[2] - pb.pos[2]) >= 0.5 * (pa.spec.height_m + pb.spec.height_m)
+            if cfg.layout is Layout.FREE and supported and above:
+                continue  # a supported object may reach over a lower neighbour
             touching = slots[a].touch == b or slots[b].touch == a
             gap = cfg.touch_gap_m - 1e-6 if touching else cfg.min_gap_m
-            hxa, hya = horizontal_half_extents(pa.spec, yaw_of(pa))
-            hxb, hyb = horizontal_half_extents(pb.spec, yaw_of(pb))
-            if _overlap((pa.pos[0], pa.pos[1], hxa, hya), (pb.pos[0], pb.pos[1], hxb, hyb), gap):
+            if _overlap(feet[a], feet[b], gap):
                 return False
     return True
