@@ -136,11 +136,11 @@ class Formation:
                     f"formation ({self.first}, {self.second}): axis {axis.value!r} must hold one of "
                     f"{(*allowed, NEITHER)}, got {self.axes.get(axis)!r}"
                 )
-        if self.axes[relation_axis(self.relation)] != self.relation:
+        on_axis = relation_axis(self.relation)
+        if self.axes[on_axis] != self.relation:
             raise InputError(
                 f"formation ({self.first}, {self.second}) is labelled {self.relation!r} but its "
-                f"{relation_axis(self.relation).value} axis holds {self.axes[relation_axis(self.relation)]!r}; "
-                "a kept formation stands in its designed relation"
+                f"{on_axis.value} axis holds {self.axes[on_axis]!r}; a kept formation stands in its designed relation"
             )
         if not isinstance(self.axes, FrozenMap):
             object.__setattr__(self, "axes", FrozenMap({Axis(a): str(v) for a, v in self.axes.items()}))
