@@ -220,7 +220,7 @@ def _formations(
                 j += batch
             attempts_all += attempts
             kept_all += [
-                Formation(a.first, a.second, a.relation, _frozen(a.features), FrozenMap(a.axes))
+                Formation(a.first, a.second, a.relation, _frozen(a.features), a.axes)
                 for a in attempts
                 if a.kept and a.features is not None and a.axes is not None
             ]
@@ -266,6 +266,7 @@ def _manifest(
     per_relation: dict[str, dict[str, int]] = {}
     per_pair: dict[str, dict[str, dict[str, int]]] = {}
     reasons: dict[str, dict[str, int]] = {}
+    axis_states: dict[str, dict[str, dict[str, int]]] = {}
     for rel in vocab.spatial_relations:
         ra = [a for a in attempts if a.relation == rel]
         per_relation[rel] = {"kept": sum(a.kept for a in ra), "discarded": sum(not a.kept for a in ra)}
@@ -276,13 +277,9 @@ def _manifest(
             entry = table.setdefault(k, {"kept": 0, "discarded": 0})
             entry["kept" if a.kept else "discarded"] += 1
         per_pair[rel] = dict(sorted(table.items()))
-    relations = sum(len(s.pairs) for s in scenes)
-    axis_states: dict[str, dict[str, dict[str, int]]] = {}
-    for rel in vocab.spatial_relations:
         fr = [f for f in formations if f.relation == rel]
-        axis_states[rel] = {
-            axis.value: dict(sorted(Counter(f.axes[axis] for f in fr).items())) for axis in Axis
-        }
+        axis_states[rel] = {axis.value: dict(sorted(Counter(f.axes[axis] for f in fr).items())) for axis in Axis}
+    relations = sum(len(s.pairs) for s in scenes)
     return {
         "format": DATASET_FORMAT,
         "seed": spec.seed,
@@ -368,7 +365,7 @@ def counts_markdown(manifest: dict[str, Any]) -> str:
     ]
     for r in vocab.spatial_relations:
         states = c["formation_axis_states"][r]
-        cells = [", ".join(f"{k} {v}" for k, v in states[a].items()) for a in ("vertical", "lateral", "depth")]
+        cells = [", ".join(f"{k} {v}" for k, v in states[a.value].items()) for a in Axis]
         lines.append(f"| {r} | " + " | ".join(cells) + " |")
     lines += ["", "Kept / discarded per relation and noun pair (first noun down, second noun across):", ""]
     for r in vocab.spatial_relations:
