@@ -1,10 +1,11 @@
 """Test scenes: 3–6 test objects on the table, settled, photographed, with every pair's true relations.
 
-Objects stand on a 3 x 3 grid of cells (``row_x_m`` from near to far, ``col_y_m`` from left to right, each
-jittered by ``jitter_m``) or on top of another object. Grid spacing keeps every lateral and depth offset
-clearly on one side of the relation margins; a layout whose settled offsets come within ``clearance_m`` of
-a margin, whose designed stack fell, or where the camera misses an object is redrawn (attempt ``k`` uses
-``default_rng([seed, k])``).
+Objects stand where the scene's layout puts them (:mod:`.layout`): on a 3 x 3 grid clear of the relation
+margins (the clean regime, :class:`SceneConfig` default) or anywhere on the table, touching, a ball sometimes
+dropped into a cup (:func:`realistic_scene_config`); either may stack one object on another. A layout whose
+footprints overlap, that left the workspace, whose designed stack fell, whose settled offsets come within
+``clearance_m`` of a margin (when ``require_clearance``), or where the camera misses an object is redrawn
+(attempt ``k`` draws from its own seeds, ``[seed, ..., k]``).
 
 Per scene object: the visual 66 comes from the scene's own depth frame (instance-labelled segment), the
 audio/haptic/proprioceptive 25 from a fresh grasp and shake of that object with an approach jittered by
