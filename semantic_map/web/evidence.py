@@ -25,12 +25,12 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError, ModelError
-from ..tabletop_data import NEITHER, Axis
+from ..tabletop_data import NEITHER, Axis, relation_axis
 from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
 from .factor_graph import FloatArray
 from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading_invariant
-from .training_labels import AXES, FormationLabels
+from .training_labels import AXES, FormationLabels, designed_axes
 
 __all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "reverse_spatial"]
 
@@ -304,9 +304,7 @@ class ConceptDetectors:
         """Whether a formation labelled ``label`` tells if its pair stands in relation ``concept``."""
         if self.formation_negatives == "all" or label == concept:
             return True
-        axis = {r: a for a, pair in AXES.items() for r in pair}
-        same_axis = axis[label] == axis[concept]
-        return same_axis or axis[label] == "vertical" or axis[concept] == "vertical"
+        return relation_axis(concept) in designed_axes(label)
 
     def _relation_labels(
         self, formations: Sequence[Any]
@@ -316,7 +314,7 @@ class ConceptDetectors:
         designed = np.array([[f.relation == r for r in rels] for f in formations])
         if self.formation_labels is FormationLabels.DESIGNED:
             return designed, designed, np.array([[self._known(f.relation, r) for r in rels] for f in formations])
-        truth = np.array([[r in set(f.axes.values()) for r in rels] for f in formations])
+        truth = np.array([[r in f.relations for r in rels] for f in formations])
         proto = truth if self.prototype_labels is FormationLabels.AXES else designed
         known = np.ones(truth.shape, dtype=bool)
         if not self.stacked_negatives:

@@ -20,6 +20,7 @@ __all__ = [
     "TrainingFormation",
     "TrainingObject",
     "axis_states",
+    "designed_axes",
     "relation_state",
 ]
 
@@ -44,6 +45,21 @@ def relation_state(axis: str, relation: str) -> int:
     """State index of "i RELATION j" on ``axis`` (2: neither, when the relation lies on another axis)."""
     states = axis_states(axis)
     return states.index(relation) if relation in states[:2] else 2
+
+
+def _own_axis(relation: str) -> str | None:
+    """The axis a relation lies on ("left" -> "lateral"); None for a name that is no relation."""
+    return next((ax for ax, pair in AXES.items() if relation in pair), None)
+
+
+def designed_axes(relation: str) -> tuple[str, ...]:
+    """The axes whose state a formation's designed ``relation`` alone tells: its own, and the vertical one (a
+    formation side by side is not stacked; a stacked one is "neither" on both horizontal axes)."""
+    own = _own_axis(relation)
+    if own is None:
+        relations = tuple(r for pair in AXES.values() for r in pair)
+        raise InputError(f"unknown spatial relation {relation!r}; expected one of {relations}")
+    return tuple(axis for axis in AXES if axis == own or "vertical" in (axis, own))
 
 
 @dataclass(frozen=True)
@@ -86,7 +102,7 @@ class TrainingFormation:
                     f"formation {self.first} {self.relation} {self.second}: axis {axis!r} must hold one of "
                     f"{axis_states(axis)}, got {self.axes.get(axis)!r}"
                 )
-        own = next((ax for ax, pair in AXES.items() if self.relation in pair), None)
+        own = _own_axis(self.relation)
         if own is not None and self.axes[own] != self.relation:
             raise InputError(
                 f"formation {self.first} {self.relation} {self.second}: its {own} axis holds "
@@ -95,13 +111,10 @@ class TrainingFormation:
 
     def states(self, labels: FormationLabels | str = FormationLabels.AXES) -> dict[str, int | None]:
         """Per axis the state index of "first STATE second" (:func:`axis_states`), None where unknown."""
-        own = next(ax for ax, pair in AXES.items() if self.relation in pair)
         if self.axes is not None and FormationLabels(labels) is FormationLabels.AXES:
             return {axis: axis_states(axis).index(self.axes[axis]) for axis in AXES}
-        return {
-            axis: relation_state(axis, self.relation) if axis == own or "vertical" in (axis, own) else None
-            for axis in AXES
-        }
+        told = designed_axes(self.relation)
+        return {axis: relation_state(axis, self.relation) if axis in told else None for axis in AXES}
 
     def inverse(self, vocabulary: TabletopVocabulary | None = None) -> TrainingFormation:
         """The same formation read from the second object ("A on B" -> "B below A")."""
