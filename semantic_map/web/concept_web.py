@@ -37,6 +37,7 @@ from .training_labels import (
 
 __all__ = ["CliqueTables", "ConceptWeb", "NeitherPotential"]
 
+
 class NeitherPotential(StrEnum):
     """What the relation cliques say about the "neither" state of an axis variable."""
 
