@@ -70,8 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SemanticMapError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        sys.stderr.write(f"error: {exc.strerror}: {exc.filename}\n")
+    except (FileNotFoundError, FileExistsError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
+        # a path the user gave cannot be read or made (e.g. --out below an existing file)
+        sys.stderr.write(f"error: {exc.strerror}: {exc.filename}; check the path\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("error: interrupted\n")

@@ -61,6 +61,8 @@ def run_replay(args: argparse.Namespace) -> int:
     bag_kind(bag)  # a clear error before anything else
     outs = (args.out, args.markers, args.png)
     outputs = ReplayOutputs(*(Path(x) if x else None for x in outs)) if any(outs) else default_outputs(bag)
+    for path in outputs.paths():  # a folder that cannot be made fails now, not after the replay
+        path.parent.mkdir(parents=True, exist_ok=True)
     stats = ReplayStats()
     smap = replay(bag, stats=stats, progress=not args.quiet, **replay_kwargs(args))
     written = write_replay_outputs(bag, smap, stats, outputs)
