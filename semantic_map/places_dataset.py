@@ -19,14 +19,14 @@ and the field (``objects[3].position``).
 from __future__ import annotations
 
 import json
-import math
 import os
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from .atomic import atomic_write_text
-from .errors import DataFormatError, UnknownLabelError
+from .bounds import coordinate_m
+from .errors import DataFormatError, InputError, UnknownLabelError
+from .jsonio import loads, read_text_file
 from .records import LabelledObject, LabelledPlace
 from .vocabulary import PlacesVocabulary, load_places_vocabulary
 
@@ -50,18 +50,6 @@ _OPTIONAL_TOP_FIELDS = ("polygon",)
 _OBJECT_FIELDS = ("id", "label", "position", "group", "concept")
 
 
-def _no_duplicate_keys(source: str) -> Callable[[list[tuple[str, Any]]], dict[str, Any]]:
-    def hook(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, value in pairs:
-            if key in out:
-                raise DataFormatError(source, key, "appears twice in one JSON object; keep one")
-            out[key] = value
-        return out
-
-    return hook
-
-
 def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
@@ -74,12 +62,15 @@ def _numbers(value: object, n: int | None, source: str, field: str, what: str) -
     if not isinstance(value, list) or (n is not None and len(value) != n):
         count = f"{n} numbers" if n is not None else "a list of numbers"
         raise DataFormatError(source, field, f"expected {what} as {count}, got {value!r}")
+    out = []
     for v in value:
         if not _is_number(v):
             raise DataFormatError(source, field, f"expected numbers ({what}), got {v!r} in {value!r}")
-        if not math.isfinite(v):
-            raise DataFormatError(source, field, f"{what} must be finite, got {v!r}; fix or drop the object")
-    return tuple(float(v) for v in value)
+        try:
+            out.append(coordinate_m(v, what))
+        except InputError as exc:
+            raise DataFormatError(source, field, f"{exc}; fix or drop the object") from exc
+    return tuple(out)
 
 
 def _string(doc: dict[str, Any], key: str, source: str, field: str) -> str:
@@ -192,21 +183,12 @@ def place_from_dict(doc: object, source: str = "<place>", vocabulary: PlacesVoca
 def place_from_json(text: str, source: str = "<place>", vocabulary: PlacesVocabulary | None = None
                     ) -> LabelledPlace:
     """Parse and validate the text of a place file; ``source`` names it in error messages."""
-    try:
-        doc = json.loads(text, object_pairs_hook=_no_duplicate_keys(source))
-    except json.JSONDecodeError as exc:
-        raise DataFormatError(source, "<document>", f"not valid JSON: {exc}") from exc
-    return place_from_dict(doc, source, vocabulary)
+    return place_from_dict(loads(text, source), source, vocabulary)
 
 
 def load_place(path: str | os.PathLike[str], vocabulary: PlacesVocabulary | None = None) -> LabelledPlace:
     """Load and validate one place file."""
-    source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataFormatError(source, "<document>", f"cannot read the file: {exc}") from exc
-    return place_from_json(text, source, vocabulary)
+    return place_from_json(read_text_file(path, what="place file"), str(path), vocabulary)
 
 
 def load_places(directory: str | os.PathLike[str], vocabulary: PlacesVocabulary | None = None
