@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
@@ -48,6 +49,8 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
 
 def _write(target: str | os.PathLike[str], data: bytes) -> None:
     target = Path(target)
+    if target.is_dir():  # else os.replace would fail naming the temporary file
+        raise IsADirectoryError(errno.EISDIR, "Is a directory, not a file path", str(target))
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:

@@ -23,14 +23,12 @@ def finite_number(value: Any, name: str, *, low: float | None = None, high: floa
 
     Booleans and strings are refused (``"0.4"`` is no number); integers too large for a float are refused.
     """
-    if isinstance(value, bool | str | bytes) or value is None:
+    if type(value) is float:  # the common case, without the checks below
+        number = value
+    elif isinstance(value, bool | str | bytes) or value is None:
         raise InputError(f"{name} must be {what}, got {_short(value)}")
-    try:
-        number = float(value)
-    except OverflowError as exc:
-        raise InputError(f"{name} must be {what} of float range, got {_short(value)}") from exc
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be {what}, got {_short(value)}") from exc
+    else:
+        number = _to_float(value, name, what)
     if not math.isfinite(number):
         raise InputError(f"{name} must be finite, got {number!r}")
     if (low is not None and number < low) or (high is not None and number > high):
@@ -40,10 +38,19 @@ def finite_number(value: Any, name: str, *, low: float | None = None, high: floa
     return number
 
 
+def _to_float(value: Any, name: str, what: str) -> float:
+    try:
+        return float(value)
+    except OverflowError as exc:
+        raise InputError(f"{name} must be {what} of float range, got {_short(value)}") from exc
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be {what}, got {_short(value)}") from exc
+
+
 def position_m(value: Any, name: str = "position") -> tuple[float, float, float]:
     """Three finite coordinates in metres, each within ±MAX_ABS_COORDINATE_M."""
     try:
-        items = list(value)
+        items = value if type(value) is tuple else tuple(value)
     except TypeError as exc:
         raise InputError(f"{name} must be three numbers (x, y, z) in metres, got {_short(value)}") from exc
     if len(items) != 3:

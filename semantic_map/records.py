@@ -5,12 +5,12 @@ Positions are in the map frame, metres; stamps in seconds.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
 from types import MappingProxyType
 
+from .bounds import finite_number, position_m
 from .errors import InputError
 
 __all__ = ["Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
@@ -20,12 +20,9 @@ Vec3 = tuple[float, float, float]
 
 def _vec3(value: object, name: str) -> Vec3:
     try:
-        x, y, z = (float(v) for v in value)  # type: ignore[attr-defined]
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be three numbers (x, y, z) in metres, got {value!r}") from exc
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-        raise InputError(f"{name} must be finite, got {(x, y, z)!r}; drop the detection or fix its pose")
-    return (x, y, z)
+        return position_m(value, name)
+    except InputError as exc:
+        raise InputError(f"{exc}; drop the detection or fix its pose") from exc
 
 
 def _frozen_mapping(value: Mapping[str, float]) -> Mapping[str, float]:
@@ -57,17 +54,16 @@ class Detection:
         if not isinstance(self.label, str) or not self.label:
             raise InputError(f"label must be a non-empty string, got {self.label!r}")
         object.__setattr__(self, "position", _vec3(self.position, "position"))
-        score = float(self.score)
-        if not (0.0 <= score <= 1.0):
-            raise InputError(f"score must lie in [0, 1], got {self.score!r}")
-        object.__setattr__(self, "score", score)
-        stamp = float(self.stamp)
-        if not math.isfinite(stamp):
-            raise InputError(f"stamp must be a finite time in seconds, got {self.stamp!r}")
-        object.__setattr__(self, "stamp", stamp)
+        object.__setattr__(self, "score", finite_number(self.score, "score", low=0.0, high=1.0,
+                                                        what="a number in [0, 1]"))
+        object.__setattr__(self, "stamp", finite_number(self.stamp, "stamp", what="a time in seconds"))
         if self.covariance_m2 is not None:
-            cov = tuple(float(v) for v in self.covariance_m2)
-            if len(cov) != 9 or not all(math.isfinite(v) for v in cov):
+            try:
+                cov = tuple(finite_number(v, "covariance_m2") for v in self.covariance_m2)
+            except (InputError, TypeError) as exc:
+                raise InputError(f"covariance_m2 must be 9 finite numbers (3x3 row-major), got "
+                                 f"{self.covariance_m2!r}") from exc
+            if len(cov) != 9:
                 raise InputError(f"covariance_m2 must be 9 finite numbers (3x3 row-major), got {cov!r}")
             object.__setattr__(self, "covariance_m2", cov)
 

@@ -8,14 +8,15 @@ group's centroid) moves. Records (objects, groups, places) are rebuilt lazily, o
 from __future__ import annotations
 
 import logging
-import math
 import os
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 from ..atomic import atomic_write_text
+from ..bounds import finite_number, position_m
 from ..errors import InputError, UnknownLabelError
+from ..jsonio import read_text_file
 from ..records import Detection, Group, MapObject, PlaceEstimate
 from ..vocabulary import nearest
 from .clustering import IncrementalClusterer
@@ -105,6 +106,11 @@ class SemanticMap:
     def add(self, detection: Detection) -> int | None:
         """Add one detection (map frame). Returns the id of the object it fused into or created, or None
         when it was a door or an unknown label counted under ``unknown="count"``."""
+        if not isinstance(detection, Detection):
+            raise InputError(
+                f"add() takes a Detection, got {type(detection).__name__}; build one with "
+                "Detection(label, position, score, stamp)"
+            )
         label = detection.label
         if self._label_map is not None:
             label = self._label_map.get(label, label)
@@ -136,19 +142,23 @@ class SemanticMap:
     def add_many(self, detections: Iterable[Detection]) -> list[int | None]:
         """``add`` each detection in order; returns their results."""
         add = self.add
-        return [add(d) for d in detections]
+        out: list[int | None] = []
+        for i, d in enumerate(detections):
+            if not isinstance(d, Detection):
+                raise InputError(
+                    f"add_many() takes Detection records; item {i} is a {type(d).__name__} "
+                    "(the detections before it were added)"
+                )
+            out.append(add(d))
+        return out
 
     def add_pose(self, stamp: float, position_xyz: Sequence[float]) -> list[Crossing]:
         """Add a robot pose (map frame). Returns the door crossings this step of the path made."""
         try:
-            t = float(stamp)
-            x, y, z = (float(v) for v in position_xyz)
-        except (TypeError, ValueError) as exc:
-            raise InputError(
-                f"a pose needs a stamp and three numbers (x, y, z), got {stamp!r}, {position_xyz!r}"
-            ) from exc
-        if not all(math.isfinite(v) for v in (t, x, y, z)):
-            raise InputError(f"pose must be finite, got stamp {t!r} at {(x, y, z)!r}; drop it or fix the TF")
+            t = finite_number(stamp, "pose stamp", what="a time in seconds")
+            x, y, z = position_m(position_xyz, "pose position")
+        except InputError as exc:
+            raise InputError(f"{exc}; drop the pose or fix the TF") from exc
         self._trajectory.append((t, x, y, z))
         n_before = len(self._doorseg.crossings)
         merges = self._doorseg.add_pose(t, x, y)
@@ -289,5 +299,4 @@ class SemanticMap:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str], models: ModelsArg = None) -> SemanticMap:
-        p = Path(path)
-        return cls.from_json(p.read_text(encoding="utf-8"), models, source=str(p))
+        return cls.from_json(read_text_file(path, what="map file"), models, source=str(Path(path)))

@@ -28,7 +28,9 @@ import math
 from collections import Counter
 from typing import TYPE_CHECKING, Any
 
+from ..bounds import coordinate_m
 from ..errors import DataFormatError, InputError, ModelError, SemanticMapError
+from ..jsonio import loads
 from .fusion import Track
 from .params import FusionWeighting, MapParams
 from .segmentation import Crossing, DoorPass
@@ -184,6 +186,16 @@ class _Reader:
             raise self.fail(_join(where, key), f"expected {n} numbers, got {v!r}")
         return tuple(self.as_num(x, f"{_join(where, key)}[{i}]") for i, x in enumerate(v))
 
+    def coordinates(self, values: Any, field: str) -> tuple[float, ...]:
+        """Positions in metres: finite numbers within the library's coordinate bound."""
+        out = []
+        for i, v in enumerate(values):
+            try:
+                out.append(coordinate_m(v, "a position"))
+            except InputError as exc:
+                raise self.fail(f"{field}[{i}]", str(exc)) from exc
+        return tuple(out)
+
     def ints(self, d: Any, key: str, where: str) -> list[int]:
         v = self.list_(d, key, where)
         for i, x in enumerate(v):
@@ -207,12 +219,18 @@ def _read_track(r: _Reader, d: Any, where: str, weighting: FusionWeighting) -> T
     sightings = r.int_(d, "sightings", where)
     if sightings < 1:
         raise r.fail(f"{where}.sightings", f"expected >= 1, got {sightings}")
-    x, y, z = r.vec(d, "position", where, 3)
+    x, y, z = r.coordinates(r.vec(d, "position", where, 3), f"{where}.position")
+    max_score = r.num(d, "max_score", where)
+    if not 0.0 <= max_score <= 1.0:
+        raise r.fail(f"{where}.max_score", f"a score must lie in [0, 1], got {max_score!r}")
+    first_stamp, last_stamp = r.num(d, "first_stamp", where), r.num(d, "last_stamp", where)
+    if last_stamp < first_stamp:
+        raise r.fail(f"{where}.last_stamp", f"{last_stamp!r} is before first_stamp {first_stamp!r}")
     return Track(
         id=r.int_(d, "id", where), label=r.str_(d, "label", where), x=x, y=y, z=z,
         weight=r.num(fusion, "weight", f"{where}.fusion"), sightings=sightings,
-        score_sum=r.num(fusion, "score_sum", f"{where}.fusion"), max_score=r.num(d, "max_score", where),
-        first_stamp=r.num(d, "first_stamp", where), last_stamp=r.num(d, "last_stamp", where), information=info,
+        score_sum=r.num(fusion, "score_sum", f"{where}.fusion"), max_score=max_score,
+        first_stamp=first_stamp, last_stamp=last_stamp, information=info,
     )  # fmt: skip
 
 
@@ -240,10 +258,7 @@ def map_from_json(text: str, models: ModelsArg = None, *, source: str = "<map>")
     from .semantic_map import SemanticMap, resolve_models
 
     r = _Reader(source)
-    try:
-        doc = json.loads(text)
-    except (json.JSONDecodeError, TypeError) as exc:
-        raise r.fail("<document>", f"not JSON ({exc}); is this a semantic_map map file?") from exc
+    doc = loads(text, source)
     if not isinstance(doc, dict):
         raise r.fail("<document>", "expected a JSON object")
     fmt = doc.get("format")
@@ -284,7 +299,8 @@ def map_from_json(text: str, models: ModelsArg = None, *, source: str = "<map>")
         if g["place"] not in valid_places:
             raise r.fail(f"groups[{i}].place", f"place {g['place']} is not a place of the map {sorted(valid_places)}")
     for i, p in enumerate(r.pairs(doc, "trajectory", "", 4)):
-        smap._trajectory.append(tuple(r.as_num(v, f"trajectory[{i}]") for v in p))  # type: ignore[arg-type]
+        t = r.as_num(p[0], f"trajectory[{i}]")
+        smap._trajectory.append((t, *r.coordinates(p[1:], f"trajectory[{i}]")))  # type: ignore[arg-type]
     unknown = r.get(doc, "unknown_labels", "")
     if not isinstance(unknown, dict) or not all(isinstance(v, int) and v > 0 for v in unknown.values()):
         raise r.fail("unknown_labels", "expected an object of label -> positive count")
