@@ -32,9 +32,11 @@ def finite_number(value: Any, name: str, *, low: float | None = None, high: floa
     if not math.isfinite(number):
         raise InputError(f"{name} must be finite, got {number!r}")
     if (low is not None and number < low) or (high is not None and number > high):
-        lo = "-inf" if low is None else f"{low:g}"
-        hi = "inf" if high is None else f"{high:g}"
-        raise InputError(f"{name} must lie in [{lo}, {hi}], got {number!r}")
+        if high is None:
+            raise InputError(f"{name} must be >= {low:g}, got {_short(value)}")
+        if low is None:
+            raise InputError(f"{name} must be <= {high:g}, got {_short(value)}")
+        raise InputError(f"{name} must lie in [{low:g}, {high:g}], got {number!r}")
     return number
 
 

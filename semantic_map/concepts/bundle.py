@@ -22,10 +22,12 @@ from typing import Any
 
 from .._version import __version__
 from ..atomic import atomic_write_text
-from ..errors import DataFormatError, ModelError
+from ..errors import DataFormatError, InputError, ModelError
+from ..jsonio import loads, read_text_file
 from ..records import LabelledPlace
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary
 from .model import ConceptModel
+from .model_checks import check_model_doc
 from .training import TrainParams, group_exemplars, train_layers
 
 __all__ = [
@@ -92,10 +94,7 @@ class ModelSet:
         cls, text: str, source: str = "<models>", vocab: PlacesVocabulary | None = None
     ) -> ModelSet:
         vocab = vocab or load_places_vocabulary()
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise DataFormatError(source, "<document>", f"not JSON ({exc}); is this a model file?") from exc
+        doc = loads(text, source)
         if not isinstance(doc, dict):
             raise DataFormatError(source, "<document>", "expected a JSON object")
         if doc.get("format") != MODELS_FORMAT:
@@ -112,16 +111,29 @@ class ModelSet:
                 f"the model was trained on another vocabulary ({doc['vocabulary_digest']}, this package has "
                 f"{vocab.digest}); retrain it with `semantic-map train places`",
             )
+        provenance = doc.get("provenance", {})
+        if not isinstance(provenance, dict):
+            raise DataFormatError(source, "provenance", f"expected a JSON object, got {provenance!r}")
+        if not isinstance(doc["variants"], dict) or not doc["variants"]:
+            raise DataFormatError(source, "variants", "expected a JSON object of variant name -> layers")
+        known = set(ConceptModel().get_params())
         variants: dict[str, ModelBundle] = {}
         for name, layers in doc["variants"].items():
+            if not isinstance(layers, dict):
+                raise DataFormatError(source, f"variants.{name}", "expected a JSON object with 'concepts' and 'places'")
             models = {}
             for layer, classes, features in (
                 ("concepts", vocab.concepts, vocab.object_types),
                 ("places", vocab.place_types, vocab.concepts),
             ):
                 where = f"variants.{name}.{layer}"
+                if layer not in layers:
+                    raise DataFormatError(source, where, "missing")
+                check_model_doc(layers[layer], source, where, known)
                 try:
                     model = ConceptModel.from_dict(layers[layer])
+                except InputError as exc:  # a hyperparameter out of its range
+                    raise DataFormatError(source, f"{where}.hyperparameters", str(exc)) from exc
                 except (KeyError, TypeError) as exc:
                     raise DataFormatError(source, f"{where}.{exc.args[0] if exc.args else ''}", "missing") from exc
                 except (ValueError, ModelError) as exc:
@@ -132,7 +144,7 @@ class ModelSet:
             variants[name] = ModelBundle(models["concepts"], models["places"], name, vocab.digest)
         if doc["default_variant"] not in variants:
             raise DataFormatError(source, "default_variant", f"{doc['default_variant']!r} is not a variant")
-        return cls(variants, vocab.digest, doc["default_variant"], dict(doc.get("provenance", {})))
+        return cls(variants, vocab.digest, doc["default_variant"], dict(provenance))
 
 
 def data_digest(places: Sequence[LabelledPlace]) -> str:
@@ -180,12 +192,17 @@ def shipped_models_path() -> Path:
 def load_model_set(path: str | os.PathLike[str] | None = None) -> ModelSet:
     """Load a model file (default: the shipped one)."""
     p = Path(path) if path is not None else shipped_models_path()
-    if not p.is_file():
+    if p.is_dir():
+        found = sorted(x.name for x in p.glob("*.json"))[:3]
+        hint = f" (it holds {', '.join(found)})" if found else ""
+        raise ModelError(f"model file {str(p)!r} is a folder{hint}; pass the model file itself, e.g. "
+                         f"{str(p / 'office_kitchen.json')!r}")
+    if not p.exists():
         raise ModelError(
             f"model file {str(p)!r} does not exist; train one with "
             "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`"
         )
-    return ModelSet.from_json(p.read_text(encoding="utf-8"), str(p))
+    return ModelSet.from_json(read_text_file(p, what="model file"), str(p))
 
 
 def load_models(path: str | os.PathLike[str] | None = None, variant: str = "constrained") -> ModelBundle:

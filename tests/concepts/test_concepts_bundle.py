@@ -66,7 +66,7 @@ def test_bad_model_files_name_the_field(tmp_path):
     del broken["variants"]["constrained"]["places"]["count_pos"]
     with pytest.raises(DataFormatError, match=r"variants.constrained.places.count_pos"):
         ModelSet.from_json(json.dumps(broken), "m.json")
-    with pytest.raises(DataFormatError, match="not JSON"):
+    with pytest.raises(DataFormatError, match="not valid JSON"):
         ModelSet.from_json("{", "m.json")
 
 
