@@ -94,17 +94,18 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise DataFormatError(str(path), "<document>", f"not JSON: {exc}") from exc
+    from ..jsonio import load_json_file
+
+    doc = load_json_file(path, what="scene file")
     if isinstance(doc, dict):
         return doc
     if not isinstance(doc, list) or not doc:
         raise DataFormatError(str(path), "<document>", "expected a scene object or a non-empty list of scenes")
     if scene_id is None:
+        if len(doc) == 1 and isinstance(doc[0], dict):
+            return doc[0]
         if len(doc) == 1:
-            return dict(doc[0])
+            raise DataFormatError(str(path), "[0]", "expected a scene object")
         ids = [s.get("id") for s in doc if isinstance(s, dict)]
         raise InputError(f"{path} holds {len(doc)} scenes; pick one with --scene-id (ids: {', '.join(map(str, ids))})")
     for s in doc:
@@ -115,10 +116,12 @@ def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
 
 def _query(args: argparse.Namespace) -> int:
     from ..web import QueryEngine, evidence_from_json, parse_query
+    from ..web.scene_json import scene_positions
 
     query = parse_query(args.text)  # fail fast on a bad sentence, before training
     scene = _read_scene(args.scene, args.scene_id)
     evidence = evidence_from_json(scene, str(args.scene))
+    positions = scene_positions(scene, str(args.scene))
     model = _model(_dataset(args.data))
     use_web = not args.no_web
     interp = model.interpret(evidence, use_web=use_web)
@@ -139,7 +142,6 @@ def _query(args: argparse.Namespace) -> int:
     if args.png is not None:
         from ..viz.web_figure import draw_scene_web
 
-        positions = {int(o["id"]): o.get("position") or o["entity"][:3] for o in scene["objects"]}
         draw_scene_web(interp, positions, args.png, answer=answer, title=args.text)
         print(f"wrote {args.png}")
     return 0

@@ -10,7 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import DataFormatError
+from ..bounds import position_m
+from ..errors import DataFormatError, InputError
+from ..jsonio import load_json_file
 from ..vocabulary import load_tabletop_vocabulary
 from .records import (
     AXIS_RELATIONS,
@@ -188,9 +190,16 @@ def scenes_from_json(doc: Any, path: str = "scenes.json") -> tuple[Scene, ...]:
         for m, o in enumerate(_get(raw, "objects", path, w)):
             wo = f"{w}.objects[{m}]"
             pos = _frozen_vector(_get(o, "position", path, wo), 3, path, f"{wo}.position")
+            try:
+                position_m(pos, "the position")
+            except InputError as exc:
+                raise DataFormatError(path, f"{wo}.position", str(exc)) from exc
+            oid = int(_get(o, "id", path, wo))
+            if any(prev.id == oid for prev in objs):
+                raise DataFormatError(path, f"{wo}.id", f"duplicate object id {oid}; ids are unique within a scene")
             objs.append(
                 SceneObject(
-                    id=int(_get(o, "id", path, wo)),
+                    id=oid,
                     noun=_noun(_get(o, "noun", path, wo), path, f"{wo}.noun"),
                     adjectives=_adjectives(_get(o, "adjectives", path, wo), path, f"{wo}.adjectives"),
                     position=(float(pos[0]), float(pos[1]), float(pos[2])),
@@ -261,10 +270,7 @@ def queries_from_json(doc: Any, path: str = "queries.json") -> tuple[Query, ...]
 
 
 def _read_json(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise DataFormatError(str(path), "<document>", f"not JSON: {exc}") from exc
+    return load_json_file(path, what="dataset file")
 
 
 def default_dataset_dir() -> Path:

@@ -68,6 +68,13 @@ def _noun(word: str) -> str | None:
     return None
 
 
+def _echo(text: str, limit: int = 80) -> str:
+    """``repr(text)``, cut to about ``limit`` characters with its length, so a long input is not echoed whole."""
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[: limit - 1]!r}… ({len(text)} characters)"
+
+
 def _split_relation(text: str) -> tuple[str, str, str]:
     phrases = sorted(RELATION_PHRASES, key=len, reverse=True)
     best: tuple[int, int, str] | None = None
@@ -79,7 +86,7 @@ def _split_relation(text: str) -> tuple[str, str, str]:
                 best = cand
     if best is None:
         raise InputError(
-            f"no spatial relation in query {text!r}; use one of: on, below, on the left of, on the right of, "
+            f"no spatial relation in query {_echo(text)}; use one of: on, below, on the left of, on the right of, "
             "in front of, behind"
         )
     start, neg_len, ph = best
@@ -98,13 +105,13 @@ def _nouns_in(part: str, original: str) -> list[str | None]:
             out.append(None)
         else:
             nouns = load_tabletop_vocabulary().nouns
-            raise InputError(f"query {original!r}: {word!r} is not a noun; expected one of {nouns} or 'object'")
+            raise InputError(f"query {original}: {_echo(word)} is not a noun; expected one of {nouns} or 'object'")
     return out
 
 
 def parse_query(text: str) -> WebQuery:
     """Parse a query sentence into a :class:`WebQuery`; raises :class:`InputError` naming what is wrong."""
-    original = text
+    original = _echo(text)
     t = " ".join(text.strip().lower().rstrip("?.! ").split())
     if not t:
         raise InputError("empty query; ask e.g. 'Object(s) on the right of the box?'")
@@ -118,14 +125,16 @@ def parse_query(text: str) -> WebQuery:
     else:
         words = _nouns_in(right, original)
         if len(words) != 1:
-            raise InputError(f"query {original!r}: expected one reference object after the relation, got {right!r}")
+            raise InputError(
+                f"query {original}: expected one reference object after the relation, got {_echo(right)}"
+            )
         asked, second = "first", words[0]
     firsts = _nouns_in(left, original)
     if len(firsts) > 1:
-        raise InputError(f"query {original!r}: expected one object before the relation, got {left!r}")
+        raise InputError(f"query {original}: expected one object before the relation, got {_echo(left)}")
     first = firsts[0] if firsts else None
     if asked == "second" and first is None:
-        raise InputError(f"query {original!r}: 'what' needs a named object before the relation, e.g. 'Box is on what?'")
+        raise InputError(f"query {original}: 'what' needs a named object before the relation, e.g. 'Box is on what?'")
     return WebQuery(first, relation, second, asked)
 
 

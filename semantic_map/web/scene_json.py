@@ -6,11 +6,12 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import DataFormatError
+from ..bounds import position_m
+from ..errors import DataFormatError, InputError
 from ..vocabulary import load_tabletop_vocabulary
 from .evidence import SceneEvidence
 
-__all__ = ["evidence_from_json"]
+__all__ = ["evidence_from_json", "scene_positions"]
 
 
 def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
@@ -25,6 +26,13 @@ def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
         entity = np.array([o["entity"] for o in doc["objects"]], dtype=np.float64)
     except (KeyError, TypeError, ValueError) as exc:
         raise DataFormatError(source, "objects", f"every object needs an 'id' and an 'entity' vector ({exc})") from exc
+    first_at: dict[int, int] = {}
+    for k, oid in enumerate(ids):
+        if oid in first_at:
+            raise DataFormatError(source, f"objects[{k}].id", f"duplicate object id {oid} (first at "
+                                  f"objects[{first_at[oid]}]); ids are unique within a scene")  # fmt: skip
+        first_at[oid] = k
+    scene_positions(doc, source)
     n = len(ids)
     if n < 2:
         raise DataFormatError(source, "objects", f"a scene needs at least two objects, got {n}")
@@ -50,3 +58,22 @@ def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
         raise DataFormatError(source, "pairs", f"missing or non-finite features for pairs {missing[:5]}")
     pf[~off] = 0.0
     return SceneEvidence(ids, entity, pf)
+
+
+def scene_positions(doc: Any, source: str = "<scene>") -> dict[int, tuple[float, float, float]]:
+    """The objects' positions (metres; an object without ``position`` takes the first three entity
+    numbers), each checked: three finite coordinates within the library's bound."""
+    if not isinstance(doc, dict) or not isinstance(doc.get("objects"), list):
+        raise DataFormatError(source, "<scene>", "expected an object with a list 'objects'")
+    out = {}
+    for k, o in enumerate(doc["objects"]):
+        where = f"objects[{k}]"
+        if not isinstance(o, dict) or "id" not in o:
+            raise DataFormatError(source, where, "expected an object with an 'id'")
+        key = "position" if o.get("position") is not None else "entity"
+        raw = o.get(key)
+        try:
+            out[int(o["id"])] = position_m(raw if key == "position" else list(raw or [])[:3], "the position")
+        except (InputError, TypeError, ValueError) as exc:
+            raise DataFormatError(source, f"{where}.{key}", str(exc)) from exc
+    return out
