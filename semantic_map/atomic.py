@@ -9,7 +9,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "check_output"]
 
 
 def _umask_mode() -> int:
@@ -74,3 +74,29 @@ def atomic_write_text(target: str | os.PathLike[str], text: str) -> None:
 def atomic_write_bytes(target: str | os.PathLike[str], data: bytes) -> None:
     """Write ``data`` to ``target`` atomically."""
     _write(target, data)
+
+
+def check_output(target: str | os.PathLike[str], flag: str, *, folder: bool = False) -> None:
+    """Fail now, before any work, if ``target`` cannot be written: InputError naming ``flag`` and the path.
+
+    A file target must not be a folder and its folder must take a new file (tried with a temporary
+    file, removed at once); a ``folder`` target must not be a file. Missing folders are made.
+    """
+    from .errors import InputError
+
+    path = Path(target)
+    if folder:
+        if path.exists() and not path.is_dir():
+            raise InputError(f"{flag} {str(path)!r} is a file; pass a folder (it is made if missing)")
+        where = path
+    else:
+        if path.is_dir():
+            raise InputError(f"{flag} {str(path)!r} is a folder; pass a file path, e.g. {str(path / 'out.json')!r}")
+        where = path.parent
+    try:
+        where.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=where)
+    except OSError as exc:
+        raise InputError(f"{flag} {str(path)!r} cannot be written ({exc.strerror}); pick another path") from exc
+    os.close(fd)
+    os.unlink(probe)

@@ -64,8 +64,10 @@ def _train_params(args: argparse.Namespace) -> Any:
 
 
 def _train(args: argparse.Namespace) -> int:
+    from ..atomic import check_output
     from ..concepts import train_model_set
 
+    check_output(args.out, "--out")
     places = _load(args.data)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
     model_set = train_model_set(places, _train_params(args), command=command)
@@ -79,10 +81,14 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from ..atomic import atomic_write_text
+    from ..atomic import atomic_write_text, check_output
     from ..concepts import load_model_set, train_model_set
     from ..evaluation import evaluate_places, format_tables
 
+    if args.json is not None:
+        check_output(args.json, "--json")
+    if args.figures is not None:
+        check_output(args.figures, "--figures", folder=True)
     places = _load(args.data)
     if args.models is not None:
         models = load_model_set(args.models)
