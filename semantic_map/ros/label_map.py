@@ -28,6 +28,7 @@ from typing import Any
 
 from ..errors import DataFormatError
 from ..vocabulary import load_places_vocabulary, nearest
+from ..yaml_errors import yaml_error_source, yaml_problem
 
 __all__ = ["DOOR_LABEL", "LABEL_MAP_FORMAT", "SHIPPED_LABEL_MAPS", "LabelMap", "load_label_map", "normalise_key"]
 
@@ -156,6 +157,7 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
         else:
             doc = json.loads(text)
     except Exception as exc:
-        kind = path.suffix.lstrip(".") or "JSON"
-        raise DataFormatError(str(path), "<document>", f"not valid {kind}: {exc}") from None
+        kind = "YAML" if path.suffix.lower() in (".yaml", ".yml") else "JSON"
+        raise DataFormatError(yaml_error_source(str(path), exc), "<document>",
+                              f"not valid {kind}: {yaml_problem(exc)}") from None
     return _from_doc(doc, str(path))

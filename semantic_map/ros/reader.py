@@ -29,6 +29,7 @@ from types import TracebackType
 from typing import Any
 
 from ..errors import BagError
+from ..yaml_errors import yaml_error_source, yaml_problem
 from .msgdefs import RosVersion, dependencies, shipped_typestore
 
 __all__ = ["BagMessage", "BagReader", "TopicSummary", "bag_kind"]
@@ -94,7 +95,10 @@ def _dir_storage_files(path: Path) -> list[Path]:
             names = [Path(x).name for x in info["relative_file_paths"]]
             compressed = str(info.get("compression_mode", "") or "").lower() == "file"
         except Exception as exc:
-            raise BagError(f"{meta}: cannot read the ROS 2 metadata ({exc}); the bag folder looks damaged") from None
+            raise BagError(
+                f"{yaml_error_source(str(meta), exc)}: cannot read the ROS 2 metadata ({yaml_problem(exc)}); "
+                "the bag folder looks damaged"
+            ) from None
         if compressed:
             return []
         return [path / n for n in names if (path / n).suffix in _STORAGE_SUFFIXES]
