@@ -186,7 +186,7 @@ def scenes_from_json(doc: Any, path: str = "scenes.json") -> tuple[Scene, ...]:
     scenes = []
     for k, raw in enumerate(doc):
         w = f"[{k}]"
-        objs = []
+        objs: list[SceneObject] = []
         for m, o in enumerate(_get(raw, "objects", path, w)):
             wo = f"{w}.objects[{m}]"
             pos = _frozen_vector(_get(o, "position", path, wo), 3, path, f"{wo}.position")
