@@ -157,7 +157,7 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
         else:
             doc = json.loads(text)
     except Exception as exc:
-        kind = "YAML" if path.suffix.lower() in (".yaml", ".yml") else "JSON"
+        kind = path.suffix.lstrip(".") or "JSON"
         raise DataFormatError(yaml_error_source(str(path), exc), "<document>",
                               f"not valid {kind}: {yaml_problem(exc)}") from None
     return _from_doc(doc, str(path))

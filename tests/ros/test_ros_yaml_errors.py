@@ -22,7 +22,7 @@ def test_a_yaml_error_is_one_line_with_line_and_column(tmp_path):
         load_label_map(path)
     message = str(err.value)
     assert "\n" not in message
-    assert message.startswith(f"{path}:4:4: ") and "not valid YAML" in message
+    assert message.startswith(f"{path}:4:4: ") and "not valid yaml: expected ',' or ']', but got ':'" in message
 
 
 def test_a_yaml_error_from_replay_is_one_error_line(tmp_path):
