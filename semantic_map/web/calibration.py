@@ -1,17 +1,22 @@
 """Distances to calibrated membership probabilities: a 1-D logistic fit per concept.
 
-``P(member of c | d) = sigmoid(intercept_c + coef_c * d)``, fitted by Newton's method on the training
-instances' distances to prototype ``c`` (members 1, others 0) with a small L2 penalty on the slope so that
-separable data still give a finite fit. The concept web's unary factors are the logs of these probabilities
+``P(member of c | d) = sigmoid(intercept_c + coef_c * d)``, fitted by scikit-learn's ``LogisticRegression``
+(Newton-CG) on the training instances' standardised distances to prototype ``c`` (members 1, others 0) with a
+small L2 penalty on the slope so that separable data still give a finite fit. The concept web's unary factors are the logs of these probabilities
 (the data term ``psi_c``); a concept whose training members lie close to its prototype gets a negative slope.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.linear_model import LogisticRegression
+from sklearn.model_selection import KFold
+from sklearn.preprocessing import StandardScaler
 
 from ..errors import InputError, ModelError
 from .factor_graph import FloatArray
@@ -32,7 +37,7 @@ class LogisticCalibrator:
     Parameters
     ----------
     l2 : L2 penalty on the standardised slope (default 0.01); keeps separable concepts finite.
-    max_iter : Newton iterations (default 50).
+    max_iter : Newton-CG iterations (default 50).
     shared : fit one logistic law for all concepts of the family, on the pooled (distance, membership)
         pairs (default False: one per concept). A shared law keeps the order of the distances, so the
         nearest prototype stays the most probable concept.
@@ -75,23 +80,20 @@ class LogisticCalibrator:
         return self
 
     def _fit_one(self, d: FloatArray, y: FloatArray) -> tuple[float, float]:
-        mu, sd = float(d.mean()), float(d.std()) or 1.0
-        z = (d - mu) / sd
-        X = np.stack([np.ones_like(z), z], axis=1)
-        w = np.zeros(2)
-        base = float(np.clip(y.mean(), 1e-6, 1 - 1e-6))
-        w[0] = np.log(base / (1 - base))
-        reg = np.diag([0.0, self.l2 * len(z)])
-        for _ in range(self.max_iter):
-            p = 1.0 / (1.0 + np.exp(-(X @ w)))
-            grad = X.T @ (p - y) + reg @ w
-            hess = (X * (p * (1 - p))[:, None]).T @ X + reg + np.eye(2) * 1e-9
-            step = np.linalg.solve(hess, grad)
-            w -= step
-            if np.abs(step).max() < 1e-10:
-                break
+        scaler = StandardScaler().fit(d[:, None])
+        z = scaler.transform(d[:, None])
+        # sklearn minimises C * sum(log loss) + w1^2 / 2 (the intercept unpenalised): C = 1 / (l2 n) is
+        # sum(log loss) + l2 n w1^2 / 2, the penalty on the standardised slope this class documents.
+        C = 1.0 / (self.l2 * len(z)) if self.l2 > 0 else np.inf
+        fit = LogisticRegression(C=C, solver="newton-cg", tol=1e-10, max_iter=self.max_iter)
+        with warnings.catch_warnings():
+            # l2 = 0 on separable data has no finite optimum: the slope grows for max_iter steps, as documented
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            fit.fit(z, y.astype(np.int64))
+        w1, w0 = float(fit.coef_[0, 0]), float(fit.intercept_[0])
+        mu, sd = float(scaler.mean_[0]), float(scaler.scale_[0])
         # back to raw distance units: w0 + w1 (d - mu) / sd
-        return float(w[1] / sd), float(w[0] - w[1] * mu / sd)
+        return w1 / sd, w0 - w1 * mu / sd
 
     def decision(self, distances: npt.ArrayLike) -> FloatArray:
         """The logit ``intercept + coef * d`` per concept, (n, C)."""
@@ -124,9 +126,9 @@ class ConceptDetector:
     l2 : calibrator slope penalty.
     shared_calibration : one logistic law for the whole family (see :class:`LogisticCalibrator`).
     calibration_folds : the calibrator is fitted on out-of-fold distances (prototypes refitted without the
-        fold), so that the probabilities are honest for unseen instances; ``0`` or ``1`` fits on the
-        in-sample distances instead. Default 5.
-    seed : seed of the fold assignment (default 0).
+        fold; scikit-learn's shuffled ``KFold``), so that the probabilities are honest for unseen instances;
+        ``0`` or ``1`` fits on the in-sample distances instead. Default 5.
+    seed : ``random_state`` of the fold assignment (default 0).
     """
 
     def __init__(
@@ -202,13 +204,8 @@ class ConceptDetector:
     def _out_of_fold(self, x: FloatArray, member: npt.NDArray[np.bool_], full: FloatArray) -> FloatArray:
         n = x.shape[0]
         k = min(self.calibration_folds, n)
-        fold = np.empty(n, dtype=np.intp)
-        fold[np.random.default_rng(self.seed).permutation(n)] = np.arange(n) % k
         out = full.copy()
-        for f in range(k):
-            test, train = fold == f, fold != f
-            if not test.any():
-                continue
+        for train, test in KFold(n_splits=k, shuffle=True, random_state=self.seed).split(x):
             has = member[train].any(axis=0)
             scaler = FeatureScaler(self.normalisation, self.clip).fit(x[train])
             names = [c for c, h in zip(self.concepts_, has, strict=True) if h]

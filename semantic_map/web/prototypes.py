@@ -17,6 +17,7 @@ from enum import StrEnum
 
 import numpy as np
 import numpy.typing as npt
+from sklearn.preprocessing import MinMaxScaler, StandardScaler
 
 from ..errors import InputError, ModelError
 from .factor_graph import FloatArray
@@ -60,13 +61,18 @@ class FeatureScaler:
 
     def fit(self, X: npt.ArrayLike) -> FeatureScaler:
         x = _matrix(X, "training features")
+        # The statistics are scikit-learn's; the affine map and the clipping stay here: MinMaxScaler sends a
+        # constant training dimension to the low end of its range (-1), where this scaler only centres it
+        # (0: a constant dimension reads '0', "unchanged", in every prototype), and neither scaler clips
+        # beyond a multiple of the range.
         if self.mode is Normalisation.MINMAX:
-            lo, hi = x.min(axis=0), x.max(axis=0)
+            mm = MinMaxScaler().fit(x)
+            lo, hi = mm.data_min_, mm.data_max_
             centre, scale = (lo + hi) / 2.0, (hi - lo) / 2.0
-        elif self.mode is Normalisation.ZSCORE:
-            centre, scale = x.mean(axis=0), x.std(axis=0)
-        elif self.mode is Normalisation.TWO_SIGMA:
-            centre, scale = x.mean(axis=0), 2.0 * x.std(axis=0)
+        elif self.mode in (Normalisation.ZSCORE, Normalisation.TWO_SIGMA):
+            st = StandardScaler().fit(x)
+            centre = st.mean_
+            scale = np.sqrt(st.var_) * (2.0 if self.mode is Normalisation.TWO_SIGMA else 1.0)
         else:
             centre, scale = np.zeros(x.shape[1]), np.ones(x.shape[1])
         scale = np.where(scale > self.min_scale, scale, 1.0)

@@ -207,3 +207,68 @@ def test_standardised_distance_weighs_a_departure_by_the_concepts_own_spread() -
     assert np.isclose(floored.distances(off_tight)[0, 0] * 0.5, plain.distances(off_tight)[0, 0])
     with pytest.raises(InputError, match="min_sd"):
         PrototypeSet(min_sd=0.0)
+
+
+def _penalised_log_loss_minimum(d: np.ndarray, y: np.ndarray, l2: float) -> tuple[float, float]:
+    """Independent oracle: scipy minimises sum(log loss) + l2 n w1^2 / 2 over the standardised distance."""
+    from scipy.optimize import minimize
+
+    mu, sd = d.mean(), d.std()
+    z = (d - mu) / sd
+
+    def objective(w: np.ndarray) -> tuple[float, np.ndarray]:
+        t = w[0] + w[1] * z
+        p = 1 / (1 + np.exp(-t))
+        loss = np.sum(np.logaddexp(0, t) - y * t) + 0.5 * l2 * len(z) * w[1] ** 2
+        grad = np.array([np.sum(p - y), np.sum((p - y) * z) + l2 * len(z) * w[1]])
+        return float(loss), grad
+
+    w = minimize(objective, np.zeros(2), jac=True, method="BFGS", options={"gtol": 1e-10, "maxiter": 10_000}).x
+    return w[1] / sd, w[0] - w[1] * mu / sd
+
+
+@pytest.mark.parametrize("l2", [0.01, 1e-3, 1e-6])
+def test_calibrator_minimises_the_documented_penalised_log_loss(l2: float) -> None:
+    rng = np.random.default_rng(7)
+    # overlapping members and non-members, and a separable pair of clusters (the relations' case)
+    overlapping = np.concatenate([rng.normal(0.4, 0.2, 60), rng.normal(0.9, 0.25, 90)])
+    separable = np.concatenate([rng.uniform(0.0, 0.3, 40), rng.uniform(0.5, 1.2, 110)])
+    y = np.concatenate([np.ones(60), np.zeros(90)])
+    ys = np.concatenate([np.ones(40), np.zeros(110)])
+    cal = LogisticCalibrator(l2=l2).fit(np.stack([overlapping, separable], 1), np.stack([y, ys], 1).astype(bool))
+    for c, (d, yc) in enumerate(((overlapping, y), (separable, ys))):
+        coef, intercept = _penalised_log_loss_minimum(d, yc, l2)
+        assert cal.coef_[c] == pytest.approx(coef, rel=1e-4)
+        assert cal.intercept_[c] == pytest.approx(intercept, rel=1e-4, abs=1e-6)
+
+
+def test_out_of_fold_distances_use_kfold_splits_held_out_once() -> None:
+    from sklearn.model_selection import KFold
+
+    rng = np.random.default_rng(4)
+    x = np.concatenate([rng.normal(0, 0.3, (20, 3)), rng.normal(2, 0.3, (20, 3))])
+    member = np.zeros((40, 2), dtype=bool)
+    member[:20, 0] = member[20:, 1] = True
+    det = ConceptDetector(calibration_folds=4, seed=9, clip=None).fit(x, member, ["a", "b"])
+    oof = det._out_of_fold(x, member, np.full((40, 2), np.nan))
+    expected = np.empty((40, 2))
+    for train, test in KFold(n_splits=4, shuffle=True, random_state=9).split(x):
+        held = ConceptDetector(calibration_folds=0, clip=None).fit(x[train], member[train], ["a", "b"])
+        expected[test] = held.distances(x[test])
+    np.testing.assert_allclose(oof, expected)
+
+
+def test_scaler_matches_sklearn_standard_and_minmax_statistics() -> None:
+    from sklearn.preprocessing import MinMaxScaler, StandardScaler
+
+    rng = np.random.default_rng(5)
+    x = rng.normal(3.0, 2.0, (50, 4))
+    x[:, 3] = 1.5  # a constant dimension is centred (0), where MinMaxScaler would send it to -1
+    z = FeatureScaler("zscore", clip=None).fit(x).transform(x)
+    np.testing.assert_allclose(z[:, :3], StandardScaler().fit_transform(x)[:, :3])
+    two = FeatureScaler("two_sigma", clip=None).fit(x).transform(x)
+    np.testing.assert_allclose(two, z / 2.0)
+    mm = FeatureScaler("minmax", clip=None).fit(x).transform(x)
+    np.testing.assert_allclose(mm[:, :3], MinMaxScaler((-1, 1)).fit_transform(x)[:, :3])
+    np.testing.assert_array_equal(mm[:, 3], 0.0)
+    np.testing.assert_array_equal(z[:, 3], 0.0)
