@@ -2,8 +2,9 @@
 
 ``P(member of c | d) = sigmoid(intercept_c + coef_c * d)``, fitted by scikit-learn's ``LogisticRegression``
 (Newton-CG) on the training instances' standardised distances to prototype ``c`` (members 1, others 0) with a
-small L2 penalty on the slope so that separable data still give a finite fit. The concept web's unary factors are the logs of these probabilities
-(the data term ``psi_c``); a concept whose training members lie close to its prototype gets a negative slope.
+small L2 penalty on the slope so that separable data still give a finite fit. The concept web's unary factors
+are the logs of these probabilities (the data term ``psi_c``); a concept whose training members lie close to
+its prototype gets a negative slope.
 """
 
 from __future__ import annotations
