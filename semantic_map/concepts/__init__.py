@@ -1,4 +1,5 @@
-"""Naive-Bayes concept models of seed 001: likelihood, pruning, constraint, training, model files."""
+"""Naive-Bayes concept models of seed 001: likelihood, pruning, constraint, training, κ by cross-validation,
+model files."""
 
 from .bundle import (
     MODELS_FORMAT,
@@ -12,20 +13,24 @@ from .bundle import (
     train_model_set,
 )
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
-from .model import ConceptModel, Decision, OccurrenceMode
+from .model import ConceptModel, Decision, NotFittedModelError, OccurrenceMode
 from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
 from .training import TrainParams, group_exemplars, place_exemplars, train_layers
+from .tuning import KAPPA_GRID, KappaSearch, search_kappa
 
 __all__ = [
     "DEFAULT_DELTA",
     "DEFAULT_LAMBDA",
+    "KAPPA_GRID",
     "MODELS_FORMAT",
     "VARIANTS",
     "ConceptModel",
     "ConstraintPositives",
     "Decision",
+    "KappaSearch",
     "ModelBundle",
     "ModelSet",
+    "NotFittedModelError",
     "OccurrenceMode",
     "TrainParams",
     "constrain",
@@ -37,6 +42,7 @@ __all__ = [
     "load_model_set",
     "load_models",
     "place_exemplars",
+    "search_kappa",
     "shipped_models_path",
     "smoothed_ratio",
     "train_layers",
