@@ -113,7 +113,8 @@ def test_shared_noun_law_keeps_the_nearest_prototype_most_probable(dataset) -> N
     rng = np.random.default_rng(7)
     objs = [o for o in dataset.objects if o.split == "test"]
     x = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objs])
-    x = np.concatenate([x, x + rng.normal(0.0, 1.0, x.shape) * x.std(axis=0)])  # wild views of the same objects
+    # five wild views of the same objects (per-noun laws reorder only a few of them: one or two per view)
+    x = np.concatenate([x] + [x + rng.normal(0.0, 1.0, x.shape) * x.std(axis=0) for _ in range(5)])
     ids = tuple(range(len(x)))
     ev = SceneEvidence(ids, x, np.zeros((len(x), len(x), VOC.spatial_length)))
     disagree = []
