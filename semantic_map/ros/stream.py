@@ -14,8 +14,11 @@ Detections and poses that become ready together leave in stamp order, so a map s
 detections in time order. Memory: the TF cache window, the wait queue (bounded by ``tf_wait_s``) and
 nothing else — the bag is never loaded.
 
-The map frame: ``options.map_frame`` (default ``map``) must appear in the TF tree of the first
-``frame_probe_s`` seconds of TF; when it is the default and absent, ``odom`` is used with a warning.
+The map frame: ``options.map_frame`` (default ``map``) must appear somewhere in the bag's TF (``/tf`` or
+``/tf_static``, at any time: recorders are often started before the robot's stack, so ``/tf`` may begin
+long after the bag); when it is the default and absent from the whole bag, ``odom`` is used with a warning.
+A first pass reads only the TF topics, and stops as soon as the frame is found. Detections that arrive
+before their transform is known wait and are dropped and counted as above.
 """
 
 from __future__ import annotations
@@ -59,7 +62,6 @@ class ReplayOptions:
     tf_wait_s: how long (bag time, after a detection message arrives) it may wait for its transform.
     tf_cache_s: dynamic TF history kept per edge (tf2's default is 10 s).
     pose_period_s: the trajectory is sampled every this many seconds of stamp time.
-    frame_probe_s: how many seconds of TF at the start are scanned to find the map frame.
     position_source: where a detection's position is read (box centre or hypothesis pose).
     """
 
@@ -71,11 +73,10 @@ class ReplayOptions:
     tf_wait_s: float = 0.5
     tf_cache_s: float = 10.0
     pose_period_s: float = 0.2
-    frame_probe_s: float = 5.0
     position_source: PositionSource = PositionSource.AUTO
 
     def __post_init__(self) -> None:
-        for name in ("tf_wait_s", "tf_cache_s", "pose_period_s", "frame_probe_s"):
+        for name in ("tf_wait_s", "tf_cache_s", "pose_period_s"):
             v = float(getattr(self, name))
             if not (math.isfinite(v) and v > 0):
                 raise InputError(f"{name} must be a positive number of seconds, got {getattr(self, name)!r}")
@@ -145,15 +146,29 @@ def _find_detection_topic(bag: BagReader, wanted: str | None) -> str:
     return found[0].name
 
 
-def _probe_frames(bag: BagReader, tf_topics: list[str], probe_s: float) -> set[str]:
+def _tf_frames(bag: BagReader, tf_topics: list[str], wanted: str) -> set[str]:
+    """Frames named by the bag's TF messages, over the whole bag; stops early once ``wanted`` is seen."""
     frames: set[str] = set()
     if not tf_topics:
         return frames
-    stop = bag.start_ns + int(probe_s * 1e9)
-    for m in bag.messages(tf_topics, stop_ns=stop):
-        for tr in m.msg.transforms:
-            frames.add(normalise_frame(tr.header.frame_id))
-            frames.add(normalise_frame(tr.child_frame_id))
+    for conn, _log_ns, raw in bag.raw_messages(tf_topics):
+        fast = bag.fast_decoder(conn.msgtype)
+        transforms: list[Transform] | None = None
+        if fast is not None:
+            try:
+                transforms = fast(raw)
+            except (struct.error, ValueError, UnicodeDecodeError, IndexError):
+                transforms = None
+        if transforms is None:
+            msg = bag.deserialize(conn, raw)
+            if msg is None:
+                continue
+            transforms = transforms_of(msg)
+        for parent, child, *_ in transforms:
+            frames.add(normalise_frame(parent))
+            frames.add(normalise_frame(child))
+        if wanted in frames:
+            break
     bag.undecodable.clear()  # the main pass counts them
     return frames
 
@@ -184,7 +199,7 @@ class _Stream:
         self.det_topic = _find_detection_topic(bag, opts.detections_topic)
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
-        frames = _probe_frames(bag, self.tf_topics, opts.frame_probe_s)
+        frames = _tf_frames(bag, self.tf_topics, normalise_frame(opts.map_frame))
         self.map_frame = _choose_map_frame(opts.map_frame, frames, bool(self.tf_topics))
         self.base_frame = normalise_frame(opts.base_frame)
         stats.detections_topic = self.det_topic

@@ -160,3 +160,35 @@ def expected_position(stamp_ns: int) -> tuple[float, float, float]:
 
 def identity() -> RigidTransform:
     return RigidTransform()
+
+
+def late_tf_bag(path: Path, walk: Path, *, delay_s: float = 10.0, early_arrays: int = 20) -> Path:
+    """A copy of the walk bag ``walk`` as a recorder started ``delay_s`` before the robot's stack writes it:
+    ``/tf_static`` at the recorder's start, ``/tf`` and the walk's detections from ``delay_s`` later, and
+    ``early_arrays`` detection arrays (one desk each, 10 Hz) in between, before any ``/tf`` — they can never
+    be placed in the map. Same form as ``path``'s suffix."""
+    from semantic_map.ros.reader import BagReader
+
+    with BagReader(walk) as bag:
+        start_ns = bag.start_ns
+        rec_start_ns = start_ns - round(delay_s * 1e9)
+        with BagWriter(path, storage="mcap") as w:
+            conns: dict[str, Any] = {}
+            early_left = early_arrays
+            for m in bag.messages():
+                if m.topic not in conns:
+                    conns[m.topic] = w.add_topic(m.topic, m.msgtype, latched=m.topic == "/tf_static")
+                if m.topic == "/tf_static":  # logged (and stamped) when the recorder starts
+                    for tr in m.msg.transforms:
+                        tr.header.stamp = make_header(w.store, rec_start_ns, "").stamp
+                    w.write(conns[m.topic], rec_start_ns, m.msg)
+                    if early_left and "/detections" not in conns:
+                        conns["/detections"] = w.add_topic("/detections", DETECTION3D_ARRAY)
+                    for k in range(early_left):
+                        t = rec_start_ns + (k + 1) * 100_000_000
+                        w.write(conns["/detections"], t + 1000,
+                                det_array(w.store, t, "camera_optical_frame", [("desk", 0.9, (0, 0, 2))]))  # fmt: skip
+                    early_left = 0
+                    continue
+                w.write(conns[m.topic], m.log_time_ns, m.msg)
+    return path

@@ -10,7 +10,7 @@ import json
 import subprocess
 import sys
 
-from ros_fixtures import T0_NS, tf_msg, write_bag
+from ros_fixtures import T0_NS, late_tf_bag, tf_msg, write_bag
 
 from semantic_map.cli import COMMAND_MODULES
 from semantic_map.ros.markers import MARKER_TOPIC
@@ -79,3 +79,26 @@ def test_bad_inputs_exit_2_without_traceback(tmp_path):
         assert r.returncode == 2, (args, r.stderr)
         assert "Traceback" not in r.stderr and needle in r.stderr, (args, r.stderr)
         assert not (tmp_path / "x.json").exists()
+
+
+def test_replay_and_replay_batch_of_a_bag_whose_tf_starts_late(tiny_bags, toy_models_file, tmp_path):
+    """/tf begins 10 s after the bag (and after /tf_static): both commands type an office and a kitchen, and
+    report the arrays that came before any transform as dropped."""
+    paths, _ = tiny_bags
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    late = late_tf_bag(runs / "late.mcap", paths["mcap"], early_arrays=20)
+    out = tmp_path / "late_map.json"
+    r = cli("replay", str(late), "--out", str(out), "--label-map", "vocabulary", "--models", str(toy_models_file),
+            "--quiet")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert [p["type"] for p in doc["places"]] == ["office", "kitchen"]
+    assert doc["frame"] == "map"
+    assert "dropped (tf_timeout 20;" in r.stdout, r.stdout  # the tiny walk itself drops none for TF
+    batch = tmp_path / "batch"
+    r = subprocess.run([sys.executable, "-m", "semantic_map", "replay-batch", str(runs), "--workers", "1",
+                        "--out", str(batch), "--label-map", "vocabulary", "--models", str(toy_models_file),
+                        "--no-png", "--quiet"], capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "ok      late_mcap: " in r.stdout and "places (office, kitchen)" in r.stdout, r.stdout

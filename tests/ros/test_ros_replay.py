@@ -10,7 +10,17 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from ros_fixtures import T0_NS, det_array, expected_position, simple_bag, tf_msg, tiny_scene, toy_bundle, write_bag
+from ros_fixtures import (
+    T0_NS,
+    det_array,
+    expected_position,
+    late_tf_bag,
+    simple_bag,
+    tf_msg,
+    tiny_scene,
+    toy_bundle,
+    write_bag,
+)
 
 from semantic_map.errors import BagError, InputError
 from semantic_map.ros import DropReason, ReplayStats, format_summary, iter_detections, map_document, replay
@@ -204,3 +214,40 @@ def test_foxy_layout_from_the_bags_own_definitions(tmp_path):
     dets = list(iter_detections(path, stats=st))
     assert [(d.label, d.position, d.score) for d in dets] == [("mug", (1.5, 2.0, 3.0), 0.7)] * 3
     assert st.detections_topic == "/objects"
+
+
+@pytest.mark.parametrize("form", ["mcap", "ros1"])
+def test_tf_that_starts_late_still_makes_the_map(tiny_bags, tmp_path, form):
+    """The recorder started 10 s before the robot's stack: /tf_static at the start, /tf (map, odom,
+    base_link) 10 s later. The frame is in the bag's TF, so the bag replays into the same map as the walk
+    itself; the arrays logged before any /tf are dropped and counted."""
+    paths, _rec = tiny_bags
+    late = late_tf_bag(tmp_path / ("late.mcap" if form == "mcap" else "late.bag"), paths[form], early_arrays=20)
+    smap, st = run(late)
+    assert st.map_frame == "map"
+    assert [p.type for p in smap.places] == ["office", "kitchen"]
+    ref, ref_st = run(paths[form])
+    assert json.dumps(map_document(smap), sort_keys=True) == json.dumps(map_document(ref), sort_keys=True)
+    assert st.dropped[DropReason.TF_TIMEOUT] == ref_st.dropped[DropReason.TF_TIMEOUT] + 20
+    assert st.detections_used == ref_st.detections_used
+    assert st.detections_used + st.dropped_total == st.detections_seen
+
+
+def test_map_frame_that_appears_late_is_preferred_to_odom(tmp_path):
+    """odom -> base_link from the start, map -> odom only after 6 s: the map frame is 'map', not the odom
+    fallback; the detections before map -> odom are counted, those after it are used."""
+    msgs = [("/tf_static", TF_MESSAGE, T0_NS - 5, lambda s: tf_msg(s, "base_link", "camera", T0_NS))]
+    for k in range(100):
+        t = T0_NS + k * 10**8
+        msgs.append(("/tf", TF_MESSAGE, t + 1, lambda s, t=t, k=k: tf_msg(s, "odom", "base_link", t, (k / 10, 0, 0))))
+        if k >= 60:
+            msgs.append(("/tf", TF_MESSAGE, t + 2, lambda s, t=t: tf_msg(s, "map", "odom", t, (10, 0, 0))))
+        msgs.append(("/detections", DETECTION3D_ARRAY, t + 3, lambda s, t=t: det_array(s, t, "camera", DESK)))
+    path = write_bag(tmp_path / "s.mcap", msgs)
+    _, st = run(path)
+    assert st.map_frame == "map"
+    assert st.detections_used == 40 and st.dropped_total == 60
+    assert st.dropped[DropReason.TF_TIMEOUT] + st.dropped[DropReason.TF_PAST] == 60
+    with pytest.raises(BagError, match=r"frame 'world' is not in the bag's TF tree \(frames seen: base_link, "
+                                       r"camera, map, odom\)"):  # fmt: skip
+        run(path, map_frame="world")
