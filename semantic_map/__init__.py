@@ -38,7 +38,7 @@ from .errors import (
 from .evaluation import PlacesReport, evaluate_places, format_tables
 from .mapping import IncrementalClusterer, MapParams, SemanticMap
 from .places_dataset import load_place, load_places, save_place
-from .records import Detection, Group, LabelledObject, LabelledPlace, MapObject, Outcome, PlaceEstimate
+from .records import Detection, Group, LabelledObject, LabelledPlace, MapObject, ObjectId, Outcome, PlaceEstimate
 from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabulary, load_tabletop_vocabulary
 
 __all__ = [
@@ -58,6 +58,7 @@ __all__ = [
     "ModelBundle",
     "ModelError",
     "ModelSet",
+    "ObjectId",
     "OccurrenceMode",
     "Outcome",
     "PlaceEstimate",

@@ -5,12 +5,14 @@ Format ``semantic_map.place/1`` (DESIGN.md)::
     {"format": "semantic_map.place/1", "place_id": str, "place_type": "office" | "kitchen",
      "split": "train" | "test",
      "polygon": [[x, y], ...],                      # optional: room outline, metres, counter-clockwise
-     "objects": [{"id": int, "label": object type, "position": [x, y, z],
-                  "group": int | null, "concept": concept | null}, ...]}
+     "objects": [{"id": int | str, "label": object type, "position": [x, y, z],
+                  "group": int | str | null, "concept": concept | null}, ...]}
 
 Objects are listed in their fixed, recorded order. Positions are in the place's frame (metres, z up).
 A free-standing object has ``"group": null, "concept": null``; the objects of one group share one
-concept; ids are unique within a place. Unknown fields are rejected, so a typo cannot pass silently.
+concept; ids are unique within a place. Object and group ids are JSON integers or non-empty strings
+(``3``, ``"chair_3"``, ``"g2"``; not booleans, not floats) and are kept as given: ``3`` and ``"3"`` are two
+different ids. Unknown fields are rejected, so a typo cannot pass silently.
 
 Every problem raises :class:`~semantic_map.errors.DataFormatError` with a one-line message naming the file
 and the field (``objects[3].position``).
@@ -27,7 +29,7 @@ from typing import Any
 
 from .atomic import atomic_write_text
 from .errors import DataFormatError, UnknownLabelError
-from .records import LabelledObject, LabelledPlace
+from .records import LabelledObject, LabelledPlace, ObjectId
 from .vocabulary import PlacesVocabulary, load_places_vocabulary
 
 __all__ = [
@@ -64,6 +66,11 @@ def _no_duplicate_keys(source: str) -> Callable[[list[tuple[str, Any]]], dict[st
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_id(value: object) -> bool:
+    """An object or group id: an integer (not a bool) or a non-empty string."""
+    return _is_int(value) or (isinstance(value, str) and value != "")
 
 
 def _is_number(value: object) -> bool:
@@ -146,26 +153,28 @@ def place_from_dict(doc: object, source: str = "<place>", vocabulary: PlacesVoca
     if not isinstance(raw_objects, list):
         raise DataFormatError(source, "objects", f"expected a list of objects, got {type(raw_objects).__name__}")
     objects: list[LabelledObject] = []
-    first_index: dict[int, int] = {}
-    group_concept: dict[int, tuple[str, int]] = {}
+    first_index: dict[ObjectId, int] = {}
+    group_concept: dict[ObjectId, tuple[str, int]] = {}
     for i, item in enumerate(raw_objects):
         prefix = f"objects[{i}]"
         if not isinstance(item, dict):
             raise DataFormatError(source, prefix, f"expected a JSON object, got {item!r}")
         _check_fields(item, _OBJECT_FIELDS, (), source, prefix + ".")
         oid = item["id"]
-        if not _is_int(oid):
-            raise DataFormatError(source, f"{prefix}.id", f"expected an integer, got {oid!r}")
+        if not _is_id(oid):
+            raise DataFormatError(source, f"{prefix}.id",
+                                  f"expected an integer or a non-empty string, got {oid!r}")
         if oid in first_index:
             raise DataFormatError(source, f"{prefix}.id",
-                                  f"duplicate id {oid} (first at objects[{first_index[oid]}]); ids are unique")
+                                  f"duplicate id {oid!r} (first at objects[{first_index[oid]}]); ids are unique")
         first_index[oid] = i
         label = _vocabulary_name(vocab.check_label, _string(item, "label", source, f"{prefix}.label"),
                                  source, f"{prefix}.label")
         position = _numbers(item["position"], 3, source, f"{prefix}.position", "a position [x, y, z] in metres")
         group, concept = item["group"], item["concept"]
-        if group is not None and not _is_int(group):
-            raise DataFormatError(source, f"{prefix}.group", f"expected an integer group id or null, got {group!r}")
+        if group is not None and not _is_id(group):
+            raise DataFormatError(source, f"{prefix}.group",
+                                  f"expected a group id (an integer or a non-empty string) or null, got {group!r}")
         if concept is not None:
             if not isinstance(concept, str):
                 raise DataFormatError(source, f"{prefix}.concept", f"expected a concept name or null, got {concept!r}")
@@ -180,7 +189,7 @@ def place_from_dict(doc: object, source: str = "<place>", vocabulary: PlacesVoca
             if seen[0] != concept:
                 raise DataFormatError(
                     source, f"{prefix}.concept",
-                    f"group {group} has concept {concept!r} here but {seen[0]!r} at objects[{seen[1]}]; "
+                    f"group {group!r} has concept {concept!r} here but {seen[0]!r} at objects[{seen[1]}]; "
                     "the objects of one group share one concept"
                 )
         x, y, z = position

@@ -13,9 +13,21 @@ from types import MappingProxyType
 
 from .errors import InputError
 
-__all__ = ["Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
+__all__ = ["Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "ObjectId", "Outcome", "PlaceEstimate",
+           "Vec3", "id_order_key"]
 
 Vec3 = tuple[float, float, float]
+ObjectId = int | str
+"""An object or group id of a place dataset: a non-empty string or an integer, kept as the file gives it."""
+
+
+def id_order_key(value: ObjectId) -> tuple[int, int, str]:
+    """The total order of dataset ids, wherever ties are broken "by id": integers first, in numeric
+    order, then strings, in code-point order (``0 < 7 < 12 < "chair_10" < "chair_9" < "g2"``). A dataset
+    whose ids are all integers, or all strings, is ordered as Python orders them."""
+    if isinstance(value, str):
+        return (1, 0, value)
+    return (0, int(value), "")
 
 
 def _vec3(value: object, name: str) -> Vec3:
@@ -122,10 +134,10 @@ class PlaceEstimate:
 class LabelledObject:
     """A ground-truth object of a place dataset: its true group (None: free-standing) and concept."""
 
-    id: int
+    id: ObjectId
     label: str
     position: Vec3
-    group: int | None
+    group: ObjectId | None
     concept: str | None
 
 

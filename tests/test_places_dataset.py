@@ -71,6 +71,24 @@ def test_polygon_is_optional_and_empty_places_round_trip() -> None:
     assert place_from_json(place_to_json(place)) == place
 
 
+def test_string_and_integer_ids_are_kept_as_given(tmp_path: Path) -> None:
+    doc = _doc()
+    for obj, oid, gid in zip(doc["objects"], ["desk_1", 7, "3", "plant"], ["g2", "g2", 0, None], strict=True):
+        obj["id"], obj["group"] = oid, gid
+    place = load_place(_write(tmp_path, doc))
+    assert [(o.id, o.group) for o in place.objects] == [("desk_1", "g2"), (7, "g2"), ("3", 0), ("plant", None)]
+    assert json.loads(place_to_json(place))["objects"] == doc["objects"]  # the string "3" stays a string
+    assert place_from_json(place_to_json(place)) == place
+    dup = copy.deepcopy(doc)
+    dup["objects"][3]["id"] = "desk_1"
+    with pytest.raises(DataFormatError, match=r"objects\[3\].id.*duplicate id 'desk_1' \(first at objects\[0\]\)"):
+        load_place(_write(tmp_path, dup))
+    clash = copy.deepcopy(doc)
+    clash["objects"][2]["group"] = "g2"
+    with pytest.raises(DataFormatError, match=r"group 'g2' has concept 'storage-space' here but 'work-space'"):
+        load_place(_write(tmp_path, clash))
+
+
 def _set(path: list[Any], value: Any) -> dict[str, Any]:
     doc = _doc()
     target: Any = doc
@@ -98,8 +116,11 @@ BAD = [
     (["split"], "validation", "split", "expected 'train' or 'test', got 'validation'"),
     (["objects"], {"a": 1}, "objects", "expected a list of objects"),
     (["objects", 1], [1, 2], "objects[1]", "expected a JSON object"),
-    (["objects", 1, "id"], "1", "objects[1].id", "expected an integer, got '1'"),
-    (["objects", 1, "id"], True, "objects[1].id", "expected an integer, got True"),
+    (["objects", 1, "id"], "", "objects[1].id", "expected an integer or a non-empty string, got ''"),
+    (["objects", 1, "id"], True, "objects[1].id", "expected an integer or a non-empty string, got True"),
+    (["objects", 1, "id"], 1.0, "objects[1].id", "expected an integer or a non-empty string, got 1.0"),
+    (["objects", 1, "id"], None, "objects[1].id", "expected an integer or a non-empty string, got None"),
+    (["objects", 1, "id"], [1], "objects[1].id", "expected an integer or a non-empty string, got [1]"),
     (["objects", 3, "position"], [1.0, 2.0], "objects[3].position", "as 3 numbers"),
     (["objects", 3, "position"], [1.0, "2", 3.0], "objects[3].position", "expected numbers"),
     (["objects", 3, "position"], [1.0, float("nan"), 3.0], "objects[3].position", "must be finite, got nan"),
@@ -115,7 +136,10 @@ BAD = [
      "group 0 has concept 'meeting-space' here but 'work-space' at objects[0]"),
     (["objects", 3, "group"], 4, "objects[3].concept", "object has a group but no concept"),
     (["objects", 3, "concept"], "work-space", "objects[3].group", "object has a concept but no group"),
-    (["objects", 2, "group"], "g1", "objects[2].group", "expected an integer group id or null"),
+    (["objects", 2, "group"], 0.0, "objects[2].group", "expected a group id (an integer or a non-empty string) or "
+     "null, got 0.0"),
+    (["objects", 2, "group"], "", "objects[2].group", "expected a group id (an integer or a non-empty string)"),
+    (["objects", 2, "group"], False, "objects[2].group", "expected a group id (an integer or a non-empty string)"),
     (["objects", 2, "colour"], "red", "objects[2].colour", "unknown field"),
     (["origin"], [0, 0], "origin", "unknown field"),
     (["polygon"], [[0, 0], [1, 0]], "polygon", "at least 3"),

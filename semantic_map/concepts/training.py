@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InputError
-from ..records import LabelledPlace
+from ..records import LabelledPlace, ObjectId, id_order_key
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA
 from .model import ConceptModel, OccurrenceMode
@@ -71,8 +71,8 @@ def group_exemplars(
     rows: list[NDArray[np.float64]] = []
     labels: list[str | None] = []
     for place in places:
-        groups: dict[int, list[str]] = defaultdict(list)
-        concept_of: dict[int, str | None] = {}
+        groups: dict[ObjectId, list[str]] = defaultdict(list)
+        concept_of: dict[ObjectId, str | None] = {}
         for obj in place.objects:
             if obj.group is None:
                 if free_standing:
@@ -83,7 +83,7 @@ def group_exemplars(
                 continue
             groups[obj.group].append(obj.label)
             concept_of[obj.group] = obj.concept
-        for gid in sorted(groups):
+        for gid in sorted(groups, key=id_order_key):
             row = np.zeros(len(vocab.object_types))
             for label in groups[gid]:
                 row[tindex[label]] += 1.0
@@ -101,7 +101,7 @@ def place_exemplars(
     cindex = vocab.concept_index
     X = np.zeros((len(places), len(vocab.concepts)))
     for row, place in enumerate(places):
-        seen: dict[int, str] = {}
+        seen: dict[ObjectId, str] = {}
         for obj in place.objects:
             if obj.group is not None and obj.concept is not None:
                 seen[obj.group] = obj.concept

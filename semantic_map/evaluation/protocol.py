@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
 from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
 from ..progress import Progress
-from ..records import LabelledPlace
+from ..records import LabelledPlace, ObjectId
 from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases
 
 __all__ = ["PlaceResult", "PlacesReport", "evaluate_place", "evaluate_places"]
@@ -32,11 +32,11 @@ class PlaceResult:
     """One place: predicted groups, each group's decision per variant, the place decision per variant."""
 
     place: LabelledPlace
-    assignment: dict[int, int]  # object id -> predicted group id
+    assignment: dict[ObjectId, int]  # object id (as the place file gives it) -> predicted group id
     group_decisions: dict[str, dict[int, Decision]]  # variant -> group id -> decision
     place_decisions: dict[str, Decision]  # variant -> decision
-    cluster_cases: dict[int, ClusterCase]
-    concept_cases: dict[str, dict[int, ConceptCase]]  # variant -> object id -> case
+    cluster_cases: dict[ObjectId, ClusterCase]
+    concept_cases: dict[str, dict[ObjectId, ConceptCase]]  # variant -> object id -> case
 
 
 @dataclass(frozen=True)
@@ -60,11 +60,13 @@ class PlacesReport:
         return json.dumps(self.to_dict(), indent=2, sort_keys=False) + "\n"
 
 
-def _cluster(place: LabelledPlace, bundle: ModelBundle, params: MapParams) -> dict[int, int]:
+def _cluster(place: LabelledPlace, bundle: ModelBundle, params: MapParams) -> dict[ObjectId, int]:
+    """Object id -> predicted group; the clusterer knows the objects by their index in the place."""
     clusterer = IncrementalClusterer(bundle.concepts, params)
-    for obj in place.objects:
-        clusterer.add(obj.id, obj.label, obj.position)
-    return clusterer.assignments()
+    for k, obj in enumerate(place.objects):
+        clusterer.add(k, obj.label, obj.position)
+    by_index = clusterer.assignments()
+    return {obj.id: by_index[k] for k, obj in enumerate(place.objects)}
 
 
 def evaluate_place(
@@ -78,7 +80,7 @@ def evaluate_place(
         members.setdefault(assignment[obj.id], []).append(obj.label)
     group_decisions: dict[str, dict[int, Decision]] = {}
     place_decisions: dict[str, Decision] = {}
-    concept_cases: dict[str, dict[int, ConceptCase]] = {}
+    concept_cases: dict[str, dict[ObjectId, ConceptCase]] = {}
     for variant in VARIANTS:
         bundle = models.bundle(variant)
         decisions = {g: bundle.concepts.decide(bundle.concepts.counts(labels)) for g, labels in members.items()}

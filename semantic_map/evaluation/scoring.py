@@ -1,9 +1,11 @@
-"""Scoring rules of the office/kitchen protocol (DESIGN.md "Protocol"), independent of how groups were made.
+"""Scoring rules of the office/kitchen protocol (docs/protocols.md), independent of how groups were made.
 
 Per object o with true group G (a free-standing object's true group is itself alone) and predicted group C:
 
 - Table I: C and G *match* when G holds the most members of C and C holds the most members of G (mutual
-  majority, ties broken by the smaller id). **singleton**: C = {o} while G has other members; **correct**:
+  majority, ties broken by the smaller id: predicted groups by their number; among true groups, a group of
+  the file before a free-standing object, then ids in :func:`~semantic_map.records.id_order_key`'s order —
+  integers numerically, then strings by code point). **singleton**: C = {o} while G has other members; **correct**:
   C and G match; **fused or broken**: anything else.
 - Tables II/III, from C's outcome: **not classified**; **multiple acceptable** when several concepts are
   accepted and o's true concept is among them; **correct** when exactly one is accepted and it is o's true
@@ -14,12 +16,12 @@ Per object o with true group G (a free-standing object's true group is itself al
 from __future__ import annotations
 
 from collections import Counter, defaultdict
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from enum import StrEnum
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from ..concepts import Decision
-from ..records import LabelledPlace, Outcome
+from ..records import LabelledPlace, ObjectId, Outcome, id_order_key
 
 __all__ = [
     "ClusterCase",
@@ -44,39 +46,49 @@ class ConceptCase(StrEnum):
     CORRECT = "correct"
 
 
-TrueKey = tuple[int, int]  # (0, group id) for a true group, (1, object id) for a free-standing object
-K = TypeVar("K", int, TrueKey)
-V = TypeVar("V", int, TrueKey)
+TrueKey = tuple[int, ObjectId]  # (0, group id) for a true group, (1, object id) for a free-standing object
+K = TypeVar("K", bound=Hashable)
+V = TypeVar("V", bound=Hashable)
 
 
-def true_groups(place: LabelledPlace) -> dict[int, TrueKey]:
+def true_groups(place: LabelledPlace) -> dict[ObjectId, TrueKey]:
     """Each object's true group key; a free-standing object is a group of its own."""
     return {o.id: ((0, o.group) if o.group is not None else (1, o.id)) for o in place.objects}
 
 
-def _majority(overlaps: Mapping[K, Counter[V]]) -> dict[K, V]:
-    """For each group, the group of the other side holding most of its members (ties: smaller key)."""
+def true_key_order(key: TrueKey) -> tuple[int, tuple[int, int, str]]:
+    """The order of true group keys: groups before free-standing objects, then by id (id_order_key)."""
+    return (key[0], id_order_key(key[1]))
+
+
+def _majority(overlaps: Mapping[K, Counter[V]], order: Callable[[V], Any]) -> dict[K, V]:
+    """For each group, the group of the other side holding most of its members (ties: the first in ``order``)."""
     out: dict[K, V] = {}
     for key, counter in overlaps.items():
         best = max(counter.values())
-        out[key] = min(k for k, n in counter.items() if n == best)
+        out[key] = min((k for k, n in counter.items() if n == best), key=order)
     return out
 
 
-def cluster_cases(place: LabelledPlace, predicted: Mapping[int, int]) -> dict[int, ClusterCase]:
+def _predicted_order(group: int) -> int:
+    return group
+
+
+def cluster_cases(place: LabelledPlace, predicted: Mapping[ObjectId, int]) -> dict[ObjectId, ClusterCase]:
     """Table I case per object of ``place``, given each object's predicted group id."""
     truth = true_groups(place)
     missing = [o.id for o in place.objects if o.id not in predicted]
     if missing:
         raise KeyError(f"objects {missing[:5]} of place {place.place_id} have no predicted group")
-    t_members: dict[TrueKey, list[int]] = defaultdict(list)
-    p_members: dict[int, list[int]] = defaultdict(list)
+    t_members: dict[TrueKey, list[ObjectId]] = defaultdict(list)
+    p_members: dict[int, list[ObjectId]] = defaultdict(list)
     for o in place.objects:
         t_members[truth[o.id]].append(o.id)
         p_members[predicted[o.id]].append(o.id)
-    true_of_pred = _majority({c: Counter(truth[i] for i in ids) for c, ids in p_members.items()})
-    pred_of_true = _majority({g: Counter(predicted[i] for i in ids) for g, ids in t_members.items()})
-    cases = {}
+    true_of_pred = _majority({c: Counter(truth[i] for i in ids) for c, ids in p_members.items()}, true_key_order)
+    pred_of_true = _majority({g: Counter(predicted[i] for i in ids) for g, ids in t_members.items()},
+                             _predicted_order)
+    cases: dict[ObjectId, ClusterCase] = {}
     for o in place.objects:
         g, c = truth[o.id], predicted[o.id]
         if len(p_members[c]) == 1 and len(t_members[g]) > 1:

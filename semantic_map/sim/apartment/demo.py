@@ -19,7 +19,7 @@ import math
 from pathlib import Path
 
 from ...atomic import atomic_write_text
-from .evaluate import ApartmentScores, replay_run, score_map
+from .evaluate import ApartmentScores, TrueKey, replay_run, score_map
 
 __all__ = ["DEMO_SEED", "format_scores", "run_apartment_demo"]
 
@@ -72,7 +72,7 @@ def run_apartment_demo(out_dir: Path, seed: int = DEMO_SEED, frames: int | None 
     write_topdown_png(doc, out / "apartment_map.png", title=f"apartment seed {seed}: replayed semantic map")
     end_ns = round((smap.trajectory[-1][0] if smap.trajectory else 0.0) * 1e9)
     write_marker_bag(out / "apartment_markers.mcap", doc, end_ns)
-    sizes = {(o.room, o.id): o.size_m for o in run.apartment.objects}
+    sizes: dict[TrueKey, tuple[float, float, float]] = {(o.room, o.id): o.size_m for o in run.apartment.objects}
     scores = score_map(doc, [r.place for r in run.apartment.rooms], sizes=sizes, seed=seed)
     rec = run.record
     header = [

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import InputError
-from ...records import LabelledPlace
+from ...records import LabelledPlace, ObjectId
 
 __all__ = [
     "ApartmentScores",
@@ -48,7 +48,7 @@ __all__ = [
     "score_map",
 ]
 
-TrueKey = tuple[str, int]  # (place id, object id)
+TrueKey = tuple[str, ObjectId]  # (place id, object id)
 
 
 @dataclass(frozen=True)
@@ -177,7 +177,7 @@ def score_map(
     true_obj = {(pl.place_id, o.id): o for pl in truth for o in pl.objects}
     matches = match_objects(objects, truth, params, sizes)
     room_places: dict[str, Counter[int]] = defaultdict(Counter)
-    found: dict[str, set[int]] = defaultdict(set)
+    found: dict[str, set[ObjectId]] = defaultdict(set)
     concept_ok = concept_n = 0
     for m, key in zip(objects, matches, strict=True):
         if key is None:
@@ -257,7 +257,7 @@ def evaluate_apartment(
         bag = folder / f"apartment_{seed}.mcap"
         run = simulate_apartment(seed, bag, frames=frames, settings=settings, progress=progress)
         smap = replay_run(bag, models=models, map_params=map_params)
-        sizes = {(o.room, o.id): o.size_m for o in run.apartment.objects}
+        sizes: dict[TrueKey, tuple[float, float, float]] = {(o.room, o.id): o.size_m for o in run.apartment.objects}
         truth = [r.place for r in run.apartment.rooms]
         return score_map(smap, truth, params=match, sizes=sizes, seed=seed)
 
