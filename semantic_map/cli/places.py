@@ -46,6 +46,18 @@ def _load(data: Path) -> list[Any]:
     return places
 
 
+def _with_truth_groups(places: list[Any], data: Path) -> list[Any]:
+    """The places training can learn from: those with true groups (a place without any would teach the
+    place layer a room of no concepts); none at all is bad input."""
+    from ..evaluation import has_truth_groups
+
+    usable = [p for p in places if has_truth_groups(p)]
+    if not usable:
+        raise InputError(f"--data {str(data)!r} has no truth groups (every object has \"group\": null), so "
+                         "there is nothing to train on; give a model file with --models")  # fmt: skip
+    return usable
+
+
 def _train_params(args: argparse.Namespace) -> Any:
     from ..concepts import TrainParams
 
@@ -66,7 +78,7 @@ def _train_params(args: argparse.Namespace) -> Any:
 def _train(args: argparse.Namespace) -> int:
     from ..concepts import train_model_set
 
-    places = _load(args.data)
+    places = _with_truth_groups(_load(args.data), args.data)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
     model_set = train_model_set(places, _train_params(args), command=command)
     model_set.save(args.out)
@@ -88,10 +100,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         models = load_model_set(args.models)
         source = f"model file {args.models}"
     else:
-        models = train_model_set(places, _train_params(args))
+        models = train_model_set(_with_truth_groups(places, args.data), _train_params(args))
         source = f"models trained on the train split of {args.data}"
     report = evaluate_places(places, models, progress=not args.quiet)
-    n_obj = report.clustering["total"]
+    n_obj = sum(len(p.objects) for p in places)
     print(f"{len(places)} places, {n_obj} objects; {source}\n")
     print(format_tables(report))
     if args.json is not None:

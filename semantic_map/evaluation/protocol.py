@@ -3,7 +3,8 @@
 Each place's objects are fed one by one, in their recorded order, to the incremental clusterer (with the
 clustering variant's concept layer); every predicted group is then classified by both variants' concept
 layers, and every place by both variants' place layers from its predicted group concepts. Every object
-counts once.
+counts once — in Tables I–III only when its place has true groups (:func:`~.scoring.has_truth_groups`);
+without any, the report says so (:attr:`PlacesReport.no_truth_groups`) and only Table IV is scored.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
 from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
 from ..progress import Progress
 from ..records import LabelledPlace, ObjectId
-from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases
+from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases, has_truth_groups
 
 __all__ = ["PlaceResult", "PlacesReport", "evaluate_place", "evaluate_places"]
 
@@ -41,19 +42,31 @@ class PlaceResult:
 
 @dataclass(frozen=True)
 class PlacesReport:
-    """Tables I–IV as numbers, and the per-place results behind them."""
+    """Tables I–IV as numbers, and the per-place results behind them.
+
+    ``clustering`` and ``conceptualization`` (Tables I–III) count the objects of the places with true
+    groups; ``no_truth_groups`` names the places without any, which only Table IV scores.
+    """
 
     clustering: dict[str, int]
     conceptualization: dict[str, dict[str, int]]
     places: dict[str, dict[str, list[int]]]
     results: tuple[PlaceResult, ...] = field(repr=False)
     cluster_variant: str = "constrained"
+    no_truth_groups: tuple[str, ...] = ()
+
+    @property
+    def groups_scored(self) -> bool:
+        """Whether Tables I–III were scored: some place has true groups."""
+        return len(self.no_truth_groups) < len(self.results)
 
     def to_dict(self) -> dict[str, object]:
+        """The tables as numbers; Tables I–III are null when no place has true groups."""
         return {
-            "clustering": self.clustering,
-            "conceptualization": self.conceptualization,
+            "clustering": self.clustering if self.groups_scored else None,
+            "conceptualization": self.conceptualization if self.groups_scored else None,
             "places": self.places,
+            "no_truth_groups": list(self.no_truth_groups),
         }
 
     def to_json(self) -> str:
@@ -112,11 +125,13 @@ def evaluate_places(
         for place in places:
             results.append(evaluate_place(place, models, cluster_variant=cluster_variant, params=params))
             bar.update(1)
-    all_cluster = [case for r in results for case in r.cluster_cases.values()]
+    scored = [r for r in results if has_truth_groups(r.place)]
+    no_truth = tuple(r.place.place_id for r in results if not has_truth_groups(r.place))
+    all_cluster = [case for r in scored for case in r.cluster_cases.values()]
     clustering = count_cases(all_cluster, CLUSTER_KEYS)
     clustering["total"] = len(all_cluster)
     conceptualization = {
-        v: count_cases([case for r in results for case in r.concept_cases[v].values()], CONCEPT_KEYS)
+        v: count_cases([case for r in scored for case in r.concept_cases[v].values()], CONCEPT_KEYS)
         for v in VARIANTS
     }
     place_types = sorted({r.place.place_type for r in results}, key=lambda t: (t != "office", t))
@@ -127,4 +142,4 @@ def evaluate_places(
             rs = [r for r in results if r.place.place_type == t]
             ok = sum(1 for r in rs if r.place_decisions[v].label == t)
             table4[v][t] = [ok, len(rs)]
-    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant)
+    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant, no_truth)

@@ -11,6 +11,10 @@ Per object o with true group G (a free-standing object's true group is itself al
   accepted and o's true concept is among them; **correct** when exactly one is accepted and it is o's true
   concept; **incorrect** otherwise (a free-standing object in a classified group is incorrect).
 - Table IV, per place: correct when exactly one place type is accepted and it is the true one.
+
+Tables I–III need true groups: a place none of whose objects has a group (``"group": null`` everywhere, as
+in files annotated with labels only) has no truth to score them against, so its objects are left out of
+Tables I–III (:func:`has_truth_groups`); Table IV scores every place.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ __all__ = [
     "cluster_cases",
     "concept_case",
     "count_cases",
+    "has_truth_groups",
     "true_groups",
 ]
 
@@ -49,6 +54,11 @@ class ConceptCase(StrEnum):
 TrueKey = tuple[int, ObjectId]  # (0, group id) for a true group, (1, object id) for a free-standing object
 K = TypeVar("K", bound=Hashable)
 V = TypeVar("V", bound=Hashable)
+
+
+def has_truth_groups(place: LabelledPlace) -> bool:
+    """Whether Tables I–III can be scored on ``place``: at least one of its objects has a true group."""
+    return any(o.group is not None for o in place.objects)
 
 
 def true_groups(place: LabelledPlace) -> dict[ObjectId, TrueKey]:

@@ -1,4 +1,8 @@
-"""Tables I–IV printed in the paper's layout, ours beside the paper's (seed 001, section IV)."""
+"""Tables I–IV printed in the paper's layout, ours beside the paper's (seed 001, section IV).
+
+Without true groups in the data Tables I–III cannot be scored: one line says so and only Table IV is
+printed; when only some places lack them, a line names those places and Tables I–III count the others.
+"""
 
 from __future__ import annotations
 
@@ -32,8 +36,25 @@ def _pct(n: int, d: int) -> str:
     return f"{100.0 * n / d:7.2f}" if d else "      -"
 
 
+NO_TRUTH_LINE = "no truth groups in the data: Tables I–III need them; only Table IV is scored"
+
+
 def format_tables(report: PlacesReport) -> str:
     """Tables I–IV as text: for every row, our number and percentages, then the paper's."""
+    if not report.groups_scored:
+        return NO_TRUTH_LINE + "\n\n" + _table4(report)
+    lines = []
+    if report.no_truth_groups:
+        n = len(report.no_truth_groups)
+        lines.append(f"{n} of {len(report.results)} places have no truth groups ({', '.join(report.no_truth_groups)}): "
+                     "Tables I–III count the objects of the others; Table IV scores every place")  # fmt: skip
+        lines.append("")
+    lines += _tables_1_to_3(report)
+    lines.append("")
+    return "\n".join(lines) + "\n" + _table4(report)
+
+
+def _tables_1_to_3(report: PlacesReport) -> list[str]:
     paper_c = PAPER["clustering"]
     assert isinstance(paper_c, dict)
     lines = []
@@ -64,8 +85,11 @@ def format_tables(report: PlacesReport) -> str:
                 f"{name:<22}{o:>8}{_pct(o, n_cls) if in_cls else '      -':>9}{_pct(o, total):>11}   |"
                 f"{p:>7}{_pct(p, p_cls) if in_cls else '      -':>9}{_pct(p, 991):>10}"
             )
-    lines.append("")
-    lines.append("TABLE IV  Evaluation of place classification (places correct / places)")
+    return lines
+
+
+def _table4(report: PlacesReport) -> str:
+    lines = ["TABLE IV  Evaluation of place classification (places correct / places)"]
     types = list(next(iter(report.places.values())).keys())
     header = "".join(f"{t.capitalize():>14}" for t in types)
     lines.append(f"{'Model':<30}{header}{'total':>10}   | paper")

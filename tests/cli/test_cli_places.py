@@ -39,7 +39,8 @@ def test_train_then_evaluate_without_retraining(tiny_data, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "TABLE I " in r.stdout and "TABLE IV" in r.stdout and "paper" in r.stdout
     tables = json.loads(out.read_text())
-    assert set(tables) == {"clustering", "conceptualization", "places"}
+    assert set(tables) == {"clustering", "conceptualization", "places", "no_truth_groups"}
+    assert tables["no_truth_groups"] == []
     assert set(tables["clustering"]) == {"singleton", "fused_or_broken", "correct", "total"}
     n_objects = sum(len(json.loads(f.read_text())["objects"]) for f in tiny_data.iterdir())
     assert tables["clustering"]["total"] == n_objects

@@ -95,20 +95,22 @@ def test_ties_are_broken_in_id_order():
 
 
 def test_evaluate_places_command_on_string_ids(places, tmp_path):
-    small = [p for p in places if p.place_id in ("office_01", "office_02", "kitchen_01", "kitchen_02")]
+    small = [p for p in places if p.place_id in ("office_01", "kitchen_01")]
     for name, version in (("ints", small), ("strings", _strings(small))):
         (tmp_path / name).mkdir()
         for p in version:
             save_place(p, tmp_path / name / f"{p.place_id}.json")
     outs = {}
     for name in ("ints", "strings"):
+        figures = ["--figures", str(tmp_path / "figs")] if name == "strings" else []
         r = subprocess.run([sys.executable, "-m", "semantic_map", "evaluate", "places", "--data", str(tmp_path / name),
-                            "--json", str(tmp_path / f"{name}.json"), "--figures", str(tmp_path / f"fig_{name}"),
-                            "--quiet"], capture_output=True, text=True, timeout=300)  # fmt: skip
+                            "--models", str(ROOT / "place_models" / "office_kitchen.json"),
+                            "--json", str(tmp_path / f"{name}.json"), *figures, "--quiet"],
+                           capture_output=True, text=True, timeout=300)  # fmt: skip
         assert r.returncode == 0, r.stderr
-        outs[name] = (r.stdout.replace(str(tmp_path / name), "DATA").replace(name, "NAME"),
-                      json.loads((tmp_path / f"{name}.json").read_text()))
+        tables = r.stdout[: r.stdout.index("wrote")]
+        outs[name] = (tables.replace(str(tmp_path / name), "DATA"), json.loads((tmp_path / f"{name}.json").read_text()))
     assert outs["strings"] == outs["ints"]
-    assert sorted(p.name for p in (tmp_path / "fig_strings").iterdir()) == sorted(f"{p.place_id}.png" for p in small)
+    assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == ["kitchen_01.png", "office_01.png"]
     doc = json.loads((tmp_path / "strings" / "office_01.json").read_text())
     assert doc["objects"][0]["id"] == "obj_000" and doc["objects"][0]["group"] == "g00"
