@@ -1,6 +1,6 @@
 """Place dataset files: load, validate and save ``datasets/places/<place_id>.json``.
 
-Format ``semantic_map.place/1`` (DESIGN.md)::
+Format ``semantic_map.place/1`` (docs/formats.md)::
 
     {"format": "semantic_map.place/1", "place_id": str, "place_type": "office" | "kitchen",
      "split": "train" | "test",

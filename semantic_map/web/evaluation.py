@@ -1,4 +1,4 @@
-"""The tabletop protocol (DESIGN.md, "Protocol" of the concept web), with and without the web.
+"""The tabletop protocol (docs/protocols.md), with and without the web.
 
 - noun rate: scene objects whose decided noun is the true one, over all scene objects;
 - relation rate: over every unordered pair and each of the three axes, the decided value (i-rel-j,

@@ -1,6 +1,6 @@
 """The per-scene hybrid MRF: one short-term copy of the concept web per object, joined by directed relations.
 
-Variables (the design's concrete formulation):
+Variables (the concrete formulation of docs/design.md, "The scene model"):
 
 - ``N_i``: the noun of object i (6 states);
 - ``A_i^k``: adjective pair k of object i (2 states; antonyms exclusive by construction);
@@ -103,7 +103,7 @@ class HybridMRF:
         distances the clique costs relations on the development seeds 100-109 (realistic: 99.3 % without,
         98.8 % with; before standardising 98.2 / 98.1).
     nouns_from_relations : whether the noun-relation cliques join the nouns and the relations in loopy BP
-        (default True: the hybrid MRF of the paper and DESIGN.md, the directed cliques as factor nodes), so
+        (default True: the hybrid MRF of the paper and docs/design.md, the directed cliques as factor nodes), so
         that a relation can rename a noun, or are folded into the relation unaries under the noun detectors'
         probabilities (False; see the module docstring): the web then corrects a relation by the nouns (a ball
         seen on a ball is dismissed, Table IV) but never a noun by a relation. A relation

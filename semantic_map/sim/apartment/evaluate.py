@@ -15,7 +15,7 @@ Scores:
 - **fused rooms**: two true rooms whose place is the same map place.
 - **group concepts**: over the matched map objects whose group is classified (one concept accepted):
   correct when the group's concept is the matched true object's concept (a free-standing true object,
-  concept None, is incorrect in any classified group — DESIGN's Table II/III rule).
+  concept None, is incorrect in any classified group — the Table II/III rule of docs/protocols.md).
 - leaked objects: matched objects outside their room's place (reported, not a rate of the acceptance).
 
 ``evaluate_apartment(seed)`` simulates, replays and scores one apartment (the fleet evaluation's unit).

@@ -152,7 +152,7 @@ class SensorParams:
     random depth pixel, scored U(``false_positive_score``).
     Doorway: while the robot's base is within ``doorway_suppression_m`` of a door (that door is then open),
     object detections are suppressed and doors alone are reported. The mapping layer fixes an object's
-    place by the room the robot is in when it first sees it (DESIGN: rooms from door crossings), so a
+    place by the room the robot is in when it first sees it (rooms from door crossings, docs/design.md), so a
     glimpse into a room before the crossing would put that room's objects into the corridor; a real robot
     passing a door pauses its object detector the same way. Keep it at least
     ``DriveParams.door_open_radius_m``: then no object is ever reported through an open door.

@@ -1,4 +1,4 @@
-"""The ground truth of an apartment as place files (DESIGN.md's dataset format, ``semantic_map.place/1``).
+"""The ground truth of an apartment as place files (``semantic_map.place/1``, docs/formats.md).
 
 One place per room (offices and kitchens; the corridor is no place type of the vocabulary and holds no
 objects), in map-frame coordinates, with the room's floor polygon (counter-clockwise) and split ``test``.
