@@ -15,7 +15,7 @@ Scores:
 - **fused rooms**: two true rooms whose place is the same map place.
 - **group concepts**: over the matched map objects whose group is classified (one concept accepted):
   correct when the group's concept is the matched true object's concept (a free-standing true object,
-  concept None, is incorrect in any classified group — DESIGN's Table II/III rule).
+  concept None, is incorrect in any classified group — the Table II/III rule of docs/protocols.md).
 - leaked objects: matched objects outside their room's place (reported, not a rate of the acceptance).
 
 ``evaluate_apartment(seed)`` simulates, replays and scores one apartment (the fleet evaluation's unit).
@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import InputError
-from ...records import LabelledPlace
+from ...records import LabelledPlace, ObjectId
 
 __all__ = [
     "ApartmentScores",
@@ -48,7 +48,7 @@ __all__ = [
     "score_map",
 ]
 
-TrueKey = tuple[str, int]  # (place id, object id)
+TrueKey = tuple[str, ObjectId]  # (place id, object id)
 
 
 @dataclass(frozen=True)
@@ -177,7 +177,7 @@ def score_map(
     true_obj = {(pl.place_id, o.id): o for pl in truth for o in pl.objects}
     matches = match_objects(objects, truth, params, sizes)
     room_places: dict[str, Counter[int]] = defaultdict(Counter)
-    found: dict[str, set[int]] = defaultdict(set)
+    found: dict[str, set[ObjectId]] = defaultdict(set)
     concept_ok = concept_n = 0
     for m, key in zip(objects, matches, strict=True):
         if key is None:
@@ -257,7 +257,7 @@ def evaluate_apartment(
         bag = folder / f"apartment_{seed}.mcap"
         run = simulate_apartment(seed, bag, frames=frames, settings=settings, progress=progress)
         smap = replay_run(bag, models=models, map_params=map_params)
-        sizes = {(o.room, o.id): o.size_m for o in run.apartment.objects}
+        sizes: dict[TrueKey, tuple[float, float, float]] = {(o.room, o.id): o.size_m for o in run.apartment.objects}
         truth = [r.place for r in run.apartment.rooms]
         return score_map(smap, truth, params=match, sizes=sizes, seed=seed)
 
