@@ -13,7 +13,7 @@ from types import MappingProxyType
 
 from .errors import InputError
 
-__all__ = ["Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
+__all__ = ["Box3D", "Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
 
 Vec3 = tuple[float, float, float]
 
@@ -32,6 +32,33 @@ def _frozen_mapping(value: Mapping[str, float]) -> Mapping[str, float]:
     return MappingProxyType({str(k): float(v) for k, v in value.items()})
 
 
+@dataclass(frozen=True, slots=True)
+class Box3D:
+    """An oriented 3-D box in the map frame: centre (m), edge lengths along its own x, y, z axes (m) and
+    orientation ``quat_xyzw`` (box axes -> map; the identity is an axis-aligned box). The quaternion is
+    stored normalised, with w >= 0."""
+
+    center_xyz: Vec3
+    size_xyz_m: Vec3
+    quat_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "center_xyz", _vec3(self.center_xyz, "box center_xyz"))
+        size = _vec3(self.size_xyz_m, "box size_xyz_m")
+        if not all(v > 0.0 for v in size):
+            raise InputError(f"box size_xyz_m must be three edge lengths > 0 m, got {size!r}")
+        object.__setattr__(self, "size_xyz_m", size)
+        try:
+            q = tuple(float(v) for v in self.quat_xyzw)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"box quat_xyzw must be four numbers (x, y, z, w), got {self.quat_xyzw!r}") from exc
+        n = math.sqrt(sum(v * v for v in q)) if len(q) == 4 and all(math.isfinite(v) for v in q) else 0.0
+        if not n > 1e-9:
+            raise InputError(f"box quat_xyzw must be four finite numbers of non-zero norm, got {self.quat_xyzw!r}")
+        sign = -1.0 if q[3] < 0.0 else 1.0
+        object.__setattr__(self, "quat_xyzw", tuple(sign * v / n for v in q))
+
+
 class Outcome(StrEnum):
     """Outcome of classifying a group (or a place) with one-vs-rest concept models."""
 
@@ -44,7 +71,8 @@ class Outcome(StrEnum):
 class Detection:
     """One detection of one object, already in the map frame.
 
-    ``covariance_m2`` is an optional 3x3 position covariance (row-major, 9 numbers).
+    ``covariance_m2`` is an optional 3x3 position covariance (row-major, 9 numbers); ``box`` the object's
+    optional extent (:class:`Box3D`, map frame; fusion then associates by box overlap).
     """
 
     label: str
@@ -52,8 +80,11 @@ class Detection:
     score: float = 1.0
     stamp: float = 0.0
     covariance_m2: tuple[float, ...] | None = None
+    box: Box3D | None = None
 
     def __post_init__(self) -> None:
+        if self.box is not None and not isinstance(self.box, Box3D):
+            raise InputError(f"box must be a Box3D or None, got {type(self.box).__name__}")
         if not isinstance(self.label, str) or not self.label:
             raise InputError(f"label must be a non-empty string, got {self.label!r}")
         object.__setattr__(self, "position", _vec3(self.position, "position"))
@@ -84,6 +115,7 @@ class MapObject:
     first_stamp: float
     last_stamp: float
     group: int | None = None
+    box: Box3D | None = None  # the fused box (centred at ``position``) when its sightings carried boxes
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,23 +1,39 @@
 """Instance fusion: repeated detections of one physical object become one fused track.
 
-A detection with label L at p fuses into the nearest track of label L whose fused position lies within
-the label's gate radius (``MapParams.gate_m(L)``); otherwise it starts a new track. Lookup goes through
-one :class:`SpatialHash` per label, never a scan.
+A detection with label L at p and no box fuses into the nearest track of label L whose fused position
+lies within the label's gate radius (``MapParams.gate_m(L)``); otherwise it starts a new track. A
+detection with a box fuses into
+  1. the boxed track of label L whose fused box it overlaps best, when that overlap score
+     (:func:`~semantic_map.mapping.boxes.box_score`, the 3-D IoU) is at least ``MapParams.box_iou_threshold``;
+  2. else the nearest boxed track of label L whose fused centre lies within
+     ``MapParams.box_position_tolerance_m`` of the detection's box centre along each map axis (a detection
+     that close is the object seen with position noise — what lets a box smaller than the noise fuse);
+  3. else the nearest boxless track of label L within the gate; else it starts a new track.
+So two same-label objects whose boxes do not overlap stay two at any distance, unless their centres lie
+within the tolerance of each other along every axis; touching boxes (no overlap volume) stay two. Lookup
+goes through one :class:`SpatialHash` per label, never a scan: boxed candidates are the tracks whose
+centres lie within reach (the detection's half diagonal + the largest half diagonal seen for L, at least
+the tolerance's diagonal).
 
 The fused position is a running weighted mean (``MapParams.fusion_weighting``):
   - SCORE (default): weight w = max(score, min_weight); W += w; p += (w / W)(p_det - p).
   - UNIFORM: w = 1 (the plain running mean).
   - INVERSE_COVARIANCE: information form, Λ += C⁻¹, η += C⁻¹ p_det, p = Λ⁻¹ η; a detection without
     covariance counts as C = default_sigma_m² I.
-A track also keeps its sighting count, the sum and maximum of its scores, and its first and last stamps.
+A track also keeps its sighting count, the sum and maximum of its scores, and its first and last stamps;
+a boxed track its fused box (:class:`~semantic_map.mapping.boxes.BoxState`, weighted like the position;
+weight 1 per sighting under INVERSE_COVARIANCE). A boxless sighting of a boxed track moves only its position.
 The hot path is plain Python floats: per-detection numpy costs more than it saves at 3 dimensions.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..errors import InputError
+from ..records import Box3D
+from .boxes import BoxState, box_score, quat_matrix
 from .params import FusionWeighting, MapParams
 from .spatial_index import SpatialHash
 
@@ -41,6 +57,7 @@ class Track:
     first_stamp: float
     last_stamp: float
     information: list[float] | None = None
+    box: BoxState | None = None
 
     @property
     def position(self) -> tuple[float, float, float]:
@@ -89,6 +106,9 @@ class InstanceFuser:
         self._index: dict[str, SpatialHash] = {}
         self._weighting = self.params.fusion_weighting
         self._min_weight = self.params.min_weight
+        self._iou_min = self.params.box_iou_threshold
+        self._tol_m = self.params.box_position_tolerance_m
+        self._reach: dict[str, float] = {}  # label -> largest half diagonal of its boxed sightings
 
     def _label_index(self, label: str) -> SpatialHash:
         index = self._index.get(label)
@@ -110,12 +130,18 @@ class InstanceFuser:
         score: float = 1.0,
         stamp: float = 0.0,
         covariance_m2: tuple[float, ...] | None = None,
+        box: Box3D | None = None,
     ) -> tuple[Track, bool]:
         """Fuse one detection; returns its track and whether the track is new."""
         index = self._index.get(label)
         if index is None:
             index = self._label_index(label)
-        tid = index.nearest(x, y, z)
+        if box is None:
+            tid = index.nearest(x, y, z)
+        else:
+            half = (0.5 * box.size_xyz_m[0], 0.5 * box.size_xyz_m[1], 0.5 * box.size_xyz_m[2])
+            rot = quat_matrix(box.quat_xyzw)
+            tid = self._associate_box(label, index, box.center_xyz, half, rot)
         weighting = self._weighting
         if tid is None:
             track = Track(
@@ -127,6 +153,9 @@ class InstanceFuser:
                 lam = _information(covariance_m2, self.params.default_sigma_m)
                 track.information = [*lam, *_mat_vec(lam, x, y, z)]
                 track.weight = 1.0
+            if box is not None:
+                track.box = BoxState.first(half, box.quat_xyzw, self._box_weight(score))
+                self._note_reach(label, half)
             self.next_id += 1
             self.tracks[track.id] = track
             index.insert(track.id, x, y, z)
@@ -143,6 +172,13 @@ class InstanceFuser:
             track.y += k * (y - track.y)
             track.z += k * (z - track.z)
             track.weight = total
+        if box is not None:
+            w = self._box_weight(score)
+            if track.box is None:
+                track.box = BoxState.first(half, box.quat_xyzw, w)
+            else:
+                track.box.add(half, box.quat_xyzw, w)
+            self._note_reach(label, half)
         track.sightings += 1
         track.score_sum += score
         if score > track.max_score:
@@ -153,6 +189,59 @@ class InstanceFuser:
             track.last_stamp = stamp
         index.move(tid, track.x, track.y, track.z)
         return track, False
+
+    def _box_weight(self, score: float) -> float:
+        if self._weighting is FusionWeighting.SCORE:
+            return score if score > self._min_weight else self._min_weight
+        return 1.0
+
+    def _note_reach(self, label: str, half: tuple[float, float, float]) -> None:
+        r = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2])
+        if r > self._reach.get(label, 0.0):
+            self._reach[label] = r
+
+    def _associate_box(
+        self, label: str, index: SpatialHash, c: tuple[float, float, float], half: tuple[float, float, float],
+        rot: list[float],
+    ) -> int | None:  # fmt: skip
+        """The boxed track of ``label`` the detection box overlaps best with a score >= the threshold
+        (smallest id on ties); else the nearest boxed track whose centre lies within the position tolerance
+        along every axis; else the nearest boxless track within the gate; else None."""
+        cx, cy, cz = c
+        tol = self._tol_m
+        reach = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]) + self._reach.get(label, 0.0)
+        reach = max(reach, 1.7320508075688772 * tol)
+        if reach <= index.radius_m:
+            near = index.candidates(cx, cy, cz)  # a superset of the tracks within the index radius
+            near.sort()
+        else:
+            near = index.in_box((cx - reach, cy - reach, cz - reach), (cx + reach, cy + reach, cz + reach))
+        best: int | None = None
+        iou_min = best_score = self._iou_min
+        close: int | None = None
+        close_d2 = math.inf
+        tracks = self.tracks
+        for tid in near:  # ids ascend: the smallest wins ties
+            tb = tracks[tid].box
+            if tb is None:
+                continue
+            px, py, pz = index.position(tid)
+            dx, dy, dz = cx - px, cy - py, cz - pz
+            sc = box_score(dx, dy, dz, half, rot, tb.half, tb.rot, best_score)
+            if sc > best_score or (best is None and sc >= iou_min):
+                best_score, best = sc, tid
+            elif best is None and -tol <= dx <= tol and -tol <= dy <= tol and -tol <= dz <= tol:
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 < close_d2:
+                    close_d2, close = d2, tid
+        if best is not None:
+            return best
+        if close is not None:
+            return close
+        for _d2, tid in index.within(cx, cy, cz):
+            if tracks[tid].box is None:
+                return tid
+        return None
 
     def _fuse_information(self, track: Track, x: float, y: float, z: float, cov: tuple[float, ...] | None) -> None:
         info = track.information
@@ -172,6 +261,8 @@ class InstanceFuser:
             raise InputError(f"track id {track.id} restored twice")
         self.tracks[track.id] = track
         self._label_index(track.label).insert(track.id, track.x, track.y, track.z)
+        if track.box is not None:
+            self._note_reach(track.label, (track.box.half[0], track.box.half[1], track.box.half[2]))
         self.next_id = max(self.next_id, track.id + 1)
 
 

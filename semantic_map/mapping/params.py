@@ -72,7 +72,17 @@ class MapParams:
       min_weight = 1e-3: floor of a sighting's weight under SCORE weighting (a score-0 sighting still counts).
       default_sigma_m = 0.05: standard deviation assumed for detections without covariance under
         INVERSE_COVARIANCE.
-
+      box_iou_threshold = 0.2: a detection with a box fuses into the same-label object whose fused box it
+        overlaps best, when that overlap score (the 3-D IoU, see ``mapping.boxes``) is at least this. Touching
+        boxes jittered by noise overlap a little: a row of touching 0.5 m chairs with 3 cm noise and 10 %
+        size jitter stays six at >= 0.15 and fuses below (``tools/eval_box_fusion.py --sweep``); 0.2 is that
+        with a margin, and higher costs small objects (more of their sightings miss it).
+      box_position_tolerance_m = 0.12: else a boxed detection fuses into the nearest same-label boxed object
+        whose fused centre lies within this distance along every map axis — about 4 sigma of a detector's
+        per-axis centre noise of 3 cm, so a box smaller than the noise (an 8 cm bottle) still fuses; below
+        it the sweep fragments such objects (0.08 m: 1.8 map objects per bottle). Same-label objects whose
+        boxes do not overlap stay two unless their centres are this close; 0 makes overlap the only rule.
+        Boxless detections use the gate radius instead.
     Clustering (seed 001, section III.B)
       join_radius_m = 1.5: a group is a candidate for an incoming object when its centroid (mean of its
         members' fused positions) lies within this distance of the object.
@@ -94,6 +104,8 @@ class MapParams:
     fusion_weighting: FusionWeighting = FusionWeighting.SCORE
     min_weight: float = 1e-3
     default_sigma_m: float = 0.05
+    box_iou_threshold: float = 0.2
+    box_position_tolerance_m: float = 0.12
     join_radius_m: float = 1.5
     vertical_weight: float = 1.0
     likely_threshold: float = 0.05
@@ -107,6 +119,14 @@ class MapParams:
             object.__setattr__(self, name, _positive(name, getattr(self, name)))
         gates = {str(k): _positive(f"label_gate_m[{k!r}]", v) for k, v in dict(self.label_gate_m).items()}
         object.__setattr__(self, "label_gate_m", FrozenGates(sorted(gates.items())))
+        iou = float(self.box_iou_threshold)
+        if not (0.0 < iou <= 1.0):
+            raise InputError(f"MapParams.box_iou_threshold must lie in (0, 1], got {self.box_iou_threshold!r}")
+        object.__setattr__(self, "box_iou_threshold", iou)
+        tol = float(self.box_position_tolerance_m)
+        if not (math.isfinite(tol) and tol >= 0.0):
+            raise InputError(f"MapParams.box_position_tolerance_m must be a finite number >= 0 m, got {tol!r}")
+        object.__setattr__(self, "box_position_tolerance_m", tol)
         vw = float(self.vertical_weight)
         if not (math.isfinite(vw) and vw >= 0.0):
             raise InputError(f"MapParams.vertical_weight must be a finite number >= 0, got {vw!r}")
@@ -138,6 +158,8 @@ class MapParams:
             "fusion_weighting": self.fusion_weighting.value,
             "min_weight": self.min_weight,
             "default_sigma_m": self.default_sigma_m,
+            "box_iou_threshold": self.box_iou_threshold,
+            "box_position_tolerance_m": self.box_position_tolerance_m,
             "join_radius_m": self.join_radius_m,
             "vertical_weight": self.vertical_weight,
             "likely_threshold": self.likely_threshold,

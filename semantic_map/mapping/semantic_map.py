@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ..atomic import atomic_write_text
 from ..errors import InputError, UnknownLabelError
-from ..records import Detection, Group, MapObject, PlaceEstimate
+from ..records import Box3D, Detection, Group, MapObject, PlaceEstimate
 from ..vocabulary import nearest
 from .clustering import IncrementalClusterer
 from .fusion import InstanceFuser, Track
@@ -45,6 +45,13 @@ def resolve_models(models: object, variant: str = "constrained") -> BundleLike:
     raise InputError(
         f"models must be None, a model file path, a ModelSet or a ModelBundle, got {type(models).__name__}"
     )
+
+
+def fused_box(t: Track) -> Box3D:
+    """The fused box of a boxed track as a record (centred at the track's position)."""
+    assert t.box is not None
+    h = t.box.half
+    return Box3D((t.x, t.y, t.z), (2.0 * h[0], 2.0 * h[1], 2.0 * h[2]), t.box.quat_xyzw)
 
 
 class SemanticMap:
@@ -118,7 +125,7 @@ class SemanticMap:
                 return None
             raise UnknownLabelError(label, "object type", nearest(label, tuple(sorted(self._known))))
         track, created = self._fuser.fuse(
-            label, x, y, z, detection.score, detection.stamp, detection.covariance_m2
+            label, x, y, z, detection.score, detection.stamp, detection.covariance_m2, detection.box
         )
         oid = track.id
         if created:
@@ -183,6 +190,7 @@ class SemanticMap:
                 record = MapObject(
                     id=oid, label=t.label, position=(t.x, t.y, t.z), sightings=t.sightings,
                     score=t.mean_score, first_stamp=t.first_stamp, last_stamp=t.last_stamp, group=group_of(oid),
+                    box=None if t.box is None else fused_box(t),
                 )  # fmt: skip
                 if oid < len(cache):
                     cache[oid] = record

@@ -1,0 +1,177 @@
+"""Box geometry of instance fusion: the overlap score that associates a boxed detection with a fused
+object, and the fused box (running mean of size, mean orientation) — pure Python floats, like the rest
+of the fusion hot path.
+
+**Overlap score.** For a detection box d (centre c_d, half sizes h_d, rotation R_d) and a fused box T
+(c_T, h_T, R_T), in T's frame: δ = R_Tᵀ (c_d − c_T), A = R_Tᵀ R_d, and d's half extent along T's axis k is
+e_k = Σ_j |A_kj| h_d,j (the bounding box of d in T's frame). The per-axis overlap is
+o_k = max(0, min(δ_k + e_k, h_T,k) − max(δ_k − e_k, −h_T,k)), the intersection I = min(o_x o_y o_z, V_d, V_T)
+and the score I / (V_d + V_T − I): the 3-D IoU of the two boxes when their axes agree up to 90° turns, an
+upper bound of it otherwise. Touching boxes score 0 (their intersection has no volume); so do boxes that
+any separating axis of the separating-axis theorem (the 3 + 3 box axes and their 9 cross products) keeps
+apart, whatever their orientations.
+
+**Fused box.** Centred at the object's fused position; half sizes are a running weighted mean of the
+sightings' half sizes; the orientation is the weighted chordal L2 mean of the sightings' rotations — the
+mean scipy's ``Rotation.mean`` computes: the principal eigenvector of M = Σ w q qᵀ — kept incrementally
+(M, 10 numbers) and found by power iteration warm-started at the previous mean. A box looks the same
+after a half turn about any of its own axes, so each sighting's quaternion is first replaced by the one of
+its four equivalents (q, q⊗x̂, q⊗ŷ, q⊗ẑ) nearest the current mean.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["BoxState", "align_quat", "box_score", "quat_matrix", "top_eigenvector"]
+
+Quat = tuple[float, float, float, float]
+
+
+def quat_matrix(q: Quat | list[float]) -> list[float]:
+    """The rotation matrix (row-major, 9 numbers) of a unit quaternion ``q`` (xyzw)."""
+    x, y, z, w = q
+    return [
+        1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+        2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+        2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
+    ]  # fmt: skip
+
+
+def align_quat(q: Quat, ref: Quat | list[float]) -> Quat:
+    """Of the box-equivalent quaternions q, q⊗(1,0,0,0), q⊗(0,1,0,0), q⊗(0,0,1,0) (half turns about the box's
+    own axes), the one nearest ``ref`` (largest |q·ref|), signed so that q·ref >= 0."""
+    x, y, z, w = q
+    candidates = ((x, y, z, w), (w, z, -y, -x), (-z, w, x, -y), (y, -x, w, -z))
+    rx, ry, rz, rw = ref
+    best = candidates[0]
+    best_dot = x * rx + y * ry + z * rz + w * rw
+    for c in candidates[1:]:
+        d = c[0] * rx + c[1] * ry + c[2] * rz + c[3] * rw
+        if abs(d) > abs(best_dot):
+            best, best_dot = c, d
+    if best_dot < 0.0:
+        return (-best[0], -best[1], -best[2], -best[3])
+    return best
+
+
+def top_eigenvector(m: list[float], start: Quat | list[float], iterations: int = 4) -> Quat:
+    """The principal eigenvector of the symmetric PSD 4x4 matrix ``m`` (10 numbers, upper triangle row by row)
+    by power iteration from ``start``; the result is signed with w >= 0."""
+    a, b, c, d, e, f, g, h, i, j = m
+    x, y, z, w = start
+    for _ in range(iterations):
+        nx = a * x + b * y + c * z + d * w
+        ny = b * x + e * y + f * z + g * w
+        nz = c * x + f * y + h * z + i * w
+        nw = d * x + g * y + i * z + j * w
+        n = math.sqrt(nx * nx + ny * ny + nz * nz + nw * nw)
+        if not n > 0.0:
+            break
+        x, y, z, w = nx / n, ny / n, nz / n, nw / n
+    if w < 0.0:
+        return (-x, -y, -z, -w)
+    return (x, y, z, w)
+
+
+@dataclass(slots=True)
+class BoxState:
+    """The fused box of a track (its centre is the track's position): half sizes (m), mean orientation
+    ``quat_xyzw`` and its rotation matrix ``rot`` (row-major), the accumulator ``acc`` = Σ w q qᵀ (upper
+    triangle, 10 numbers) and the summed weight of the boxed sightings."""
+
+    half: list[float]
+    quat_xyzw: Quat
+    rot: list[float]
+    acc: list[float]
+    weight: float
+
+    @classmethod
+    def first(cls, half: tuple[float, float, float], q: Quat, w: float) -> BoxState:
+        return cls(list(half), q, quat_matrix(q), _outer(q, w), w)
+
+    def add(self, half: tuple[float, float, float], q: Quat, w: float) -> None:
+        """Fuse one sighting's box (half sizes, orientation) with weight ``w``."""
+        self.weight += w
+        k = w / self.weight
+        hs = self.half
+        hs[0] += k * (half[0] - hs[0])
+        hs[1] += k * (half[1] - hs[1])
+        hs[2] += k * (half[2] - hs[2])
+        qa = align_quat(q, self.quat_xyzw)
+        acc = self.acc
+        for i, v in enumerate(_outer(qa, w)):
+            acc[i] += v
+        if qa != self.quat_xyzw:
+            self.quat_xyzw = top_eigenvector(acc, self.quat_xyzw)
+            self.rot = quat_matrix(self.quat_xyzw)
+
+
+def _outer(q: Quat, w: float) -> list[float]:
+    x, y, z, s = q
+    return [w * x * x, w * x * y, w * x * z, w * x * s, w * y * y, w * y * z, w * y * s, w * z * z, w * z * s,
+            w * s * s]  # fmt: skip
+
+
+def box_score(
+    dx: float, dy: float, dz: float, hd: tuple[float, float, float], rd: list[float],
+    ht: list[float], rt: list[float], floor: float = 0.0,
+) -> float:  # fmt: skip
+    """The overlap score (module docstring) of a detection box (centre offset (dx, dy, dz) = c_d − c_T in the
+    map frame, half sizes ``hd``, rotation ``rd``) against a fused box (half sizes ``ht``, rotation ``rt``).
+    A score below ``floor`` may be returned without the separating-axis test (it cannot matter then)."""
+    # T's axes are the columns of rt: δ_k = Σ_i rt[i][k] d_i; A_kj = Σ_i rt[i][k] rd[i][j]
+    t0, t1, t2, t3, t4, t5, t6, t7, t8 = rt
+    r0, r1, r2, r3, r4, r5, r6, r7, r8 = rd
+    a = [
+        t0 * r0 + t3 * r3 + t6 * r6, t0 * r1 + t3 * r4 + t6 * r7, t0 * r2 + t3 * r5 + t6 * r8,
+        t1 * r0 + t4 * r3 + t7 * r6, t1 * r1 + t4 * r4 + t7 * r7, t1 * r2 + t4 * r5 + t7 * r8,
+        t2 * r0 + t5 * r3 + t8 * r6, t2 * r1 + t5 * r4 + t8 * r7, t2 * r2 + t5 * r5 + t8 * r8,
+    ]  # fmt: skip
+    off = [t0 * dx + t3 * dy + t6 * dz, t1 * dx + t4 * dy + t7 * dz, t2 * dx + t5 * dy + t8 * dz]
+    aa = [abs(v) for v in a]
+    h0, h1, h2 = hd
+    inter = 1.0
+    for k in range(3):
+        e = aa[3 * k] * h0 + aa[3 * k + 1] * h1 + aa[3 * k + 2] * h2
+        u = off[k]
+        h = ht[k]
+        o = (u + e if u + e < h else h) - (u - e if u - e > -h else -h)
+        if o <= 0.0:
+            return 0.0
+        inter *= o
+    vd = 8.0 * h0 * h1 * h2
+    vt = 8.0 * ht[0] * ht[1] * ht[2]
+    inter = min(inter, vd, vt)
+    score = inter / (vd + vt - inter)
+    if score < floor:
+        return score
+    aligned = max(aa[0:3]) > 1.0 - 1e-9 and max(aa[3:6]) > 1.0 - 1e-9 and max(aa[6:9]) > 1.0 - 1e-9
+    if not aligned and _separated(off, a, aa, hd, ht):
+        return 0.0
+    return score
+
+
+def _separated(
+    off: list[float], a: list[float], aa: list[float], hd: tuple[float, float, float], ht: list[float]
+) -> bool:
+    """Whether one of d's axes or of the 9 cross products separates the boxes (T's own axes were tested by
+    the caller; touching counts as separated). ``off`` and ``a`` are in T's frame."""
+    eps = 1e-12
+    for j in range(3):  # d's axis j, in T's frame: column j of A
+        dist = abs(off[0] * a[j] + off[1] * a[3 + j] + off[2] * a[6 + j])
+        rt_ = ht[0] * aa[j] + ht[1] * aa[3 + j] + ht[2] * aa[6 + j]
+        if dist >= rt_ + hd[j]:
+            return True
+    for i in range(3):  # T's axis i x d's axis j
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            dist = abs(off[i2] * a[3 * i1 + j] - off[i1] * a[3 * i2 + j])
+            r_t = ht[i1] * aa[3 * i2 + j] + ht[i2] * aa[3 * i1 + j]
+            r_d = hd[j1] * aa[3 * i + j2] + hd[j2] * aa[3 * i + j1]
+            norm = math.sqrt(max(1.0 - a[3 * i + j] ** 2, 0.0))
+            if norm > eps and dist >= r_t + r_d:
+                return True
+    return False
