@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{len(cs['shelves'][1])} sightings")  # fmt: skip
     if args.sweep:
         print("iou_min  tol_m | " + " | ".join(f"{n:>22}" for n in cs) + "   (map/physical, exactly one)")
-        for iou in (0.05, 0.1, 0.15, 0.2, 0.25, 0.3):
+        for iou in (0.1, 0.15, 0.2, 0.25, 0.3):
             for tol in (0.0, 0.04, 0.06, 0.08, 0.1, 0.12):
                 p = MapParams(box_iou_threshold=iou, box_position_tolerance_m=tol)
                 res = [evaluate(objs, seen, p) for objs, seen in cs.values()]
@@ -173,12 +172,9 @@ def main(argv: list[str] | None = None) -> int:
     p = MapParams()
     print(f"box_iou_threshold {p.box_iou_threshold}, box_position_tolerance_m {p.box_position_tolerance_m}")
     for name, (objs, seen) in cs.items():
-        t0 = time.perf_counter()
         r = evaluate(objs, seen, p)
-        dt = time.perf_counter() - t0
         print(f"{name:>8}: {int(r['physical'])} physical -> {int(r['map'])} map objects (ratio {r['ratio']:.3f}, "
-              f"exactly one {100 * r['exactly_one']:.1f} %), p90 position error {100 * r['p90_m']:.1f} cm; "
-              f"{len(seen) / dt:,.0f} det/s")  # fmt: skip
+              f"exactly one {100 * r['exactly_one']:.1f} %), p90 position error {100 * r['p90_m']:.1f} cm")  # fmt: skip
     return 0
 
 

@@ -11,6 +11,11 @@ upper bound of it otherwise. Touching boxes score 0 (their intersection has no v
 any separating axis of the separating-axis theorem (the 3 + 3 box axes and their 9 cross products) keeps
 apart, whatever their orientations.
 
+**Near centre.** The fallback when no box overlaps well enough (:func:`near_centre`): in T's frame, along
+every axis k, |δ_k| <= m + NEAR_FRACTION·(h_T,k + e_k), m the position tolerance — the centres are within
+the position noise plus half of the distance at which the boxes would touch. For boxes that do not
+overlap this can hold only along axes on which both are thin (h_T,k + e_k <= 2m).
+
 **Fused box.** Centred at the object's fused position; half sizes are a running weighted mean of the
 sightings' half sizes; the orientation is the weighted chordal L2 mean of the sightings' rotations — the
 mean scipy's ``Rotation.mean`` computes: the principal eigenvector of M = Σ w q qᵀ — kept incrementally
@@ -24,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["BoxState", "align_quat", "box_score", "quat_matrix", "top_eigenvector"]
+__all__ = ["BoxState", "align_quat", "box_score", "near_centre", "quat_matrix", "top_eigenvector"]
 
 Quat = tuple[float, float, float, float]
 
@@ -151,6 +156,25 @@ def box_score(
     if not aligned and _separated(off, a, aa, hd, ht):
         return 0.0
     return score
+
+
+NEAR_FRACTION = 0.5
+
+
+def near_centre(
+    dx: float, dy: float, dz: float, hd: tuple[float, float, float], rd: list[float], ht: list[float],
+    rt: list[float], tol_m: float,
+) -> bool:  # fmt: skip
+    """Whether a detection box lies near a fused box's centre (module docstring, "Near centre")."""
+    t0, t1, t2, t3, t4, t5, t6, t7, t8 = rt
+    d = (t0 * dx + t3 * dy + t6 * dz, t1 * dx + t4 * dy + t7 * dz, t2 * dx + t5 * dy + t8 * dz)
+    for k in range(3):
+        tk0, tk1, tk2 = rt[k], rt[3 + k], rt[6 + k]  # T's axis k in the map frame
+        e = (abs(tk0 * rd[0] + tk1 * rd[3] + tk2 * rd[6]) * hd[0] + abs(tk0 * rd[1] + tk1 * rd[4] + tk2 * rd[7]) * hd[1]
+             + abs(tk0 * rd[2] + tk1 * rd[5] + tk2 * rd[8]) * hd[2])  # fmt: skip
+        if abs(d[k]) > tol_m + NEAR_FRACTION * (ht[k] + e):
+            return False
+    return True
 
 
 def _separated(

@@ -5,12 +5,14 @@ lies within the label's gate radius (``MapParams.gate_m(L)``); otherwise it star
 detection with a box fuses into
   1. the boxed track of label L whose fused box it overlaps best, when that overlap score
      (:func:`~semantic_map.mapping.boxes.box_score`, the 3-D IoU) is at least ``MapParams.box_iou_threshold``;
-  2. else the nearest boxed track of label L whose fused centre lies within
-     ``MapParams.box_position_tolerance_m`` of the detection's box centre along each map axis (a detection
-     that close is the object seen with position noise — what lets a box smaller than the noise fuse);
+  2. else the nearest boxed track of label L near whose centre the detection box lies
+     (:func:`~semantic_map.mapping.boxes.near_centre`: within ``MapParams.box_position_tolerance_m`` plus
+     half the touching distance along each of the fused box's axes — the object seen with position noise;
+     what lets a box thinner than the noise fuse);
   3. else the nearest boxless track of label L within the gate; else it starts a new track.
-So two same-label objects whose boxes do not overlap stay two at any distance, unless their centres lie
-within the tolerance of each other along every axis; touching boxes (no overlap volume) stay two. Lookup
+So two same-label objects whose boxes do not overlap stay two at any distance, unless they are thin (at
+most twice the tolerance) along the axis that separates them and near each other; touching boxes (no
+overlap volume) stay two. Lookup
 goes through one :class:`SpatialHash` per label, never a scan: boxed candidates are the tracks whose
 centres lie within reach (the detection's half diagonal + the largest half diagonal seen for L, at least
 the tolerance's diagonal).
@@ -33,7 +35,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from ..records import Box3D
-from .boxes import BoxState, box_score, quat_matrix
+from .boxes import BoxState, box_score, near_centre, quat_matrix
 from .params import FusionWeighting, MapParams
 from .spatial_index import SpatialHash
 
@@ -210,7 +212,7 @@ class InstanceFuser:
         cx, cy, cz = c
         tol = self._tol_m
         reach = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]) + self._reach.get(label, 0.0)
-        reach = max(reach, 1.7320508075688772 * tol)
+        reach += 1.7320508075688772 * tol
         if reach <= index.radius_m:
             near = index.candidates(cx, cy, cz)  # a superset of the tracks within the index radius
             near.sort()
@@ -230,7 +232,7 @@ class InstanceFuser:
             sc = box_score(dx, dy, dz, half, rot, tb.half, tb.rot, best_score)
             if sc > best_score or (best is None and sc >= iou_min):
                 best_score, best = sc, tid
-            elif best is None and -tol <= dx <= tol and -tol <= dy <= tol and -tol <= dz <= tol:
+            elif best is None and near_centre(dx, dy, dz, half, rot, tb.half, tb.rot, tol):
                 d2 = dx * dx + dy * dy + dz * dz
                 if d2 < close_d2:
                     close_d2, close = d2, tid

@@ -278,7 +278,7 @@ class SemanticMap:
 
     # ------------------------------------------------------------------------------------ files
     def to_json(self) -> str:
-        """The map as JSON (format ``semantic_map.map/1``), deterministic and lossless (see from_json)."""
+        """The map as JSON (format ``semantic_map.map/2``), deterministic and lossless (see from_json)."""
         from .serialization import map_to_json
 
         return map_to_json(self)

@@ -1,10 +1,11 @@
-"""The JSON map file (format ``semantic_map.map/1``): deterministic and lossless.
+"""The JSON map file (format ``semantic_map.map/2``): deterministic and lossless.
 
 Shape (issue 3) plus the keys that make it lossless::
 
-    {"format": "semantic_map.map/1", "frame": "map",
+    {"format": "semantic_map.map/2", "frame": "map",
      "objects": [{"id", "label", "position": [x, y, z], "sightings", "group", "score" (mean), "max_score",
-                  "first_stamp", "last_stamp", "fusion": {"weight", "score_sum"[, "information"]}}],
+                  "first_stamp", "last_stamp", "box": null | {"size_m": [x, y, z], "quat_xyzw": [x, y, z, w]},
+                  "fusion": {"weight", "score_sum"[, "information"][, "box": {"weight", "orientation_sum"}]}}],
      "groups":  [{"id", "concept", "outcome", "posterior": {concept: p}, "objects": [ids], "accepted",
                   "place", "centroid", "cluster_concept", "centroid_sum"}],
      "places":  [{"id", "type", "outcome", "accepted", "posterior": {type: p}, "groups": [ids]}],
@@ -18,7 +19,9 @@ Shape (issue 3) plus the keys that make it lossless::
 
 Floats are written with Python's shortest round-trip repr, so positions and centroid sums come back bit
 for bit; ``groups`` and ``places`` decisions are recomputed from the models on load (the same models
-give the same numbers), so ``to_json(from_json(s)) == s``.
+give the same numbers), so ``to_json(from_json(s)) == s``. Version 2 added the objects' ``box`` (the fused
+box, centred at ``position``; ``orientation_sum`` is Σ w q qᵀ, 10 numbers); version 1 files (no boxes)
+are still read.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from collections import Counter
 from typing import TYPE_CHECKING, Any
 
 from ..errors import DataFormatError, InputError, ModelError, SemanticMapError
+from .boxes import BoxState, quat_matrix
 from .fusion import Track
 from .params import FusionWeighting, MapParams
 from .segmentation import Crossing, DoorPass
@@ -38,7 +42,8 @@ if TYPE_CHECKING:
 
 __all__ = ["MAP_FORMAT", "map_from_json", "map_to_doc", "map_to_json"]
 
-MAP_FORMAT = "semantic_map.map/1"
+MAP_FORMAT = "semantic_map.map/2"
+READABLE_FORMATS = ("semantic_map.map/1", MAP_FORMAT)
 
 
 # ------------------------------------------------------------------------------------------------ write
@@ -46,12 +51,21 @@ def _track_doc(t: Track) -> dict[str, Any]:
     fusion: dict[str, Any] = {"weight": t.weight, "score_sum": t.score_sum}
     if t.information is not None:
         fusion["information"] = list(t.information)
+    if t.box is not None:
+        fusion["box"] = {"weight": t.box.weight, "orientation_sum": list(t.box.acc)}
     return {
         "max_score": t.max_score,
         "first_stamp": t.first_stamp,
         "last_stamp": t.last_stamp,
         "fusion": fusion,
     }
+
+
+def _box_doc(t: Track) -> dict[str, Any] | None:
+    if t.box is None:
+        return None
+    h = t.box.half
+    return {"size_m": [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]], "quat_xyzw": list(t.box.quat_xyzw)}
 
 
 def map_to_doc(smap: SemanticMap) -> dict[str, Any]:
@@ -62,7 +76,7 @@ def map_to_doc(smap: SemanticMap) -> dict[str, Any]:
         t = fuser.tracks[o.id]
         objects.append(
             {"id": o.id, "label": o.label, "position": list(o.position), "sightings": o.sightings,
-             "group": o.group, "score": o.score, **_track_doc(t)}
+             "group": o.group, "score": o.score, "box": _box_doc(t), **_track_doc(t)}
         )  # fmt: skip
     groups = []
     for g in smap.groups:
@@ -208,12 +222,33 @@ def _read_track(r: _Reader, d: Any, where: str, weighting: FusionWeighting) -> T
     if sightings < 1:
         raise r.fail(f"{where}.sightings", f"expected >= 1, got {sightings}")
     x, y, z = r.vec(d, "position", where, 3)
+    box = _read_box(r, d, fusion, where)
     return Track(
         id=r.int_(d, "id", where), label=r.str_(d, "label", where), x=x, y=y, z=z,
         weight=r.num(fusion, "weight", f"{where}.fusion"), sightings=sightings,
         score_sum=r.num(fusion, "score_sum", f"{where}.fusion"), max_score=r.num(d, "max_score", where),
         first_stamp=r.num(d, "first_stamp", where), last_stamp=r.num(d, "last_stamp", where), information=info,
+        box=box,
     )  # fmt: skip
+
+
+def _read_box(r: _Reader, d: Any, fusion: Any, where: str) -> BoxState | None:
+    """The fused box of an object (version 2; absent in version 1 and in doors: None)."""
+    doc = d.get("box") if isinstance(d, dict) else None
+    if doc is None:
+        return None
+    w = f"{where}.box"
+    size = r.vec(doc, "size_m", w, 3)
+    if not all(v > 0.0 for v in size):
+        raise r.fail(f"{w}.size_m", f"expected three edge lengths > 0, got {list(size)!r}")
+    q = r.vec(doc, "quat_xyzw", w, 4)
+    if not abs(math.sqrt(sum(v * v for v in q)) - 1.0) < 1e-6:
+        raise r.fail(f"{w}.quat_xyzw", f"expected a unit quaternion, got {list(q)!r}")
+    fb = r.get(fusion, "box", f"{where}.fusion")
+    weight = r.num(fb, "weight", f"{where}.fusion.box")
+    acc = list(r.vec(fb, "orientation_sum", f"{where}.fusion.box", 10))
+    quat = (q[0], q[1], q[2], q[3])
+    return BoxState([0.5 * size[0], 0.5 * size[1], 0.5 * size[2]], quat, quat_matrix(quat), acc, weight)
 
 
 def _read_params(r: _Reader, d: Any) -> MapParams:
@@ -247,8 +282,8 @@ def map_from_json(text: str, models: ModelsArg = None, *, source: str = "<map>")
     if not isinstance(doc, dict):
         raise r.fail("<document>", "expected a JSON object")
     fmt = doc.get("format")
-    if fmt != MAP_FORMAT:
-        raise r.fail("format", f"expected {MAP_FORMAT!r}, got {fmt!r}")
+    if fmt not in READABLE_FORMATS:
+        raise r.fail("format", f"expected one of {list(READABLE_FORMATS)!r}, got {fmt!r}")
     state = r.get(doc, "state", "")
     params = _read_params(r, r.get(state, "params", "state"))
     minfo = r.get(state, "models", "state")

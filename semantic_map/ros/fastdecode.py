@@ -18,7 +18,7 @@ import struct
 from collections.abc import Callable
 from typing import Any
 
-from .detections import SensorDetection
+from .detections import SensorDetection, sensor_box
 from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, RosVersion, dependencies, shipped_typestore
 
 __all__ = ["decode_detections", "decode_tf", "decoder_for", "layout_matches"]
@@ -89,13 +89,16 @@ def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetectio
             if best is None or score > best[1] or (best[1] != best[1] and score == score):
                 best = (cid, score, (px, py, pz))
         pos = (pos + 7) & ~7
-        bx, by, bz, _qx, _qy, _qz, _qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
+        bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
         _id, pos = _cdr_string(buf, pos + 80)
         if best is None:
             empty += 1
             continue
-        position = (bx, by, bz) if (sx != 0.0 or sy != 0.0 or sz != 0.0) else best[2]
-        out.append(SensorDetection(best[0], best[1], position, d_frame or frame, d_stamp if d_stamp else stamp))
+        if sx != 0.0 or sy != 0.0 or sz != 0.0:
+            position, box = (bx, by, bz), sensor_box(sx, sy, sz, qx, qy, qz, qw)
+        else:
+            position, box = best[2], None
+        out.append(SensorDetection(best[0], best[1], position, d_frame or frame, d_stamp if d_stamp else stamp, box))
     return out, empty
 
 
@@ -158,13 +161,16 @@ def _decode_detections_ros1(raw: bytes | memoryview) -> tuple[list[SensorDetecti
             pos += 16 + 56 + 288
             if best is None or score > best[1] or (best[1] != best[1] and score == score):
                 best = (str(cid), score, (px, py, pz))
-        bx, by, bz, _qx, _qy, _qz, _qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
+        bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
         pos = _r1_skip_pointcloud2(buf, pos + 80)
         if best is None:
             empty += 1
             continue
-        position = (bx, by, bz) if (sx != 0.0 or sy != 0.0 or sz != 0.0) else best[2]
-        out.append(SensorDetection(best[0], best[1], position, d_frame or frame, d_stamp if d_stamp else stamp))
+        if sx != 0.0 or sy != 0.0 or sz != 0.0:
+            position, box = (bx, by, bz), sensor_box(sx, sy, sz, qx, qy, qz, qw)
+        else:
+            position, box = best[2], None
+        out.append(SensorDetection(best[0], best[1], position, d_frame or frame, d_stamp if d_stamp else stamp, box))
     return out, empty
 
 

@@ -5,7 +5,8 @@ One MarkerArray on ``/semantic_map/markers`` (stamped at the end of the replay),
 | namespace     | marker              | what                                                          |
 | ------------- | ------------------- | ------------------------------------------------------------- |
 | (all)         | DELETEALL           | first, so a viewer drops markers of an earlier replay         |
-| objects       | CUBE                | each object, in its group's concept colour (grey: none)       |
+| objects       | CUBE                | each object, in its group's concept colour (grey: none), at   |
+|               |                     | its fused box's size and orientation (``cube_m`` if boxless)  |
 | object_labels | TEXT_VIEW_FACING    | the object's label above it                                   |
 | groups        | TRIANGLE_LIST       | each group's region (padded convex hull), translucent         |
 | group_labels  | TEXT_VIEW_FACING    | "<id>: <concept>"                                             |
@@ -56,12 +57,14 @@ def _point(store: Any, x: float, y: float, z: float) -> Any:
     return make_message(store, "geometry_msgs/msg/Point", x=float(x), y=float(y), z=float(z))
 
 
-def _pose(store: Any, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Any:
+def _pose(store: Any, x: float = 0.0, y: float = 0.0, z: float = 0.0,
+          quat_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)) -> Any:  # fmt: skip
+    qx, qy, qz, qw = (float(v) for v in quat_xyzw)
     return make_message(
         store,
         "geometry_msgs/msg/Pose",
         position=_point(store, x, y, z),
-        orientation=make_message(store, "geometry_msgs/msg/Quaternion", w=1.0),
+        orientation=make_message(store, "geometry_msgs/msg/Quaternion", x=qx, y=qy, z=qz, w=qw),
     )
 
 
@@ -93,9 +96,14 @@ def build_marker_array(
         x, y, z = o["position"]
         g = groups.get(o.get("group"))
         rgb = concept_colour(g.get("concept") if g else None)
-        marker("objects", o["id"], _CUBE, pose=_pose(store, x, y, z),
-               scale=_scale(store, style.cube_m, style.cube_m, style.cube_m), color=_rgba(store, rgb, 0.9))  # fmt: skip
-        marker("object_labels", o["id"], _TEXT, pose=_pose(store, x, y, z + style.cube_m),
+        box = o.get("box")
+        if box:
+            size, quat, top = box["size_m"], box["quat_xyzw"], 0.5 * max(box["size_m"]) + 0.5 * style.cube_m
+        else:
+            size, quat, top = (style.cube_m,) * 3, (0.0, 0.0, 0.0, 1.0), style.cube_m
+        marker("objects", o["id"], _CUBE, pose=_pose(store, x, y, z, quat),
+               scale=_scale(store, *size), color=_rgba(store, rgb, 0.9))  # fmt: skip
+        marker("object_labels", o["id"], _TEXT, pose=_pose(store, x, y, z + top),
                scale=_scale(store, 0, 0, style.text_m), color=_rgba(store, white), text=str(o["label"]))  # fmt: skip
     for gid, g in groups.items():
         members = [by_obj[i]["position"] for i in g.get("objects", []) if i in by_obj]

@@ -31,8 +31,8 @@ from typing import Any
 
 from ..errors import BagError, InputError
 from ..progress import Progress
-from ..records import Detection
-from .detections import PositionSource, SensorDetection, detections_from_array
+from ..records import Box3D, Detection
+from .detections import PositionSource, SensorBox, SensorDetection, detections_from_array
 from .label_map import LabelMap, load_label_map
 from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD
 from .reader import BagReader
@@ -111,7 +111,7 @@ class _Pending:
     stamp_ns: int
     frame: str
     deadline_ns: int
-    items: list[tuple[str, tuple[float, float, float], float]]  # label, sensor-frame position, score
+    items: list[tuple[str, tuple[float, float, float], float, SensorBox | None]]  # label, position, score, box
     looked_up: bool = False  # looked up since the last TF change
 
 
@@ -174,6 +174,23 @@ def _choose_map_frame(wanted: str, frames: set[str], has_tf: bool) -> str:
     )
 
 
+def _map_quats(transform: Any, items: list[Any]) -> list[tuple[float, float, float, float]]:
+    """The map-frame orientations (quat_xyzw) of the items' boxes, in order: the TF rotation times the box's
+    sensor-frame orientation; an unset (zero or non-finite) box orientation counts as the identity."""
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+
+    qs = [it[3][1] for it in items if it[3] is not None]
+    if not qs:
+        return []
+    q = np.array(qs, dtype=float)
+    norm = np.linalg.norm(q, axis=1)
+    bad = ~(np.isfinite(norm) & (norm > 1e-9))
+    q[bad] = (0.0, 0.0, 0.0, 1.0)
+    rot = Rotation.from_quat(transform.quat_xyzw) * Rotation.from_quat(q)
+    return [(a, b, c, d) for a, b, c, d in rot.as_quat().tolist()]
+
+
 class _Stream:
     def __init__(self, bag: BagReader, opts: ReplayOptions, stats: ReplayStats) -> None:
         self.bag = bag
@@ -233,20 +250,24 @@ class _Stream:
             entry = groups.get(key)
             if entry is None:
                 entry = groups[key] = _Pending(d.stamp_ns, key[0], log_ns + self.wait_ns, [])
-            entry.items.append((label, d.position_m, d.score))
+            entry.items.append((label, d.position_m, d.score, d.box))
         self.pending.extend(groups.values())
 
     def _release(self, entry: _Pending, transform: Any, out: list[tuple[int, int, Any]]) -> None:
         import numpy as np
 
-        pts = transform.apply(np.array([p for _, p, _ in entry.items], dtype=float))
+        pts = transform.apply(np.array([it[1] for it in entry.items], dtype=float))
         finite = np.isfinite(pts).all(axis=1).tolist()
         stamp = entry.stamp_ns / 1e9
-        for (label, _p, score), q, ok in zip(entry.items, pts.tolist(), finite, strict=True):
+        quats = iter(_map_quats(transform, entry.items))
+        for (label, _p, score, box), q, ok in zip(entry.items, pts.tolist(), finite, strict=True):
+            quat = None if box is None else next(quats)
             if not ok:
                 self.stats.dropped[DropReason.NON_FINITE] += 1
                 continue
-            out.append((entry.stamp_ns, 1, Detection(label, (q[0], q[1], q[2]), score, stamp)))
+            centre = (q[0], q[1], q[2])
+            mbox = None if box is None or quat is None else Box3D(centre, box[0], quat)
+            out.append((entry.stamp_ns, 1, Detection(label, centre, score, stamp, box=mbox)))
 
     def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]], tf_changed: bool = True) -> None:
         """Release or drop queued detections; ``now_ns`` None means the bag has ended. Without new TF

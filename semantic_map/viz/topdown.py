@@ -16,7 +16,7 @@ from typing import Any
 from ..atomic import atomic_path
 from ..vocabulary import load_places_vocabulary
 
-__all__ = ["NO_CONCEPT_RGB", "concept_colour", "place_centre", "region_polygon", "write_topdown_png"]
+__all__ = ["NO_CONCEPT_RGB", "box_footprint", "concept_colour", "place_centre", "region_polygon", "write_topdown_png"]
 
 # matplotlib's tab20 (hex), so the PNG and the markers use the same colours without importing matplotlib
 _PALETTE = (
@@ -72,6 +72,19 @@ def region_polygon(
     return _hull(grown)
 
 
+def box_footprint(position: Sequence[float], box: Mapping[str, Any]) -> list[tuple[float, float]]:
+    """The xy footprint (convex hull of the 8 corners, counter-clockwise) of a map object's box
+    (``{"size_m", "quat_xyzw"}``, centred at ``position``)."""
+    x, y, z, w = (float(v) for v in box["quat_xyzw"])
+    r = ((1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+         (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)))  # the rotation's x and y rows
+    hx, hy, hz = (0.5 * float(v) for v in box["size_m"])
+    corners = [(float(position[0]) + r[0][0] * a + r[0][1] * b + r[0][2] * c,
+                float(position[1]) + r[1][0] * a + r[1][1] * b + r[1][2] * c)
+               for a in (-hx, hx) for b in (-hy, hy) for c in (-hz, hz)]  # fmt: skip
+    return _hull(corners)
+
+
 def place_centre(doc: Mapping[str, Any], place: Mapping[str, Any]) -> tuple[float, float] | None:
     """Mean xy of the objects of a place's groups (None for a place without objects)."""
     by_group = {g["id"]: g for g in doc.get("groups", [])}
@@ -93,7 +106,7 @@ def write_topdown_png(
     place_margin_m: float = 0.6,
     show_labels: bool = True,
 ) -> None:
-    """Draw the map document ``doc`` (format ``semantic_map.map/1``) top-down into a PNG, atomically."""
+    """Draw the map document ``doc`` (format ``semantic_map.map/1`` or ``/2``) top-down into a PNG, atomically."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -154,6 +167,9 @@ def write_topdown_png(
         g = next((gg for gg in groups if gg["id"] == o.get("group")), None)
         colour = concept_colour(g.get("concept") if g else None)
         x, y = o["position"][0], o["position"][1]
+        if o.get("box"):
+            ax.add_patch(Polygon(box_footprint(o["position"], o["box"]), closed=True, fill=False,
+                                 edgecolor=colour, linewidth=0.8))  # fmt: skip
         ax.plot([x], [y], marker="s", markersize=4, color=colour, markeredgecolor="black", markeredgewidth=0.4)
         if show_labels:
             ax.annotate(o["label"], (x, y), xytext=(2, -6), textcoords="offset points", fontsize=text_pt - 1,

@@ -40,7 +40,7 @@ def test_replay_writes_map_markers_and_png_named_after_the_bag(tiny_bags, toy_mo
     summary = [ln for ln in r.stdout.splitlines() if ln.startswith("replay:")]
     assert len(summary) == 1
     doc = json.loads((tmp_path / "walk_map.json").read_text())
-    assert doc["format"] == "semantic_map.map/1" and doc["frame"] == "map"
+    assert doc["format"] == "semantic_map.map/2" and doc["frame"] == "map"
     for key in ("objects", "groups", "places", "trajectory"):
         assert doc[key], key
     assert {"id", "label", "position", "sightings", "group"} <= set(doc["objects"][0])

@@ -4,7 +4,7 @@
 
 - ``apartment.mcap``: the recorded run (Detection3DArray, TF, see :mod:`.record`);
 - ``apartment_truth.json``: the true rooms as place files (a list, with each room's polygon);
-- ``apartment_map.json``: the replayed map (``semantic_map.map/1`` with the trajectory);
+- ``apartment_map.json``: the replayed map (``semantic_map.map/2`` with the trajectory);
 - ``apartment_map.png``: top-down figure (places, groups with their concepts, objects, doors, the path);
 - ``apartment_markers.mcap``: the map as a MarkerArray bag for Foxglove / RViz;
 
