@@ -185,3 +185,53 @@ def test_box3d_is_validated():
     with pytest.raises(InputError, match="quat_xyzw"):
         Box3D((0, 0, 0), (0.1, 0.1, 0.1), (0, 0, 0, 0))
     assert Box3D((0, 0, 0), (1, 1, 1), (0, 0, 0, -2)).quat_xyzw == (0.0, 0.0, 0.0, 1.0)
+
+
+def _boxed_map():
+    from semantic_map import Detection, SemanticMap
+
+    smap = SemanticMap()
+    rng = np.random.default_rng(5)
+    for i, b in _seen([(0.5 * k, 0.0, 0.43) for k in range(3)], (0.5, 0.5, 0.86), 10, rng):
+        smap.add(Detection("chair", b.center_xyz, 0.9, float(i), box=b))
+    smap.add(Detection("mug", (2.0, 0.0, 0.8), 0.8, 1.0))  # boxless
+    return smap
+
+
+def test_json_round_trip_with_boxes():
+    from semantic_map import SemanticMap
+
+    smap = _boxed_map()
+    text = smap.to_json()
+    doc = __import__("json").loads(text)
+    assert doc["format"] == "semantic_map.map/2"
+    chairs = [o for o in doc["objects"] if o["label"] == "chair"]
+    assert len(chairs) == 3 and all(o["box"] and np.allclose(o["box"]["size_m"], (0.5, 0.5, 0.86), rtol=0.08)
+                                    for o in chairs)  # fmt: skip
+    assert [o["box"] for o in doc["objects"] if o["label"] == "mug"] == [None]
+    back = SemanticMap.from_json(text)
+    assert back.to_json() == text
+    assert [o.box for o in back.objects] == [o.box for o in smap.objects]
+    # fusion goes on where it stopped: a new sighting lands in the same chair
+    from semantic_map import Detection
+
+    b = smap.objects[0].box
+    assert b is not None
+    assert back.add(Detection("chair", b.center_xyz, 0.9, 99.0, box=b)) == smap.objects[0].id
+
+
+def test_a_version_1_map_is_read():
+    import json
+
+    from semantic_map import SemanticMap
+
+    smap = SemanticMap()
+    from semantic_map import Detection
+
+    smap.add(Detection("mug", (2.0, 0.0, 0.8), 0.8, 1.0))
+    doc = json.loads(smap.to_json())
+    doc["format"] = "semantic_map.map/1"
+    for o in doc["objects"]:
+        del o["box"]
+    back = SemanticMap.from_json(json.dumps(doc))
+    assert [o.position for o in back.objects] == [(2.0, 0.0, 0.8)] and back.objects[0].box is None
