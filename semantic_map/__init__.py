@@ -38,11 +38,12 @@ from .errors import (
 from .evaluation import PlacesReport, evaluate_places, format_tables
 from .mapping import IncrementalClusterer, MapParams, SemanticMap
 from .places_dataset import load_place, load_places, save_place
-from .records import Detection, Group, LabelledObject, LabelledPlace, MapObject, Outcome, PlaceEstimate
+from .records import Box3D, Detection, Group, LabelledObject, LabelledPlace, MapObject, Outcome, PlaceEstimate
 from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabulary, load_tabletop_vocabulary
 
 __all__ = [
     "BagError",
+    "Box3D",
     "ConceptModel",
     "ConstraintPositives",
     "DataFormatError",

@@ -13,7 +13,9 @@ from types import MappingProxyType
 
 from .errors import InputError
 
-__all__ = ["Box3D", "Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3"]
+__all__ = [
+    "Box3D", "Detection", "Group", "LabelledObject", "LabelledPlace", "MapObject", "Outcome", "PlaceEstimate", "Vec3",
+]  # fmt: skip
 
 Vec3 = tuple[float, float, float]
 

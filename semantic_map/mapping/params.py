@@ -77,14 +77,15 @@ class MapParams:
         boxes jittered by noise overlap a little: a row of touching 0.5 m chairs with 3 cm noise and 10 %
         size jitter stays six at >= 0.15 and fuses below (``tools/eval_box_fusion.py --sweep``); 0.2 is that
         with a margin, and higher costs small objects (more of their sightings miss it).
-      box_position_tolerance_m = 0.08: else a boxed detection fuses into the nearest same-label boxed
+      box_position_tolerance_m = 0.1: else a boxed detection fuses into the nearest same-label boxed
         object near whose centre it lies: within this plus half the touching distance along each of the
-        fused box's axes (``mapping.boxes.near_centre``). It stands for the detector's centre noise — about
-        2.7 sigma of 3 cm per axis — so a box smaller than the noise (an 8 cm bottle) still fuses: in the
-        sweep 0.04 leaves 1.7 map objects per bottle, 0.12 fuses bottles 0.2 m apart, 0.06-0.10 count
-        same-type shelf rows within 2-11 %, 0.08 best. Same-label boxes that do not overlap stay two unless
-        both are thinner than twice this along the axis that separates them; 0 makes overlap the only rule.
-        Boxless detections use the gate radius instead.
+        fused box's axes (``mapping.boxes.near_centre``). It stands for the detector's centre noise plus
+        localisation drift — about 3.3 sigma of 3 cm per axis — so a box thinner than the noise (an 8 cm
+        bottle, a 1 cm poster) still fuses: in the sweep 0.04 leaves 1.7 map objects per bottle, 0.12
+        fuses bottles 0.2 m apart, 0.06-0.10 count same-type shelf rows within 2-11 %; 0.08 counts them
+        best, 0.1 also keeps the drifting example walk's thin posters whole. Same-label boxes that do not
+        overlap stay two unless both are thinner than twice this along the axis that separates them; 0
+        makes overlap the only rule. Boxless detections use the gate radius instead.
     Clustering (seed 001, section III.B)
       join_radius_m = 1.5: a group is a candidate for an incoming object when its centroid (mean of its
         members' fused positions) lies within this distance of the object.
@@ -107,7 +108,7 @@ class MapParams:
     min_weight: float = 1e-3
     default_sigma_m: float = 0.05
     box_iou_threshold: float = 0.2
-    box_position_tolerance_m: float = 0.08
+    box_position_tolerance_m: float = 0.1
     join_radius_m: float = 1.5
     vertical_weight: float = 1.0
     likely_threshold: float = 0.05

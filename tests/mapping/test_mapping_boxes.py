@@ -53,12 +53,11 @@ def test_a_row_of_touching_chairs_stays_six():
     assert _p90(f, centres) < 0.10
 
 
-def test_touching_chairs_fuse_under_the_old_radius_gate():
-    # the same row without boxes: the 0.4 m gate is what fused same-type neighbours
-    rng = np.random.default_rng(1)
-    f = InstanceFuser(MapParams(fusion_gate_m=0.6))
-    for i, b in _seen([(0.5 * k, 0.0, 0.43) for k in range(6)], (0.5, 0.5, 0.86), 40, rng):
-        f.fuse("chair", *b.center_xyz)
+def test_bottles_fuse_under_the_radius_gate_without_boxes():
+    # the same shelf without boxes: the default 0.4 m gate is what fused same-type neighbours
+    f = InstanceFuser(MapParams())
+    for _i, b in _seen([(0.2 * k, 0.0, 1.0) for k in range(6)], (0.08, 0.08, 0.25), 40, np.random.default_rng(2)):
+        f.fuse("bottle", *b.center_xyz)
     assert len(f.tracks) < 6
 
 

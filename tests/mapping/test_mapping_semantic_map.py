@@ -136,8 +136,8 @@ def test_json_has_the_map_shape():
     smap = build({"weighting": FusionWeighting.SCORE, "polygons": False, "gate": 0.4})
     feed(smap, [("det", "desk", (0.0, 0.0, 0.7), 0.9), ("det", "monitor", (0.2, 0.0, 0.9), 0.9), ("pose", 1.0, 1.0)])
     doc = json.loads(smap.to_json())
-    assert doc["format"] == "semantic_map.map/1" and doc["frame"] == "map"
-    assert set(doc["objects"][0]) >= {"id", "label", "position", "sightings", "group"}
+    assert doc["format"] == "semantic_map.map/2" and doc["frame"] == "map"
+    assert set(doc["objects"][0]) >= {"id", "label", "position", "sightings", "group", "box"}
     assert set(doc["groups"][0]) >= {"id", "concept", "outcome", "posterior", "objects"}
     assert doc["groups"][0]["outcome"] in {"classified", "multiple", "not_classified"}
     assert set(doc["places"][0]) >= {"id", "type", "posterior", "groups"}
