@@ -29,6 +29,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "semantic_map.cli.apartment_sim",
     "semantic_map.cli.tabletop_sim",
     "semantic_map.cli.fleet",
+    "semantic_map.cli.export",
 )
 GROUPS: dict[str, str] = {
     "train": "train a model from a dataset",

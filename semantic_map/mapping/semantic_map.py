@@ -13,6 +13,7 @@ import os
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from ..atomic import atomic_write_text
 from ..errors import InputError, UnknownLabelError
@@ -282,6 +283,13 @@ class SemanticMap:
         from .serialization import map_from_json
 
         return map_from_json(text, models, source=source)
+
+    def to_networkx(self) -> Any:
+        """The map as a ``networkx.DiGraph`` (objects -> groups -> places -> building, doors between places);
+        see :func:`semantic_map.export.to_networkx`."""
+        from ..export.graph import to_networkx
+
+        return to_networkx(self)
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write ``to_json()`` to ``path`` atomically."""

@@ -13,7 +13,7 @@ Keyword options are the fields of :class:`~semantic_map.ros.stream.ReplayOptions
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -51,11 +51,13 @@ def replay(
     models: Any = None,
     stats: ReplayStats | None = None,
     progress: bool = False,
+    observer: Callable[[SemanticMap, Detection | Pose], None] | None = None,
     **overrides: Any,
 ) -> SemanticMap:
     """Replay a bag into ``smap`` (default: a new ``SemanticMap(models, unknown="count")``) and return it.
 
     Detections and robot poses go in in time order; ``stats`` (if given) is filled with the counts.
+    ``observer(smap, event)``, if given, is called after each detection or pose went into the map.
     """
     from ..mapping import SemanticMap
 
@@ -69,11 +71,15 @@ def replay(
         for ev in stream.events(progress):
             if isinstance(ev, Pose):
                 add_pose(ev.stamp, ev.position)
+                if observer is not None:
+                    observer(smap, ev)
                 continue
             oid = add(ev)
             if ev.label == "door" or oid is not None:
                 st.detections_used += 1
                 st.doors_used += ev.label == "door"
+            if observer is not None:
+                observer(smap, ev)
     rejected = sum(smap.unknown_labels.values()) - unknown_before
     if rejected > 0:
         st.dropped[DropReason.UNKNOWN_LABEL] += rejected

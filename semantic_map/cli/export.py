@@ -1,0 +1,60 @@
+"""``semantic-map export MAP.json --format spark-dsg|graphml|node-link --out FILE``: the map as a scene graph."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_graph_options", "register", "run_export"]
+
+_DESCRIPTION = """\
+Export a map file (semantic_map.map/1, as `replay --out` writes it) as a graph: objects -> functional groups
+-> places -> the building, and doors between places. Formats: spark-dsg (Hydra's scene-graph JSON, loads with
+spark_dsg.DynamicSceneGraph.load; needs the graph extra), graphml and node-link (networkx: read_graphml,
+node_link_graph(..., edges="edges")). Without --format the format follows the name of --out:
+.dsg.json spark-dsg, .graphml graphml, .json node-link."""
+
+FORMATS = ("spark-dsg", "graphml", "node-link")
+
+
+def add_graph_options(p: argparse.ArgumentParser) -> None:
+    """``--graph FILE`` and ``--graph-format`` of ``replay``."""
+    p.add_argument("--graph", metavar="FILE", type=Path,
+                   help="also write the map as a graph here (.dsg.json spark-dsg, .graphml, .json node-link)")
+    p.add_argument("--graph-format", choices=FORMATS, help="the --graph format (default: from its name)")
+
+
+def register(top: Any, groups: dict[str, Any]) -> None:
+    del groups
+    p = top.add_parser("export", help="export a map file as a scene graph (spark-dsg, graphml, node-link)",
+                       description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("map", type=Path, metavar="MAP.json", help="a map file (replay --out)")
+    p.add_argument("--format", choices=FORMATS, help="the format (default: from the name of --out)")
+    p.add_argument("--out", type=Path, required=True, metavar="FILE", help="the file to write")
+    p.set_defaults(func=run_export)
+
+
+def run_export(args: argparse.Namespace) -> int:
+    from ..errors import DataFormatError
+    from ..export import graph_format_of, to_networkx, write_graph
+
+    fmt = graph_format_of(args.out, args.format)  # a bad name fails before the map is read
+    text = Path(args.map).read_text(encoding="utf-8")
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise DataFormatError(str(args.map), "<document>", f"not JSON: {exc}; give a map file (replay --out)") from None
+    if not isinstance(doc, dict) or doc.get("format") != "semantic_map.map/1":
+        found = doc.get("format") if isinstance(doc, dict) else type(doc).__name__
+        raise DataFormatError(str(args.map), "format", f"expected 'semantic_map.map/1', got {found!r}")
+    write_graph(doc, args.out, fmt)
+    g = to_networkx(doc)
+    kinds = [a["kind"] for _, a in g.nodes(data=True)]
+    sys.stdout.write(
+        f"wrote {args.out} ({fmt.value}): {kinds.count('object')} objects, {kinds.count('group')} groups, "
+        f"{kinds.count('place')} places, 1 building; {g.number_of_edges()} edges\n"
+    )
+    return 0
