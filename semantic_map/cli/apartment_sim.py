@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from .export import add_rerun_option, live_logger
 
 __all__ = ["parse_seeds", "register", "run_evaluate_apartment", "run_simulate_apartment"]
 
@@ -76,6 +77,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--small", action="store_true", help="two small offices and two small kitchens (quick runs)")
     p.add_argument("--pointcloud", action="store_true", help="also record sensor_msgs/PointCloud2 of the depth")
     p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
+    add_rerun_option(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run_simulate_apartment)
 
@@ -94,8 +96,19 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
     if args.pointcloud or args.drift:
         settings = replace(settings, record=replace(settings.record, pointcloud=args.pointcloud,
                                                     odometry_drift=args.drift))  # fmt: skip
+    live = live_logger(args, "'simulate apartment --rerun'")  # a missing extra fails before the simulation
     run = simulate_apartment(args.seed, args.out, truth=args.truth, frames=args.frames, settings=settings,
                              progress=not args.quiet)  # fmt: skip
+    rrd = None
+    if live is not None:  # the recorded run replayed as `evaluate apartment` does, logged as the map grows
+        from ..sim.apartment.evaluate import replay_run
+
+        try:
+            smap = replay_run(args.out, observer=live)
+        except BaseException:
+            live.abort()
+            raise
+        rrd = live.close(smap)
     r = run.record
     rooms = ", ".join(f"{room.name} ({room.place_type})" for room in run.apartment.rooms)
     sys.stdout.write(
@@ -104,7 +117,7 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
         f"{r.detections} detections ({r.door_detections} doors, {r.false_positives} false positives, "
         f"{r.confused} confused), {len(r.detected_objects)} of {len(run.apartment.objects)} objects seen; "
         f"real-time factor {r.real_time_factor:.1f}; wrote {args.out}"
-        + (f" and {args.truth}" if args.truth else "") + "\n"
+        + (f" and {args.truth}" if args.truth else "") + (f" and {rrd}" if rrd else "") + "\n"
     )
     return 0
 

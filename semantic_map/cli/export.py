@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["add_graph_options", "register", "run_export"]
+__all__ = ["add_graph_options", "add_rerun_option", "graph_outputs", "live_logger", "register", "run_export"]
 
 _DESCRIPTION = """\
 Export a map file (semantic_map.map/1, as `replay --out` writes it) as a graph: objects -> functional groups
@@ -25,6 +25,33 @@ def add_graph_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--graph", metavar="FILE", type=Path,
                    help="also write the map as a graph here (.dsg.json spark-dsg, .graphml, .json node-link)")
     p.add_argument("--graph-format", choices=FORMATS, help="the --graph format (default: from its name)")
+
+
+def graph_outputs(args: argparse.Namespace) -> tuple[Path | None, str | None]:
+    """(path, format) of ``--graph``, checked before a replay starts (a bad name, a missing extra)."""
+    if args.graph is None:
+        return None, None
+    from ..export import GraphFormat, graph_format_of, require_extra
+
+    fmt = graph_format_of(args.graph, args.graph_format)
+    if fmt is GraphFormat.SPARK_DSG:
+        require_extra("spark_dsg", "graph", "'--graph' in spark-dsg format")
+    return args.graph, fmt.value
+
+
+def add_rerun_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--rerun", nargs="?", const="", metavar="OUT.rrd",
+                   help="log the map as it grows on the bag's timeline: into a Rerun recording OUT.rrd, or "
+                        "without a file into a spawned Rerun viewer (needs the live extra)")  # fmt: skip
+
+
+def live_logger(args: argparse.Namespace, feature: str) -> Any:
+    """A :class:`~semantic_map.export.live.RerunMapLogger` for ``--rerun`` (None without it)."""
+    if args.rerun is None:
+        return None
+    from ..export.live import RerunMapLogger
+
+    return RerunMapLogger(Path(args.rerun) if args.rerun else None, spawn=not args.rerun, feature=feature)
 
 
 def register(top: Any, groups: dict[str, Any]) -> None:

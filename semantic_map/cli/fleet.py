@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .apartment_sim import parse_seeds
+from .export import FORMATS
 from .replay import add_replay_options, replay_kwargs
 
 __all__ = ["EXIT_ALL_FAILED", "EXIT_OK", "EXIT_SOME_FAILED", "exit_code", "register"]
@@ -76,6 +77,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--out", default=".", metavar="DIR", help="output folder (default: the current folder)")
     p.add_argument("--markers", action="store_true", help="also write each map's MarkerArray bag (.mcap)")
     p.add_argument("--no-png", action="store_true", help="do not draw the top-down PNGs")
+    p.add_argument("--graph", choices=FORMATS, metavar="FORMAT",
+                   help="also write each map as a graph: spark-dsg (<stem>_graph.dsg.json), graphml or node-link")
     add_replay_options(p)
     _cluster_options(p)
     p.set_defaults(func=run_replay_batch)
@@ -109,7 +112,7 @@ def run_replay_batch(args: argparse.Namespace) -> int:
     out = Path(args.out)
     report = replay_many(
         args.bags, workers=args.workers, scheduler=args.scheduler, out_dir=out, png=not args.no_png,
-        markers=args.markers, retries=args.retries, progress=not args.quiet, **replay_kwargs(args),
+        markers=args.markers, graph=args.graph, retries=args.retries, progress=not args.quiet, **replay_kwargs(args),
     )  # fmt: skip
     lines = []
     for r in report.results:

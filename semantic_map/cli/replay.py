@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
+
+from .export import add_graph_options, add_rerun_option, graph_outputs, live_logger
 
 __all__ = ["add_replay_options", "register", "replay_kwargs", "run_replay"]
 
@@ -47,6 +50,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--markers", metavar="OUT.mcap",
                    help="write a visualization_msgs/MarkerArray bag here (.mcap default; .bag: ROS 1; .db3: sqlite3)")
     p.add_argument("--png", metavar="MAP.png", help="write a top-down figure here")
+    add_graph_options(p)
+    add_rerun_option(p)
     add_replay_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run_replay)
@@ -61,11 +66,21 @@ def run_replay(args: argparse.Namespace) -> int:
     bag_kind(bag)  # a clear error before anything else
     outs = (args.out, args.markers, args.png)
     outputs = ReplayOutputs(*(Path(x) if x else None for x in outs)) if any(outs) else default_outputs(bag)
+    graph, graph_format = graph_outputs(args)
+    outputs = replace(outputs, graph=graph, graph_format=graph_format)
     for path in outputs.paths():  # a folder that cannot be made fails now, not after the replay
         path.parent.mkdir(parents=True, exist_ok=True)
     stats = ReplayStats()
-    smap = replay(bag, stats=stats, progress=not args.quiet, **replay_kwargs(args))
+    live = live_logger(args, "'replay --rerun'")
+    try:
+        smap = replay(bag, stats=stats, progress=not args.quiet, observer=live, **replay_kwargs(args))
+    except BaseException:
+        if live is not None:
+            live.abort()
+        raise
     written = write_replay_outputs(bag, smap, stats, outputs)
+    if live is not None and (rrd := live.close(smap)) is not None:
+        written.append(rrd)
     sys.stdout.write(format_summary(stats) + "\n")
     sys.stdout.write("wrote " + ", ".join(str(p) for p in written) + "\n")
     return 0

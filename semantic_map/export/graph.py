@@ -189,8 +189,8 @@ def to_networkx(source: SemanticMap | Mapping[str, Any]) -> nx.DiGraph:
     polygons = (doc.get("state") or {}).get("room_polygons")
     by_group = {grp["id"]: grp for grp in doc["groups"]}
     for p in doc.get("places", []):
-        pts = [by_obj[i]["position"][:2] for gid in p.get("groups", []) for i in by_group.get(gid, {}).get("objects", [])
-               if i in by_obj]  # fmt: skip
+        members = [i for gid in p.get("groups", []) for i in by_group.get(gid, {}).get("objects", [])]
+        pts = [by_obj[i]["position"][:2] for i in members if i in by_obj]
         if polygons and 0 <= p["id"] < len(polygons):
             polygon, source_kind = [[float(v) for v in q[:2]] for q in polygons[p["id"]]], "room"
         elif pts:

@@ -38,7 +38,9 @@ __all__ = ["GROUPS_LAYER", "LAYERS", "labelspaces", "to_spark_dsg"]
 
 GROUPS_LAYER = 3
 LAYERS = {"OBJECTS": 2, "GROUPS": GROUPS_LAYER, "ROOMS": 4, "BUILDINGS": 5}
-_SYMBOL = {"object": ("O", "OBJECTS"), "group": ("G", "GROUPS"), "place": ("R", "ROOMS"), "building": ("B", "BUILDINGS")}
+_SYMBOL = {
+    "object": ("O", "OBJECTS"), "group": ("G", "GROUPS"), "place": ("R", "ROOMS"), "building": ("B", "BUILDINGS"),
+}  # fmt: skip
 
 
 def _space(known: tuple[str, ...], used: set[str]) -> dict[str, int]:

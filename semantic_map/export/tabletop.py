@@ -3,10 +3,10 @@
 ``interpretation_to_networkx(interp)`` is a ``networkx.MultiDiGraph``: one node ``object/<id>`` per scene object
 (``kind="object"``, ``noun`` and ``noun_belief`` — the MAP noun and its belief —, ``noun_beliefs`` {noun: p},
 ``adjectives`` (the active adjective of each pair) with ``adjective_beliefs``, ``verb`` and ``verb_beliefs``
-when a behaviour was applied), and one edge (keyed by its axis) per decided spatial relation ``a -> b`` read "a RELATION b"
-(``kind="relation"``, ``relation``, ``axis``, ``belief``, ``beliefs`` over the axis' three states as read
-"a STATE b"). Pairs whose axis decides "neither" have no edge. Write it with :mod:`.writers`' GraphML or
-node-link writers (``graphml_ready`` / ``node_link_text``).
+when a behaviour was applied), and one edge (keyed by its axis) per decided spatial relation ``a -> b``
+read "a RELATION b" (``kind="relation"``, ``relation``, ``axis``, ``belief``, ``beliefs`` over the axis'
+three states as read "a STATE b"). Pairs whose axis decides "neither" have no edge. Write it with the
+GraphML or node-link writers of :mod:`.writers` (``graphml_ready`` / ``node_link_text``).
 """
 
 from __future__ import annotations
@@ -39,6 +39,6 @@ def interpretation_to_networkx(interp: Any) -> nx.MultiDiGraph:
         if r.value == "neither":
             continue
         # a relation reading is "first VALUE second"; an edge reads source RELATION target
-        g.add_edge(f"object/{r.first}", f"object/{r.second}", key=r.axis, kind="relation", relation=r.value, axis=r.axis,
-                   belief=float(r.belief), beliefs=dict(r.beliefs))  # fmt: skip
+        g.add_edge(f"object/{r.first}", f"object/{r.second}", key=r.axis, kind="relation", relation=r.value,
+                   axis=r.axis, belief=float(r.belief), beliefs=dict(r.beliefs))  # fmt: skip
     return g

@@ -34,20 +34,25 @@ class GraphFormat(StrEnum):
     NODE_LINK = "node-link"  # networkx.node_link_data as JSON
 
 
-_SUFFIXES = ((".dsg.json", GraphFormat.SPARK_DSG), (".dsg", GraphFormat.SPARK_DSG),
-             (".graphml", GraphFormat.GRAPHML), (".json", GraphFormat.NODE_LINK))  # fmt: skip
+_SUFFIXES = ((".dsg.json", GraphFormat.SPARK_DSG), (".graphml", GraphFormat.GRAPHML), (".json", GraphFormat.NODE_LINK))
 
 
 def graph_format_of(path: str | os.PathLike[str], given: str | GraphFormat | None = None) -> GraphFormat:
-    """``given`` if set, else the format of the file name: ``.dsg.json``/``.dsg`` Spark-DSG, ``.graphml``
-    GraphML, ``.json`` node-link."""
+    """``given`` if set, else the format of the file name: ``.dsg.json`` Spark-DSG, ``.graphml`` GraphML,
+    ``.json`` node-link. A Spark-DSG file must end in ``.json`` (its loader picks the encoding by name)."""
+    name = Path(path).name.lower()
     if given is not None:
         try:
-            return GraphFormat(given)
+            form = GraphFormat(given)
         except ValueError:
             choices = ", ".join(f.value for f in GraphFormat)
             raise InputError(f"unknown graph format {given!r}; choose one of {choices}") from None
-    name = Path(path).name.lower()
+        if form is GraphFormat.SPARK_DSG and not name.endswith(".json"):
+            raise InputError(
+                f"a spark-dsg file must end in .json (spark_dsg.DynamicSceneGraph.load reads JSON by its name), "
+                f"got {str(path)!r}; name it e.g. map.dsg.json"
+            )
+        return form
     for suffix, fmt in _SUFFIXES:
         if name.endswith(suffix):
             return fmt
@@ -97,9 +102,9 @@ def write_graph(
 
     form = graph_format_of(path, fmt)
     if form is GraphFormat.SPARK_DSG:
-        from .spark import to_spark_dsg
-
         import tempfile
+
+        from .spark import to_spark_dsg
 
         dsg = to_spark_dsg(source)
         with tempfile.TemporaryDirectory() as tmp:  # spark-dsg picks its encoding from the name: end in .json

@@ -86,6 +86,7 @@ def replay_many(
     models: Any = None,
     png: bool = True,
     markers: bool = False,
+    graph: str | None = None,
     retries: int = 2,
     keep_maps: bool | None = None,
     progress: bool = False,
@@ -97,7 +98,8 @@ def replay_many(
       of a running cluster) or a LocalCluster of ``workers`` processes on 127.0.0.1 (default: one per CPU),
       closed at the end.
     - ``out_dir``: per bag, the files ``semantic-map replay`` writes (``<stem>_map.json``, and with ``png``
-      ``<stem>_map.png``, with ``markers`` ``<stem>_markers.mcap``) in the subfolder ``result.folder``,
+      ``<stem>_map.png``, with ``markers`` ``<stem>_markers.mcap``, with ``graph`` (an export format)
+      ``<stem>_graph.*``) in the subfolder ``result.folder``,
       and ``report.json`` / ``report.csv``; None writes nothing.
     - ``options`` / ``**replay_options``: the replay options (:class:`semantic_map.ros.ReplayOptions`
       fields: ``label_map``, ``min_score``, ``detections_topic`` ...); ``models``: a model file or bundle.
@@ -116,7 +118,8 @@ def replay_many(
             raise InputError(f"--out {str(out)!r} is a file; give a folder for the per-bag outputs and the report")
         out.mkdir(parents=True, exist_ok=True)
     keep = out is None if keep_maps is None else bool(keep_maps)
-    spec = OutputSpec(png=png and out is not None, markers=markers and out is not None)
+    spec = OutputSpec(png=png and out is not None, markers=markers and out is not None,
+                      graph=graph if out is not None else None)  # fmt: skip
     batch = new_batch_id()
     tasks = [BagTask(batch, i, str(bag), folder, opts, bundle, spec, path=os.path.abspath(bag))
              for i, (bag, folder) in enumerate(zip(bags, folders, strict=True))]  # fmt: skip

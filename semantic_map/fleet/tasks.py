@@ -57,6 +57,7 @@ class OutputSpec:
 
     png: bool = True
     markers: bool = False
+    graph: str | None = None  # a graph format of semantic_map.export, or None
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,7 @@ def announce_start(batch: str, index: int) -> tuple[str | None, int]:
 def render_outputs(bag: Path, smap: SemanticMap, stats: ReplayStats, outputs: OutputSpec) -> dict[str, bytes]:
     """The files ``semantic-map replay BAG`` writes (through the same writer), as name -> bytes."""
     with tempfile.TemporaryDirectory(prefix="semantic_map_fleet_") as tmp:
-        spec = default_outputs(bag, Path(tmp), markers=outputs.markers, png=outputs.png)
+        spec = default_outputs(bag, Path(tmp), markers=outputs.markers, png=outputs.png, graph=outputs.graph)
         return {p.name: p.read_bytes() for p in write_replay_outputs(bag, smap, stats, spec)}
 
 

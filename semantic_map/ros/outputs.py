@@ -26,9 +26,11 @@ class ReplayOutputs:
     map_json: Path | None = None
     markers: Path | None = None
     png: Path | None = None
+    graph: Path | None = None  # the map as a graph (semantic_map.export), in graph_format or by its name
+    graph_format: str | None = None
 
     def paths(self) -> list[Path]:
-        return [p for p in (self.map_json, self.markers, self.png) if p is not None]
+        return [p for p in (self.map_json, self.markers, self.png, self.graph) if p is not None]
 
 
 def bag_stem(bag: Path) -> str:
@@ -36,13 +38,21 @@ def bag_stem(bag: Path) -> str:
     return bag.stem if bag.is_file() else bag.name
 
 
-def default_outputs(bag: Path, folder: Path = Path(), *, markers: bool = True, png: bool = True) -> ReplayOutputs:
-    """``<stem>_map.json``, ``<stem>_markers.mcap`` and ``<stem>_map.png`` in ``folder``."""
+_GRAPH_SUFFIX = {"spark-dsg": ".dsg.json", "graphml": ".graphml", "node-link": ".json"}
+
+
+def default_outputs(
+    bag: Path, folder: Path = Path(), *, markers: bool = True, png: bool = True, graph: str | None = None
+) -> ReplayOutputs:
+    """``<stem>_map.json``, ``<stem>_markers.mcap`` and ``<stem>_map.png`` in ``folder``; with ``graph`` (a
+    format of semantic_map.export) also ``<stem>_graph.dsg.json`` / ``.graphml`` / ``.json``."""
     stem = bag_stem(bag)
     return ReplayOutputs(
         folder / f"{stem}_map.json",
         folder / f"{stem}_markers.mcap" if markers else None,
         folder / f"{stem}_map.png" if png else None,
+        folder / f"{stem}_graph{_GRAPH_SUFFIX[graph]}" if graph else None,
+        graph,
     )
 
 
@@ -64,4 +74,8 @@ def write_replay_outputs(bag: Path, smap: SemanticMap, stats: ReplayStats, outpu
         from ..viz.topdown import write_topdown_png
 
         write_topdown_png(doc, outputs.png, title=f"{bag.name}: {stats.objects} objects, {stats.groups} groups")
+    if outputs.graph is not None:
+        from ..export import write_graph
+
+        write_graph(doc, outputs.graph, outputs.graph_format)
     return outputs.paths()
