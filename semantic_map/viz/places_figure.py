@@ -1,13 +1,17 @@
 """Top-down figures of evaluated places, like Fig. 3/4 of seed 001.
 
-Each predicted group has a colour and a number; the panel on the right gives every group's concept under
-both models (distinctiveness only, constrained) and the place type each model infers.
+The map on the left is drawn as :func:`semantic_map.viz.topdown.draw_map` draws a replayed map, with the
+constrained model's decisions: the room outline with its type and posterior, each group a filled region in
+its concept's colour with one label per classified group (no two overlapping), free-standing objects as
+plain markers. The panel on the right lists every group of more than one object (or classified) under both
+models (distinctiveness only, constrained) with its objects, and the place type each model infers.
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -30,47 +34,59 @@ def _describe(d: Decision) -> str:
     return "not classified"
 
 
+def place_document(result: PlaceResult, variant: str = "constrained") -> dict[str, Any]:
+    """The place as a map document (the ``semantic_map.map/1`` keys ``draw_map`` reads), ``variant``'s decisions."""
+    place = result.place
+    members: dict[Any, list[Any]] = {}
+    for obj in place.objects:
+        members.setdefault(result.assignment[obj.id], []).append(obj.id)
+    decisions = result.group_decisions[variant]
+    pd = result.place_decisions[variant]
+    return {
+        "objects": [{"id": o.id, "label": o.label, "position": list(o.position), "group": result.assignment[o.id]}
+                    for o in place.objects],
+        "groups": [{"id": g, "objects": ids, "concept": decisions[g].label, "outcome": decisions[g].outcome.value}
+                   for g, ids in members.items()],
+        "places": [{"id": 0, "type": pd.label, "posterior": dict(pd.posterior), "groups": list(members)}],
+        "state": {"room_polygons": [list(place.polygon_xy)] if place.polygon_xy else None},
+    }  # fmt: skip
+
+
 def draw_place(result: PlaceResult, path: str | os.PathLike[str]) -> None:
     """Write one place's figure (PNG, atomically)."""
+    from .topdown import draw_map
+
     place = result.place
-    groups = sorted(set(result.assignment.values()))
-    number = {g: k + 1 for k, g in enumerate(groups)}
-    cmap = plt.get_cmap("tab20")
-    fig, (ax, panel) = plt.subplots(1, 2, figsize=(13, 6.5), gridspec_kw={"width_ratios": [1.25, 1]})
-    if place.polygon_xy:
-        xs = [p[0] for p in place.polygon_xy] + [place.polygon_xy[0][0]]
-        ys = [p[1] for p in place.polygon_xy] + [place.polygon_xy[0][1]]
-        ax.plot(xs, ys, color="0.3", lw=1.5)
-    by_group: dict[int, list[tuple[float, float, str]]] = {}
+    labels = {o.id: o.label for o in place.objects}
+    members: dict[Any, list[Any]] = {}
     for obj in place.objects:
-        by_group.setdefault(result.assignment[obj.id], []).append((obj.position[0], obj.position[1], obj.label))
-    for g, pts in by_group.items():
-        colour = cmap((number[g] - 1) % 20)
-        ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=36, color=colour, edgecolor="k", lw=0.4, zorder=3)
-        for x, y, label in pts:
-            ax.annotate(label, (x, y), fontsize=5.5, xytext=(2, 2), textcoords="offset points", color="0.25")
-        cx = sum(p[0] for p in pts) / len(pts)
-        cy = sum(p[1] for p in pts) / len(pts)
-        ax.text(cx, cy, f"({number[g]})", fontsize=9, weight="bold", color=colour, ha="center", va="bottom",
-                bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": colour, "alpha": 0.8}, zorder=4)
-    ax.set_aspect("equal")
+        members.setdefault(result.assignment[obj.id], []).append(obj.id)
+    fig = plt.figure(figsize=(15, 7.5))
+    ax = fig.add_axes((0.05, 0.08, 0.42, 0.84))
+    panel = fig.add_axes((0.60, 0.04, 0.39, 0.92))
+    draw_map(ax, place_document(result))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(f"{place.place_id} (true type: {place.place_type}, {len(place.objects)} objects)")
-    ax.grid(alpha=0.2)
     panel.axis("off")
     lines = ["group: distinctiveness only | distinctiveness + constraint", ""]
-    for g in groups:
+    free = 0
+    for g, ids in sorted(members.items(), key=lambda kv: (-len(kv[1]), str(kv[0]))):
         d = result.group_decisions["distinctiveness"][g]
         c = result.group_decisions["constrained"][g]
-        lines.append(f"({number[g]}) {_describe(d)}  |  {_describe(c)}")
+        if len(ids) == 1 and d.outcome is Outcome.NOT_CLASSIFIED and c.outcome is Outcome.NOT_CLASSIFIED:
+            free += 1
+            continue
+        names = sorted(labels[i] for i in ids)
+        what = ", ".join(names[:3]) + (f" +{len(names) - 3}" if len(names) > 3 else "")
+        lines.append(f"{_describe(d)}  |  {_describe(c)}   ({what})")
+    lines.append(f"{free} free-standing objects (not classified by either model)")
     lines.append("")
     for variant, title in (("distinctiveness", "distinctiveness only"), ("constrained", "with constraint")):
         lines.append(f"place ({title}): {_describe(result.place_decisions[variant])}")
-    size = 8 if len(lines) < 34 else max(4.5, 8 * 34 / len(lines))
+    size = 7.5 if len(lines) < 34 else max(4.5, 7.5 * 34 / len(lines))
     panel.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", family="monospace", fontsize=size,
                transform=panel.transAxes)
-    fig.tight_layout()
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)

@@ -1,5 +1,12 @@
-"""A top-down figure of a semantic map: objects, groups as coloured regions numbered with their concept,
-places with their type, doors, the robot's path (like Fig. 3/4 of seed 001).
+"""A top-down figure of a semantic map, read at a glance (like Fig. 3/4 of seed 001).
+
+Rooms are outlined (their polygons where the map knows them, else the hull of their objects) and labelled
+with their type and its posterior; each group is a filled region (its objects' hull, grown by
+``group_margin_m``) coloured by its concept, and each *classified* group carries one label, its concept,
+placed so that no two labels overlap (:mod:`.labels`; a label that finds no free spot is left out — the
+legend still names its colour); groups of several accepted concepts are grey, hatched; free-standing
+objects (a group of one that is not classified) are plain grey markers; the legend names the concepts drawn,
+and the robot's path is faint. The canvas grows with the map (``inches_per_m``).
 
 It draws from the JSON map document (``SemanticMap.to_json()`` parsed), so any saved map can be drawn.
 The geometry helpers (:func:`region_polygon`, :func:`concept_colour`) are pure Python and shared with the
@@ -16,7 +23,7 @@ from typing import Any
 from ..atomic import atomic_path
 from ..vocabulary import load_places_vocabulary
 
-__all__ = ["NO_CONCEPT_RGB", "concept_colour", "place_centre", "region_polygon", "write_topdown_png"]
+__all__ = ["NO_CONCEPT_RGB", "concept_colour", "draw_map", "place_centre", "region_polygon", "write_topdown_png"]
 
 # matplotlib's tab20 (hex), so the PNG and the markers use the same colours without importing matplotlib
 _PALETTE = (
@@ -83,6 +90,167 @@ def place_centre(doc: Mapping[str, Any], place: Mapping[str, Any]) -> tuple[floa
     return (sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts))
 
 
+def _place_outline(doc: Mapping[str, Any], place: Mapping[str, Any], margin_m: float) -> list[tuple[float, float]]:
+    polygons = (doc.get("state") or {}).get("room_polygons")
+    if polygons and 0 <= place["id"] < len(polygons):
+        return [(float(p[0]), float(p[1])) for p in polygons[place["id"]]]
+    by_group = {g["id"]: g for g in doc.get("groups", [])}
+    by_obj = {o["id"]: o for o in doc.get("objects", [])}
+    members = [o for gid in place.get("groups", []) for o in by_group.get(gid, {}).get("objects", [])]
+    pts = [by_obj[o]["position"][:2] for o in members if o in by_obj]
+    return region_polygon(pts, margin_m) if pts else []
+
+
+def _place_text(place: Mapping[str, Any]) -> str:
+    kind = place.get("type")
+    if not kind:
+        return f"place {place['id']}: unknown"
+    return f"place {place['id']}: {kind} ({float((place.get('posterior') or {}).get(kind, 0.0)):.2f})"
+
+
+def draw_map(
+    ax: Any, doc: Mapping[str, Any], *, group_margin_m: float = 0.3, place_margin_m: float = 0.6,
+    text_pt: float = 8.0, legend: bool = True, inches_per_m: float | None = None,
+) -> dict[str, int]:  # fmt: skip
+    """Draw the map document ``doc`` on the matplotlib axes ``ax`` (module docstring); returns counts:
+    ``labels`` placed, ``dropped`` labels that found no free spot. With ``inches_per_m`` the figure (of this
+    one axes, legend to its right) is sized to the map first: that many inches per metre, 7 to 30 inches."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch, Polygon
+
+    from .labels import Box, place_labels
+
+    objects = doc.get("objects", [])
+    groups = doc.get("groups", [])
+    by_obj = {o["id"]: o for o in objects}
+    ax.set_aspect("equal")
+    ax.grid(True, linewidth=0.3, alpha=0.35)
+    xs = [o["position"][0] for o in objects] + [p[1] for p in doc.get("trajectory", [])]
+    ys = [o["position"][1] for o in objects] + [p[2] for p in doc.get("trajectory", [])]
+    labels: list[tuple[tuple[float, float], str, dict[str, Any]]] = []  # anchor (data), text, style; by priority
+
+    for place in doc.get("places", []):
+        outline = _place_outline(doc, place, place_margin_m)
+        if len(outline) < 3:
+            continue
+        xs += [p[0] for p in outline]
+        ys += [p[1] for p in outline]
+        ax.add_patch(Polygon(outline, closed=True, fill=False, edgecolor="0.3", linestyle="--", linewidth=1.2,
+                             zorder=1))  # fmt: skip
+        top = max(outline, key=lambda p: (p[1], -p[0]))
+        cx = sum(p[0] for p in outline) / len(outline)
+        style = {"fontsize": text_pt + 2, "weight": "bold", "color": "0.15", "above": True}
+        labels.append(((cx, top[1]), _place_text(place), style))
+
+    seen: dict[str, tuple[float, float, float]] = {}
+    multiple = False
+    free = set()
+    group_labels = []
+    for g in groups:
+        pts = [by_obj[o]["position"][:2] for o in g.get("objects", []) if o in by_obj]
+        if not pts:
+            continue
+        concept = g.get("concept") if g.get("outcome") == "classified" else None
+        if concept is None and g.get("outcome") != "multiple" and len(pts) == 1:
+            free.update(g["objects"])  # free-standing: a marker only
+            continue
+        region = region_polygon(pts, group_margin_m)
+        if concept is not None:
+            colour = concept_colour(concept)
+            seen[concept] = colour
+            ax.add_patch(Polygon(region, closed=True, facecolor=(*colour, 0.35), edgecolor=(*colour, 0.95),
+                                 linewidth=1.0, zorder=2))  # fmt: skip
+            cx, cy = sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts)
+            group_labels.append((-len(pts), g["id"], (cx, cy), concept, colour))
+        else:
+            multiple = multiple or g.get("outcome") == "multiple"
+            hatch = "///" if g.get("outcome") == "multiple" else None
+            ax.add_patch(Polygon(region, closed=True, facecolor=(*NO_CONCEPT_RGB, 0.12),
+                                 edgecolor=(*NO_CONCEPT_RGB, 0.8), hatch=hatch, linewidth=0.8, zorder=2))  # fmt: skip
+    for _, _, anchor, concept, colour in sorted(group_labels, key=lambda t: (t[0], t[1])):
+        labels.append((anchor, concept, {"fontsize": text_pt, "color": "black",
+                                         "bbox": {"boxstyle": "round,pad=0.2", "fc": "white", "ec": colour, "lw": 0.8,
+                                                  "alpha": 0.85}}))  # fmt: skip
+
+    concept_of = {g["id"]: (g.get("concept") if g.get("outcome") == "classified" else None) for g in groups}
+    for o in objects:
+        x, y = o["position"][0], o["position"][1]
+        concept = None if o["id"] in free else concept_of.get(o.get("group"))
+        if concept is None:
+            ax.plot([x], [y], marker="o", markersize=3.5, color="0.45", linestyle="", zorder=4)
+        else:
+            ax.plot([x], [y], marker="s", markersize=3.5, color=concept_colour(concept), markeredgecolor="black",
+                    markeredgewidth=0.3, linestyle="", zorder=4)  # fmt: skip
+    for d in doc.get("doors", []):
+        ax.plot([d["position"][0]], [d["position"][1]], marker="D", markersize=7, color="saddlebrown", zorder=5)
+    traj = doc.get("trajectory", [])
+    if traj:
+        ax.plot([p[1] for p in traj], [p[2] for p in traj], color="black", linewidth=0.7, alpha=0.25, zorder=3)
+        ax.plot([traj[0][1]], [traj[0][2]], marker="o", color="black", markersize=4, alpha=0.5, zorder=3)
+    if xs:
+        pad = 0.5
+        ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        ax.set_ylim(min(ys) - pad, max(ys) + pad)
+        if inches_per_m is not None:
+            _fit_figure(ax, inches_per_m, (max(xs) - min(xs) + 2 * pad, max(ys) - min(ys) + 2 * pad))
+
+    if legend:
+        handles: list[Any] = [Patch(facecolor=(*c, 0.35), edgecolor=c, label=n) for n, c in sorted(seen.items())]
+        if multiple:
+            handles.append(Patch(facecolor=(*NO_CONCEPT_RGB, 0.12), edgecolor=NO_CONCEPT_RGB, hatch="///",
+                                 label="several concepts"))  # fmt: skip
+        handles.append(Line2D([0], [0], marker="o", linestyle="", color="0.45", markersize=4,
+                              label="unclassified object"))  # fmt: skip
+        if doc.get("places"):
+            handles.append(Line2D([0], [0], color="0.3", linestyle="--", label="room (type, posterior)"))
+        if doc.get("doors"):
+            handles.append(Line2D([0], [0], marker="D", linestyle="", color="saddlebrown", label="door"))
+        if traj:
+            handles.append(Line2D([0], [0], color="black", alpha=0.35, label="robot path"))
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=text_pt, frameon=False)
+
+    # labels last, where the layout is final: measure each text, place them in display pixels, then draw
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    to_px, to_data = ax.transData, ax.transData.inverted()
+    texts, anchors, sizes = [], [], []
+    for anchor, text, style in labels:
+        above = style.pop("above", False)  # a room's label sits just above its outline
+        t = ax.text(0, 0, text, ha="center", va="center", zorder=6, **style)
+        ext = t.get_window_extent(renderer)
+        texts.append(t)
+        px, py = to_px.transform(anchor)
+        anchors.append((float(px), float(py + (ext.height / 2 + 3.0 if above else 0.0))))
+        sizes.append((ext.width + 2.0, ext.height + 2.0))
+    frame = ax.get_window_extent(renderer)
+    boxes = place_labels(anchors, sizes, bounds=Box(frame.x0, frame.y0, frame.x1, frame.y1))
+    dropped = 0
+    for t, anchor, box in zip(texts, anchors, boxes, strict=True):
+        if box is None:
+            t.remove()
+            dropped += 1
+            continue
+        cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+        t.set_position(tuple(to_data.transform((cx, cy))))
+        if math.hypot(cx - anchor[0], cy - anchor[1]) > 1.0:  # moved off its anchor: a thin leader line
+            (ax_, ay_), (bx_, by_) = to_data.transform(anchor), to_data.transform((cx, cy))
+            ax.plot([ax_, bx_], [ay_, by_], color="0.35", linewidth=0.5, zorder=5)
+    return {"labels": len(labels) - dropped, "dropped": dropped}
+
+
+def _fit_figure(ax: Any, inches_per_m: float, span_m: tuple[float, float]) -> None:
+    """Size the figure so that the axes show ``span_m`` at ``inches_per_m`` (clamped), the legend beside."""
+    sx, sy = span_m
+    scale = min(max(inches_per_m, 7.0 / sx), 30.0 / max(sx, sy))
+    w, h = sx * scale, sy * scale
+    left, bottom, right, top = 0.8, 0.6, 2.6, 0.5  # inches: axis labels, legend, title
+    fig = ax.figure
+    fig.set_size_inches(w + left + right, h + bottom + top)
+    W, H = w + left + right, h + bottom + top
+    ax.set_position((left / W, bottom / H, w / W, h / H))
+
+
 def write_topdown_png(
     doc: Mapping[str, Any],
     path: str | os.PathLike[str],
@@ -91,93 +259,24 @@ def write_topdown_png(
     dpi: int = 120,
     group_margin_m: float = 0.3,
     place_margin_m: float = 0.6,
-    show_labels: bool = True,
-) -> None:
-    """Draw the map document ``doc`` (format ``semantic_map.map/1``) top-down into a PNG, atomically."""
+    inches_per_m: float = 0.55,
+) -> dict[str, int]:
+    """Draw the map document ``doc`` (format ``semantic_map.map/1``) top-down into a PNG, atomically; the
+    canvas has ``inches_per_m`` per metre of the map (7 to 30 inches). Returns :func:`draw_map`'s counts."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    from matplotlib.patches import Polygon
 
-    objects = doc.get("objects", [])
-    groups = doc.get("groups", [])
-    by_obj = {o["id"]: o for o in objects}
-    xs = [o["position"][0] for o in objects] + [p[1] for p in doc.get("trajectory", [])]
-    ys = [o["position"][1] for o in objects] + [p[2] for p in doc.get("trajectory", [])]
-    span = max((max(xs) - min(xs)) if xs else 1.0, (max(ys) - min(ys)) if ys else 1.0, 1.0)
-    w = 8.0
-    h = max(4.0, min(14.0, w * ((max(ys) - min(ys)) if ys else 1.0) / max((max(xs) - min(xs)) if xs else 1.0, 1e-3)))
-    fig = Figure(figsize=(w + 2.5, h), dpi=dpi)
-    ax = fig.add_subplot(1, 1, 1)
-    ax.set_aspect("equal")
+    fig = Figure(figsize=(10.0, 8.0), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.08, 0.08, 0.7, 0.84))
     ax.set_xlabel(f"x [m] ({doc.get('frame', 'map')} frame)")
     ax.set_ylabel("y [m]")
-    ax.grid(True, linewidth=0.3, alpha=0.5)
     if title:
         ax.set_title(title)
-    text_pt = max(5.0, min(8.0, 60.0 / span))
-
-    # places: a light outline around their objects, and the type
-    for place in doc.get("places", []):
-        pts = [by_obj[o]["position"][:2] for gid in place.get("groups", [])
-               for g in groups if g["id"] == gid for o in g.get("objects", []) if o in by_obj]  # fmt: skip
-        if not pts:
-            continue
-        poly = region_polygon(pts, place_margin_m)
-        ax.add_patch(Polygon(poly, closed=True, fill=False, edgecolor="0.35", linestyle="--", linewidth=1.0))
-        cx, cy = place_centre(doc, place) or (pts[0][0], pts[0][1])
-        top = max(p[1] for p in poly)
-        ax.text(cx, top + 0.15, f"place {place['id']}: {place.get('type') or 'unknown'}", ha="center",
-                va="bottom", fontsize=text_pt + 3, weight="bold", color="0.2")  # fmt: skip
-
-    # groups: filled regions in the concept's colour, numbered with their concept
-    seen_concepts: dict[str, tuple[float, float, float]] = {}
-    for g in groups:
-        pts = [by_obj[o]["position"][:2] for o in g.get("objects", []) if o in by_obj]
-        if not pts:
-            continue
-        colour = concept_colour(g.get("concept"))
-        if g.get("concept"):
-            seen_concepts[g["concept"]] = colour
-        ax.add_patch(Polygon(region_polygon(pts, group_margin_m), closed=True, facecolor=(*colour, 0.28),
-                             edgecolor=(*colour, 0.9), linewidth=1.0))  # fmt: skip
-        cx = sum(p[0] for p in pts) / len(pts)
-        cy = sum(p[1] for p in pts) / len(pts)
-        concept = g.get("concept") or ("multiple" if g.get("outcome") == "multiple" else "none")
-        ax.text(cx, cy, f"{g['id']}: {concept}", ha="center", va="center", fontsize=text_pt + 1, weight="bold",
-                color="black", bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
-                                     "alpha": 0.6})  # fmt: skip
-
-    # objects
-    for o in objects:
-        g = next((gg for gg in groups if gg["id"] == o.get("group")), None)
-        colour = concept_colour(g.get("concept") if g else None)
-        x, y = o["position"][0], o["position"][1]
-        ax.plot([x], [y], marker="s", markersize=4, color=colour, markeredgecolor="black", markeredgewidth=0.4)
-        if show_labels:
-            ax.annotate(o["label"], (x, y), xytext=(2, -6), textcoords="offset points", fontsize=text_pt - 1,
-                        color="0.15")  # fmt: skip
-
-    # doors and the path
-    for d in doc.get("doors", []):
-        ax.plot([d["position"][0]], [d["position"][1]], marker="D", markersize=7, color="saddlebrown")
-    traj = doc.get("trajectory", [])
-    if traj:
-        ax.plot([p[1] for p in traj], [p[2] for p in traj], color="black", linewidth=0.8, alpha=0.7, label="robot path")
-        ax.plot([traj[0][1]], [traj[0][2]], marker="o", color="black", markersize=4)
-
-    from matplotlib.lines import Line2D
-
-    handles = [Line2D([0], [0], marker="s", linestyle="", color=c, label=n, markersize=7)
-               for n, c in sorted(seen_concepts.items())]  # fmt: skip
-    if traj:
-        handles.append(Line2D([0], [0], color="black", linewidth=0.8, label="robot path"))
-    if doc.get("doors"):
-        handles.append(Line2D([0], [0], marker="D", linestyle="", color="saddlebrown", label="door"))
-    if handles:
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
-    ax.autoscale_view()
-    fig.tight_layout()
+    counts = draw_map(ax, doc, group_margin_m=group_margin_m, place_margin_m=place_margin_m, inches_per_m=inches_per_m)
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png", metadata={"Software": None})
+    return counts
