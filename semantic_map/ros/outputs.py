@@ -9,7 +9,7 @@ Each file is written atomically.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..mapping import SemanticMap
@@ -27,7 +27,7 @@ class ReplayOutputs:
     markers: Path | None = None
     png: Path | None = None
     graph: Path | None = None  # the map as a graph (semantic_map.export), in graph_format or by its name
-    graph_format: str | None = None
+    graph_format: str | None = field(default=None, kw_only=True)
 
     def paths(self) -> list[Path]:
         return [p for p in (self.map_json, self.markers, self.png, self.graph) if p is not None]
@@ -52,7 +52,7 @@ def default_outputs(
         folder / f"{stem}_markers.mcap" if markers else None,
         folder / f"{stem}_map.png" if png else None,
         folder / f"{stem}_graph{_GRAPH_SUFFIX[graph]}" if graph else None,
-        graph,
+        graph_format=graph,
     )
 
 

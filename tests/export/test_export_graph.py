@@ -137,7 +137,7 @@ def test_format_from_the_name_and_bad_names() -> None:
     assert graph_format_of("map.json") is GraphFormat.NODE_LINK
     with pytest.raises(InputError, match=r"cannot tell the graph format of 'map\.txt'"):
         graph_format_of("map.txt")
-    with pytest.raises(InputError, match="a spark-dsg file must end in .json"):
+    with pytest.raises(InputError, match=r"a spark-dsg file must end in \.json"):
         graph_format_of("map.dsg", "spark-dsg")
 
 
