@@ -180,3 +180,20 @@ def test_missing_extra_in_process(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setitem(sys.modules, "spark_dsg", None)  # import spark_dsg now raises ImportError
     with pytest.raises(MissingExtraError, match=r"needs the graph extra: pip install 'semantic-map\[graph\]'"):
         to_spark_dsg(json.loads(_two_room_map().to_json()))
+
+
+def test_replay_outputs_write_the_graph_beside_the_map(tmp_path: Path) -> None:
+    from semantic_map.fleet.tasks import OutputSpec, render_outputs
+    from semantic_map.ros import ReplayStats
+    from semantic_map.ros.outputs import default_outputs, write_replay_outputs
+
+    smap = _two_room_map()
+    bag = tmp_path / "walk.mcap"
+    bag.write_bytes(b"")  # outputs are named after a bag file's stem
+    outs = default_outputs(bag, tmp_path, markers=False, png=False, graph="graphml")
+    written = write_replay_outputs(bag, smap, ReplayStats(), outs)
+    assert [p.name for p in written] == ["walk_map.json", "walk_graph.graphml"]
+    assert nx.read_graphml(tmp_path / "walk_graph.graphml").number_of_nodes() == 4 + len(smap.groups) + 2 + 1
+    files = render_outputs(bag, smap, ReplayStats(), OutputSpec(png=False, graph="node-link"))
+    assert sorted(files) == ["walk_graph.json", "walk_map.json"]  # what replay-batch --graph writes per bag
+    assert len(json.loads(files["walk_graph.json"])["edges"]) == 4 + len(smap.groups) + 2 + 1

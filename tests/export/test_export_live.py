@@ -10,12 +10,13 @@ from typing import Any
 import pytest
 from conftest import BAG, HAS_RERUN, run_cli
 
-pytestmark = pytest.mark.skipif(not HAS_RERUN, reason="rerun-sdk (the live extra) is not installed")
+needs_rerun = pytest.mark.skipif(not HAS_RERUN, reason="rerun-sdk (the live extra) is not installed")
 
 ENTITIES = ("/world/objects", "/world/groups", "/world/places", "/world/doors", "/world/robot/path",
             "/world/robot/pose", "/world/detections")  # fmt: skip
 
 
+@needs_rerun
 def test_recording_has_the_map_on_the_bag_timeline(example_replay: dict[str, Any]) -> None:
     from rerun.chunk import RrdReader
 
@@ -53,3 +54,13 @@ def test_missing_live_extra_is_one_line(tmp_path: Path) -> None:
     assert res.returncode == 2
     assert res.stderr.splitlines() == ["error: 'replay --rerun' needs the live extra: pip install 'semantic-map[live]'"]
     assert not (tmp_path / "m.json").exists()
+
+
+def test_simulate_apartment_without_the_live_extra_fails_before_simulating(tmp_path: Path) -> None:
+    res = run_cli("simulate", "apartment", "--seed", "1", "--small", "--frames", "2", "--out", str(tmp_path / "a.mcap"),
+                  "--rerun", str(tmp_path / "a.rrd"), "--quiet", prelude="import sys; sys.modules['rerun'] = None")
+    assert res.returncode == 2
+    assert res.stderr.splitlines() == [
+        "error: 'simulate apartment --rerun' needs the live extra: pip install 'semantic-map[live]'"
+    ]
+    assert not (tmp_path / "a.mcap").exists()
