@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from .paths import check_outputs
 
 __all__ = ["parse_seeds", "register", "run_evaluate_apartment", "run_simulate_apartment"]
 
@@ -83,6 +84,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
 def run_simulate_apartment(args: argparse.Namespace) -> int:
     if args.frames is not None and args.frames <= 0:
         raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
+    check_outputs([], [("--out", args.out), ("--truth", args.truth)])
     from dataclasses import replace
 
     from ..sim.apartment.params import small_apartment
@@ -123,6 +125,7 @@ def run_evaluate_apartment(args: argparse.Namespace) -> int:
         raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
     if args.models is not None and not args.models.is_file():
         raise InputError(f"--models {str(args.models)!r} is no file; give a model file (train places --out ...)")
+    check_outputs([("--models", args.models)], [("--json", args.json)])
     settings = SimulationSettings()
     if args.small:
         settings = replace(settings, apartment=small_apartment())

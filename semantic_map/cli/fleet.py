@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from .apartment_sim import parse_seeds
-from .replay import add_replay_options, replay_kwargs
+from .paths import check_outputs
+from .replay import add_replay_options, replay_inputs, replay_kwargs
 
 __all__ = ["EXIT_ALL_FAILED", "EXIT_OK", "EXIT_SOME_FAILED", "exit_code", "register"]
 
@@ -104,9 +105,16 @@ def exit_code(total: int, failed: int) -> int:
 
 
 def run_replay_batch(args: argparse.Namespace) -> int:
-    from ..fleet import replay_many
+    from ..fleet import find_bags, folder_names, replay_many
+    from ..ros.outputs import default_outputs
 
     out = Path(args.out)
+    bags = find_bags(args.bags)
+    outputs: list[tuple[str, Path | None]] = [("--out", out / "report.json"), ("--out", out / "report.csv")]
+    for bag, folder in zip(bags, folder_names(bags), strict=True):
+        outputs += [("--out", p) for p in default_outputs(bag, out / folder, markers=args.markers,
+                                                          png=not args.no_png).paths()]  # fmt: skip
+    check_outputs(replay_inputs(args, bags), outputs)
     report = replay_many(
         args.bags, workers=args.workers, scheduler=args.scheduler, out_dir=out, png=not args.no_png,
         markers=args.markers, retries=args.retries, progress=not args.quiet, **replay_kwargs(args),
@@ -132,6 +140,7 @@ def run_evaluate_apartments(args: argparse.Namespace) -> int:
 
     from ..fleet import evaluate_many
 
+    check_outputs([("--models", args.models)], [("--json", args.json)])
     settings = None
     if args.small:
         from ..sim.apartment.params import small_apartment

@@ -9,6 +9,7 @@ from typing import Any
 
 from ..concepts import ConstraintPositives, OccurrenceMode
 from ..errors import InputError
+from .paths import check_outputs
 
 DEFAULT_DATA = Path("datasets/places")
 
@@ -66,6 +67,7 @@ def _train_params(args: argparse.Namespace) -> Any:
 def _train(args: argparse.Namespace) -> int:
     from ..concepts import train_model_set
 
+    check_outputs([("--data", args.data)], [("--out", args.out)])
     places = _load(args.data)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
     model_set = train_model_set(places, _train_params(args), command=command)
@@ -83,6 +85,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     from ..concepts import load_model_set, train_model_set
     from ..evaluation import evaluate_places, format_tables
 
+    check_outputs([("--data", args.data), ("--models", args.models)], [("--json", args.json),
+                                                                        ("--figures", args.figures)])  # fmt: skip
     places = _load(args.data)
     if args.models is not None:
         models = load_model_set(args.models)

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["add_replay_options", "register", "replay_kwargs", "run_replay"]
+__all__ = ["add_replay_options", "register", "replay_inputs", "replay_kwargs", "run_replay"]
 
 _DESCRIPTION = """\
 Replay a ROS 1 .bag, a ROS 2 bag folder (sqlite3 or mcap) or a bare .db3/.mcap file into a semantic map.
@@ -39,6 +39,14 @@ def replay_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     }  # fmt: skip
 
 
+def replay_inputs(args: argparse.Namespace, bags: list[Path]) -> list[tuple[str, Path | None]]:
+    """The files a replay reads (for :func:`semantic_map.cli.paths.check_outputs`): the bags, the label map
+    and model files."""
+    label_map = Path(args.label_map) if args.label_map and Path(args.label_map).exists() else None
+    return [*(("the input bag", b) for b in bags), ("--label-map", label_map),
+            ("--models", Path(args.models) if args.models else None)]  # fmt: skip
+
+
 def register(top: Any, groups: dict[str, Any]) -> None:
     p = top.add_parser("replay", help="replay a rosbag into a semantic map", description=_DESCRIPTION,
                        formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
@@ -56,11 +64,14 @@ def run_replay(args: argparse.Namespace) -> int:
     from ..ros import ReplayStats, format_summary, replay
     from ..ros.outputs import ReplayOutputs, default_outputs, write_replay_outputs
     from ..ros.reader import bag_kind
+    from .paths import check_outputs
 
     bag = Path(args.bag)
     bag_kind(bag)  # a clear error before anything else
     outs = (args.out, args.markers, args.png)
     outputs = ReplayOutputs(*(Path(x) if x else None for x in outs)) if any(outs) else default_outputs(bag)
+    check_outputs(replay_inputs(args, [bag]), [("--out", outputs.map_json), ("--markers", outputs.markers),
+                                               ("--png", outputs.png)])  # fmt: skip
     for path in outputs.paths():  # a folder that cannot be made fails now, not after the replay
         path.parent.mkdir(parents=True, exist_ok=True)
     stats = ReplayStats()

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import DataFormatError, InputError
+from .paths import check_outputs
 
 
 def register(top: Any, groups: dict[str, Any]) -> None:
@@ -65,6 +66,7 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
+    check_outputs([("--data", args.data)], [("--json", args.json)])
     ds = _dataset(args.data)
     model = _model(ds)
     if args.seed is not None:
@@ -117,6 +119,7 @@ def _query(args: argparse.Namespace) -> int:
     from ..web import QueryEngine, evidence_from_json, parse_query
 
     query = parse_query(args.text)  # fail fast on a bad sentence, before training
+    check_outputs([("--scene", args.scene), ("--data", args.data)], [("--png", args.png)])
     scene = _read_scene(args.scene, args.scene_id)
     evidence = evidence_from_json(scene, str(args.scene))
     model = _model(_dataset(args.data))
