@@ -1,4 +1,8 @@
-"""Atomic file writes: write a temporary file beside the target, then rename it over the target."""
+"""Atomic file writes: write a temporary file beside the target, then rename it over the target.
+
+An OS error about the hidden temporary file (it cannot be made, or cannot replace the target) is raised
+naming the target, the path the caller gave, so a message never shows ``.name.xxxx.tmp``.
+"""
 
 from __future__ import annotations
 
@@ -19,6 +23,18 @@ def _umask_mode() -> int:
 
 
 @contextlib.contextmanager
+def _naming(target: Path) -> Iterator[None]:
+    """Re-raise an OSError about a temporary file beside ``target`` as the same error about ``target``."""
+    try:
+        yield
+    except OSError as exc:
+        names = [str(n) for n in (exc.filename, exc.filename2) if n is not None]
+        if exc.errno is not None and any(os.path.basename(n).startswith(f".{target.name}.") for n in names):
+            raise type(exc)(exc.errno, exc.strerror, str(target)) from None
+        raise
+
+
+@contextlib.contextmanager
 def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path beside ``target``; on success rename it to ``target``, else remove it.
 
@@ -27,7 +43,8 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
     """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix + ".tmp", dir=target.parent)
+    with _naming(target):
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix + ".tmp", dir=target.parent)
     os.close(fd)
     tmp = Path(tmp_name)
     tmp.unlink()  # writers such as rosbags refuse an existing path
@@ -35,7 +52,8 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
         yield tmp
         if tmp.is_file():
             os.chmod(tmp, _umask_mode())
-        os.replace(tmp, target)
+        with _naming(target):
+            os.replace(tmp, target)
     finally:
         if tmp.exists():
             if tmp.is_dir():
@@ -49,14 +67,16 @@ def atomic_path(target: str | os.PathLike[str], suffix: str = "") -> Iterator[Pa
 def _write(target: str | os.PathLike[str], data: bytes) -> None:
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    with _naming(target):
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
         os.fchmod(fd, _umask_mode())  # mkstemp makes 0600 files; give the file the usual permissions
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp_name, target)
+        with _naming(target):
+            os.replace(tmp_name, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp_name)

@@ -1,5 +1,6 @@
 import os
 import stat
+from pathlib import Path
 
 import pytest
 
@@ -25,3 +26,24 @@ def test_failed_write_keeps_the_old_file(tmp_path):
         raise RuntimeError("writer died")
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["m.json"]
+
+
+@pytest.mark.parametrize("writer", ["text", "path"])
+def test_errors_name_the_target_not_the_temp_file(tmp_path, writer):
+    target = tmp_path / "d"
+    target.mkdir()
+
+    def write(t):
+        if writer == "text":
+            atomic_write_text(t, "x")
+        else:
+            with atomic_path(t) as tmp:
+                tmp.write_text("x")
+
+    with pytest.raises(IsADirectoryError) as e:
+        write(target)
+    assert e.value.filename == str(target) and ".tmp" not in str(e.value)
+    assert [p.name for p in tmp_path.iterdir()] == ["d"]  # no temp file left
+    with pytest.raises(OSError) as e:
+        write(Path("/proc/x.json"))
+    assert e.value.filename == "/proc/x.json"

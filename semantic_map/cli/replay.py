@@ -7,6 +7,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..ros.stream import MAX_DURATION_S
+from .argtypes import bounded_float
+
 __all__ = ["add_replay_options", "register", "replay_inputs", "replay_kwargs", "run_replay"]
 
 _DESCRIPTION = """\
@@ -22,10 +25,12 @@ def add_replay_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--label-map", metavar="FILE", default="coco80",
                    help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default; COCO category ids), "
                         "coco80-index (0..79 ids), vocabulary (the vocabulary's own names and ids)")  # fmt: skip
-    p.add_argument("--min-score", type=float, default=0.0, metavar="S", help="drop detections scoring below S")
+    p.add_argument("--min-score", type=bounded_float(0.0, 1.0), default=0.0, metavar="S",
+                   help="drop detections scoring below S (0..1)")  # fmt: skip
     p.add_argument("--map-frame", default="map", help="the map frame (default map; falls back to odom if absent)")
     p.add_argument("--base-frame", default="base_link", help="the robot frame of the trajectory")
-    p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
+    p.add_argument("--tf-wait", type=bounded_float(0.0, MAX_DURATION_S, low_open=True, unit="seconds"), default=0.5,
+                   metavar="SECONDS",
                    help="how long a detection may wait for its transform (bag time; default 0.5)")
     p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
 

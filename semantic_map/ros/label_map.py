@@ -21,21 +21,32 @@ import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cache
 from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 from ..errors import DataFormatError
+from ..jsonio import loads, read_text_file
 from ..vocabulary import load_places_vocabulary, nearest
 
-__all__ = ["DOOR_LABEL", "LABEL_MAP_FORMAT", "SHIPPED_LABEL_MAPS", "LabelMap", "load_label_map", "normalise_key"]
+__all__ = [
+    "DOOR_LABEL",
+    "LABEL_MAP_FORMAT",
+    "MAX_LABEL_MAP_BYTES",
+    "SHIPPED_LABEL_MAPS",
+    "LabelMap",
+    "load_label_map",
+    "normalise_key",
+]
 
 LABEL_MAP_FORMAT = "semantic_map.label_map/1"
 DOOR_LABEL = "door"
 SHIPPED_LABEL_MAPS = {"coco80": ("coco80.json", "id"), "coco80-index": ("coco80.json", "index"),
                       "vocabulary": ("vocabulary.json", "id")}  # fmt: skip
 
+MAX_LABEL_MAP_BYTES = 16 << 20  # a map of every class of the largest detectors is a few hundred kB
 _INT_RE = re.compile(r"^[+-]?\d+$")
 
 
@@ -101,7 +112,9 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
     if "format" in doc:
         if doc["format"] != LABEL_MAP_FORMAT:
             raise DataFormatError(source, "format", f"expected {LABEL_MAP_FORMAT!r}, got {doc['format']!r}")
-        passthrough = bool(doc.get("passthrough", True))
+        passthrough = doc.get("passthrough", True)
+        if not isinstance(passthrough, bool):
+            raise DataFormatError(source, "passthrough", f"expected true or false, got {passthrough!r}")
         if "classes" in doc:
             field = id_field or str(doc.get("id_field", "id"))
             classes = doc["classes"]
@@ -142,20 +155,56 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
         text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
         return _from_doc(json.loads(text), spec, id_field)
     path = Path(spec)
-    if not path.is_file():
+    if not path.exists():
         raise DataFormatError(
             str(path), "<file>",
             f"no such label map file; give a YAML/JSON file or one of {', '.join(SHIPPED_LABEL_MAPS)}",
         )  # fmt: skip
-    text = path.read_text(encoding="utf-8")
-    try:
-        if path.suffix.lower() in (".yaml", ".yml"):
-            import yaml
-
-            doc = yaml.safe_load(text)
-        else:
-            doc = json.loads(text)
-    except Exception as exc:
-        kind = path.suffix.lstrip(".") or "JSON"
-        raise DataFormatError(str(path), "<document>", f"not valid {kind}: {exc}") from None
+    text = read_text_file(path, max_bytes=MAX_LABEL_MAP_BYTES, what="label map")
+    doc = _load_yaml(text, str(path)) if path.suffix.lower() in (".yaml", ".yml") else loads(text, str(path))
     return _from_doc(doc, str(path))
+
+
+def _load_yaml(text: str, source: str) -> Any:
+    """YAML with :class:`_UniqueKeyLoader`; a syntax error is one line naming where."""
+    import yaml
+
+    loader = _unique_key_loader()(text)
+    loader.name = source
+    try:
+        return loader.get_single_data()
+    except DataFormatError:
+        raise
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        where = f"line {mark.line + 1} column {mark.column + 1}: " if mark is not None else ""
+        raise DataFormatError(source, "<document>", f"not valid YAML: {where}{exc.problem}") from None
+    except yaml.YAMLError as exc:
+        raise DataFormatError(source, "<document>", f"not valid YAML: {' '.join(str(exc).split())}") from None
+    finally:
+        loader.dispose()
+
+
+@cache
+def _unique_key_loader() -> type:
+    """A ``yaml.SafeLoader`` that refuses a key given twice in one mapping (as place files refuse it)."""
+    import yaml
+
+    class UniqueKeyLoader(yaml.SafeLoader):
+        def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
+            seen: dict[Any, int] = {}
+            for key_node, _value in node.value:
+                key = self.construct_object(key_node, deep=True)
+                line = key_node.start_mark.line + 1
+                try:
+                    first = seen.setdefault(key, line)
+                except TypeError:  # an unhashable key: the base class reports it
+                    continue
+                if first != line:
+                    raise DataFormatError(
+                        self.name, str(key), f"appears twice in one mapping (line {line}, first at line {first}); "
+                        "keep one"
+                    )  # fmt: skip
+            return super().construct_mapping(node, deep)
+
+    return UniqueKeyLoader

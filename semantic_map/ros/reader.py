@@ -21,6 +21,8 @@ Two rosbags quirks are handled here:
 from __future__ import annotations
 
 import logging
+import os
+import stat
 from collections import Counter
 from collections.abc import Callable, Collection, Iterator
 from dataclasses import dataclass
@@ -31,7 +33,7 @@ from typing import Any
 from ..errors import BagError
 from .msgdefs import RosVersion, dependencies, shipped_typestore
 
-__all__ = ["BagMessage", "BagReader", "TopicSummary", "bag_kind"]
+__all__ = ["BagMessage", "BagReader", "TopicSummary", "bag_kind", "require_bag_file"]
 
 log = logging.getLogger("semantic_map.ros")
 
@@ -64,11 +66,47 @@ class BagMessage:
     msg: Any
 
 
+def _not_regular(mode: int) -> str | None:
+    """What a path is when it is neither a regular file nor a folder (None when it is one of them)."""
+    if stat.S_ISREG(mode) or stat.S_ISDIR(mode):
+        return None
+    if stat.S_ISFIFO(mode):
+        return "a named pipe (FIFO)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def require_bag_file(path: Path) -> os.stat_result:
+    """The stat of ``path`` (links followed) when it is a folder or a non-empty regular file; else BagError.
+
+    Only regular files are opened: a FIFO would block the reader for ever and a device such as /dev/zero
+    would be read without end."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise BagError(
+            f"bag {str(path)!r} does not exist; give a .bag file, a ROS 2 bag folder or a .db3/.mcap file"
+        ) from None
+    except OSError as exc:
+        raise BagError(f"cannot read bag {str(path)!r}: {exc.strerror}") from None
+    what = _not_regular(st.st_mode)
+    if what is not None:
+        raise BagError(f"bag {str(path)!r} is {what}, not a regular file; give a bag file or a ROS 2 bag folder")
+    if stat.S_ISREG(st.st_mode) and st.st_size == 0:
+        raise BagError(
+            f"bag {str(path)!r} is empty (0 bytes): the file is truncated or corrupt, or the recording was never "
+            "written"
+        )
+    return st
+
+
 def bag_kind(path: Path) -> str:
     """``"ros1"``, ``"ros2-dir"``, ``"ros2-db3"`` or ``"ros2-mcap"``; BagError for anything else."""
-    if not path.exists():
-        raise BagError(f"bag {str(path)!r} does not exist; give a .bag file, a ROS 2 bag folder or a .db3/.mcap file")
-    if path.is_dir():
+    st = require_bag_file(path)
+    if stat.S_ISDIR(st.st_mode):
         return "ros2-dir"
     suffix = path.suffix.lower()
     if suffix == ".bag":
@@ -88,6 +126,7 @@ def _dir_storage_files(path: Path) -> list[Path]:
     if meta.exists():
         import yaml
 
+        require_bag_file(meta)
         try:
             doc = yaml.safe_load(meta.read_text(encoding="utf-8"))
             info = doc["rosbag2_bagfile_information"]
@@ -146,6 +185,8 @@ class BagReader:
         paths = [self.path]
         if self.kind == "ros2-dir":
             files = _dir_storage_files(self.path)
+            for f in files:
+                require_bag_file(f)
             if not (self.path / "metadata.yaml").exists():
                 if not files:
                     raise BagError(

@@ -7,7 +7,9 @@ Per message, in log-time order:
 - after each message the queue is drained: an entry whose transform ``map <- sensor`` at its stamp is
   known leaves as map-frame :class:`~semantic_map.records.Detection` records; one whose stamp lies before
   the oldest transform kept is dropped (``tf_past``); one still waiting ``tf_wait_s`` after its arrival
-  is dropped (``tf_timeout``); at the end of the bag the rest are dropped (``end_of_bag``) — all counted.
+  is dropped (``tf_timeout``); at the end of the bag the rest are dropped (``end_of_bag``); one of these
+  whose frame has not appeared in the TF is dropped as ``unknown_frame`` instead (counted per frame) —
+  all counted.
 - robot poses ``map <- base_frame`` are sampled every ``pose_period_s`` of stamp time as soon as TF
   covers them.
 Detections and poses that become ready together leave in stamp order, so a map sees the path and the
@@ -44,6 +46,7 @@ __all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_optio
 log = logging.getLogger("semantic_map.ros")
 
 TF_TYPES = (TF_MESSAGE, TF_MESSAGE_ROS1_OLD)
+MAX_DURATION_S = 1e6  # no duration option may exceed this (about 11.6 days; nanoseconds stay far inside int64)
 
 
 @dataclass(frozen=True)
@@ -77,8 +80,10 @@ class ReplayOptions:
     def __post_init__(self) -> None:
         for name in ("tf_wait_s", "tf_cache_s", "pose_period_s", "frame_probe_s"):
             v = float(getattr(self, name))
-            if not (math.isfinite(v) and v > 0):
-                raise InputError(f"{name} must be a positive number of seconds, got {getattr(self, name)!r}")
+            if not (math.isfinite(v) and 0 < v <= MAX_DURATION_S):
+                raise InputError(
+                    f"{name} must be a positive number of seconds up to {MAX_DURATION_S:g}, got {getattr(self, name)!r}"
+                )
             object.__setattr__(self, name, v)
         ms = float(self.min_score)
         if not (0.0 <= ms <= 1.0):
@@ -248,6 +253,16 @@ class _Stream:
                 continue
             out.append((entry.stamp_ns, 1, Detection(label, (q[0], q[1], q[2]), score, stamp)))
 
+    def _drop_waiting(self, entry: _Pending, reason: DropReason) -> None:
+        """Drop an entry that waited in vain: as ``unknown_frame`` (counted per frame) when its frame has not
+        appeared in the TF so far, else for ``reason``."""
+        n = len(entry.items)
+        if entry.frame != self.map_frame and entry.frame not in self.tf.frames:
+            self.stats.dropped[DropReason.UNKNOWN_FRAME] += n
+            self.stats.unknown_frames[entry.frame] += n
+        else:
+            self.stats.dropped[reason] += n
+
     def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]], tf_changed: bool = True) -> None:
         """Release or drop queued detections; ``now_ns`` None means the bag has ended. Without new TF
         (``tf_changed`` False) only the newest entries are looked up; the others only face their deadline."""
@@ -257,7 +272,7 @@ class _Stream:
         for entry in self.pending:
             if not tf_changed and entry.looked_up:
                 if now_ns is not None and now_ns > entry.deadline_ns:
-                    self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                    self._drop_waiting(entry, DropReason.TF_TIMEOUT)
                 else:
                     keep.append(entry)
                 continue
@@ -269,9 +284,9 @@ class _Stream:
             if res.status is TfStatus.PAST:
                 self.stats.dropped[DropReason.TF_PAST] += len(entry.items)
             elif now_ns is None:
-                self.stats.dropped[DropReason.END_OF_BAG] += len(entry.items)
+                self._drop_waiting(entry, DropReason.END_OF_BAG)
             elif now_ns > entry.deadline_ns:
-                self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                self._drop_waiting(entry, DropReason.TF_TIMEOUT)
                 log.debug("dropping %d detections at %d: %s", len(entry.items), entry.stamp_ns, res.detail)
             else:
                 keep.append(entry)

@@ -21,6 +21,7 @@ class DropReason(StrEnum):
     TF_TIMEOUT = "tf_timeout"  # no transform to the map frame within tf_wait_s of its arrival
     TF_PAST = "tf_past"  # stamp before the oldest transform kept (before the first one, or pruned)
     END_OF_BAG = "end_of_bag"  # still waiting for its transform when the bag ended
+    UNKNOWN_FRAME = "unknown_frame"  # its frame never appeared in the bag's TF (timed out or left at the end)
     UNKNOWN_LABEL = "unknown_label"  # the map rejected the label (not in its vocabulary)
 
 
@@ -40,6 +41,7 @@ class ReplayStats:
     poses: int = 0
     dropped: Counter[DropReason] = field(default_factory=Counter)
     unmapped_classes: Counter[str] = field(default_factory=Counter)
+    unknown_frames: Counter[str] = field(default_factory=Counter)  # frame -> detections dropped as unknown_frame
     undecodable: Counter[str] = field(default_factory=Counter)
     detections_topic: str = ""
     map_frame: str = ""
@@ -66,6 +68,7 @@ class ReplayStats:
             "poses": self.poses,
             "dropped": {r.value: n for r, n in sorted(self.dropped.items(), key=lambda kv: kv[0].value)},
             "unmapped_classes": dict(sorted(self.unmapped_classes.items())),
+            "unknown_frames": dict(sorted(self.unknown_frames.items())),
             "undecodable": dict(sorted(self.undecodable.items())),
             "detections_topic": self.detections_topic,
             "map_frame": self.map_frame,
@@ -91,9 +94,10 @@ def format_summary(stats: ReplayStats, max_classes: int = 5) -> str:
         reasons = []
         for reason, n in sorted(stats.dropped.items(), key=lambda kv: (-kv[1], kv[0].value)):
             text = f"{reason.value} {n}"
-            if reason is DropReason.UNMAPPED and stats.unmapped_classes:
-                top = stats.unmapped_classes.most_common(max_classes)
-                more = len(stats.unmapped_classes) - len(top)
+            named = {DropReason.UNMAPPED: stats.unmapped_classes, DropReason.UNKNOWN_FRAME: stats.unknown_frames}
+            if named.get(reason):
+                top = named[reason].most_common(max_classes)
+                more = len(named[reason]) - len(top)
                 text += " [" + ", ".join(f"{c}: {k}" for c, k in top) + (f", +{more} more" if more > 0 else "") + "]"
             reasons.append(text)
         parts.append(f"{stats.dropped_total} dropped (" + "; ".join(reasons) + ")")

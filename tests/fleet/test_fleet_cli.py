@@ -91,7 +91,7 @@ def test_bad_scheduler_address_is_bad_input(address: str, why: str, tmp_path: Pa
     (["--workers", "0"], "argument --workers: invalid value 0: expected a positive integer"),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:8786"], "not allowed with argument"),
     (["--retries", "-1"], "argument --retries: invalid value -1"),
-    (["--min-score", "1.5"], "min_score must lie in [0, 1]"),
+    (["--min-score", "1.5"], "argument --min-score: invalid value '1.5': expected a number in [0, 1]"),
     (["--models", "no_such_models.json"], "no_such_models.json"),
     (["--label-map", "no_such_map.yaml"], "no_such_map.yaml"),
 ])  # fmt: skip

@@ -80,7 +80,7 @@ def test_bad_files(tmp_path):
         load_label_map(tmp_path / "missing.yaml")
     p = tmp_path / "x.json"
     p.write_text("{not json")
-    with pytest.raises(DataFormatError, match="not valid json"):
+    with pytest.raises(DataFormatError, match=r"(?i)not valid json"):
         load_label_map(p)
     p.write_text(json.dumps({"format": "other/1", "map": {}}))
     with pytest.raises(DataFormatError, match="format"):
@@ -94,3 +94,64 @@ def test_normalise_key():
     assert normalise_key(7) == normalise_key("007") == normalise_key(7.0) == "7"
     assert normalise_key(" Wine-Glass ") == "wine_glass"
     assert isinstance(load_label_map(LabelMap({"a": "desk"})), LabelMap)
+
+
+# ---------------------------------------------------------------- malformed label-map files are refused with the field
+def test_passthrough_must_be_a_boolean(tmp_path):
+    p = tmp_path / "m.yaml"
+    p.write_text('format: semantic_map.label_map/1\npassthrough: "false"\nmap: {7: desk}\n')
+    with pytest.raises(DataFormatError, match=r"field 'passthrough': expected true or false, got 'false'"):
+        load_label_map(p)
+    p.write_text("format: semantic_map.label_map/1\npassthrough: false\nmap: {7: desk}\n")
+    assert load_label_map(p).passthrough is False
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "needle"),
+    [
+        ("m.yaml", "7: desk\n8: chair\n7: monitor\n",
+         r"field '7': appears twice in one mapping \(line 3, first at line 1\)"),
+        ("m.yaml", "format: semantic_map.label_map/1\nmap:\n  cup: mug\n  cup: drinking_glass\n",
+         r"field 'cup': appears twice in one mapping \(line 4, first at line 3\)"),
+        ("m.json", '{"7": "desk", "7": "chair"}', r"field '7': appears twice"),
+    ],
+)  # fmt: skip
+def test_duplicate_keys_are_refused(tmp_path, name, text, needle):
+    p = tmp_path / name
+    p.write_text(text)
+    with pytest.raises(DataFormatError, match=needle):
+        load_label_map(p)
+
+
+def test_a_label_map_that_is_not_utf8_is_a_format_error(tmp_path):
+    p = tmp_path / "m.yaml"
+    p.write_bytes(b"7: d\xe9sk\n")
+    with pytest.raises(DataFormatError, match=r"not UTF-8 text"):
+        load_label_map(p)
+
+
+def test_a_fifo_is_no_label_map(tmp_path):
+    import os
+
+    p = tmp_path / "m.yaml"
+    os.mkfifo(p)
+    with pytest.raises(DataFormatError, match=r"not a regular file"):
+        load_label_map(p)  # must not block
+
+
+def test_an_oversized_label_map_is_refused(tmp_path, monkeypatch):
+    import semantic_map.ros.label_map as lm
+
+    monkeypatch.setattr(lm, "MAX_LABEL_MAP_BYTES", 10)
+    p = tmp_path / "m.yaml"
+    p.write_text("7: desk\n8: chair\n")
+    with pytest.raises(DataFormatError, match=r"is 17 bytes, more than the 10 a label map may have"):
+        load_label_map(p)
+
+
+def test_a_yaml_syntax_error_is_one_line(tmp_path):
+    p = tmp_path / "m.yaml"
+    p.write_text("7: desk\n  8: [chair\n")
+    with pytest.raises(DataFormatError, match=r"m.yaml: field '<document>': not valid YAML: line 2 column \d+: ") as e:
+        load_label_map(p)
+    assert "\n" not in str(e.value)

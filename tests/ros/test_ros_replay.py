@@ -110,6 +110,9 @@ def test_unmapped_low_and_bad_scores_empty_arrays(tmp_path):
 def test_missing_chain_times_out_and_the_end_of_bag_is_counted(tmp_path):
     msgs = [("/tf", TF_MESSAGE, T0_NS + k * 10**8, lambda s, k=k: tf_msg(s, "map", "base_link", T0_NS + k * 10**8))
             for k in range(30)]  # fmt: skip
+    # the camera is in the TF, but under a root that never connects to the map (an unknown frame is
+    # counted as unknown_frame: tests/ros/test_ros_bad_input.py)
+    msgs.append(("/tf_static", TF_MESSAGE, T0_NS - 5, lambda s: tf_msg(s, "rig", "camera", T0_NS)))
     for k in range(20):
         t = T0_NS + k * 10**8
         msgs.append(("/detections", DETECTION3D_ARRAY, t + 7, lambda s, t=t: det_array(s, t, "camera", DESK)))
