@@ -22,9 +22,10 @@ after the bag (<name>_map.json, <name>_markers.mcap, <name>_map.png); with any o
 def add_replay_options(p: argparse.ArgumentParser) -> None:
     """The options of how a bag is read into a map, shared by ``replay`` and ``replay-batch``."""
     p.add_argument("--detections", metavar="TOPIC", help="the Detection3DArray topic (default: found by type)")
-    p.add_argument("--label-map", metavar="FILE", default="coco80",
-                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default; COCO category ids), "
-                        "coco80-index (0..79 ids), vocabulary (the vocabulary's own names and ids)")  # fmt: skip
+    p.add_argument("--label-map", metavar="FILE",
+                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (COCO category ids), "
+                        "coco80-index (0..79 ids), vocabulary (the vocabulary's own names and ids); default: the "
+                        "map the bag's vision_msgs/VisionInfo names, else coco80")  # fmt: skip
     p.add_argument("--min-score", type=bounded_float(0.0, 1.0), default=0.0, metavar="S",
                    help="drop detections scoring below S (0..1)")  # fmt: skip
     p.add_argument("--map-frame", default="map", help="the map frame (default map; falls back to odom if absent)")

@@ -3,11 +3,14 @@
 Topics: ``/tf_static`` (latched; ``base_link -> camera_link -> camera_optical_frame``), ``/tf``
 (``odom -> base_link`` at ``tf_hz``, ``map -> odom`` at ``map_odom_hz``), ``/detections``
 (``vision_msgs/Detection3DArray`` in ``camera_optical_frame`` at ``detection_hz``, one array per frame,
-empty when nothing is seen), and optionally ``/camera/depth/points`` (``sensor_msgs/PointCloud2``).
+empty when nothing is seen), ``/detections/vision_info`` (``vision_msgs/VisionInfo``, latched, once) and
+optionally ``/camera/depth/points`` (``sensor_msgs/PointCloud2``).
 Class ids: ROS 2 bags carry the vocabulary names (``hypothesis.class_id``), ROS 1 bags the integer ids of
-the shipped ``vocabulary`` label map (Noetic's ``int64 id``); clutter uses class ``person`` / id 999,
-which that map leaves unmapped. Stamps are the simulated times; log (receive) times add a latency and
-never coincide across messages, so every reader sees one order.
+the shipped ``vocabulary`` label map (Noetic's ``int64 id``); the VisionInfo's ``database_location``
+(``semantic_map/label_maps/vocabulary``) names that map, so a replay with the default label map reads the
+ids right in every form. Clutter uses class ``person`` / id 999, which that map leaves unmapped. Stamps
+are the simulated times; log (receive) times add a latency and never coincide across messages, so every
+reader sees one order.
 """
 
 from __future__ import annotations
@@ -22,14 +25,16 @@ from typing import Any
 
 import numpy as np
 
-from .msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE
+from .label_map import VISION_INFO_PREFIX
+from .msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
 from .synth import CameraModel, Scene, WalkParams, camera_transform, odom_drift, scene_targets, see, walk_trajectory
 from .tf_buffer import RigidTransform
 from .writer import BagWriter, make_header, make_message
 
-__all__ = ["CLUTTER_CLASS", "WalkRecord", "vocabulary_ids", "write_walk_bag"]
+__all__ = ["CLUTTER_CLASS", "VISION_INFO_TOPIC", "WalkRecord", "vocabulary_ids", "write_walk_bag"]
 
 CLUTTER_CLASS = ("person", 999)
+VISION_INFO_TOPIC = "/detections/vision_info"
 
 
 def vocabulary_ids() -> dict[str, int]:
@@ -125,11 +130,16 @@ def write_walk_bag(
         c_static = w.add_topic("/tf_static", TF_MESSAGE, latched=True)
         c_tf = w.add_topic("/tf", TF_MESSAGE)
         c_det = w.add_topic("/detections", DETECTION3D_ARRAY)
+        c_info = w.add_topic(VISION_INFO_TOPIC, VISION_INFO, latched=True)
         c_pc = w.add_topic("/camera/depth/points", POINTCLOUD2) if params.pointcloud_hz > 0 else None
         static = [_transform_msg(st, "base_link", "camera_link", start_ns, T_base_link),
                   _transform_msg(st, "camera_link", "camera_optical_frame", start_ns, T_link_opt)]  # fmt: skip
         w.write(c_static, start_ns - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
-        n_msgs += 1
+        info = make_message(st, VISION_INFO, header=make_header(st, start_ns, "camera_optical_frame"),
+                            method="semantic_map.ros.synth walk", database_location=VISION_INFO_PREFIX + "vocabulary",
+                            database_version=1)  # fmt: skip
+        w.write(c_info, start_ns - 500_000, info)
+        n_msgs += 2
         for log_ns, kind, stamp in events:
             t = (stamp - start_ns) / 1e9
             x, y, yaw = traj.at(t)

@@ -36,9 +36,12 @@ __all__ = [
     "LABEL_MAP_FORMAT",
     "MAX_LABEL_MAP_BYTES",
     "SHIPPED_LABEL_MAPS",
+    "VISION_INFO_PREFIX",
     "LabelMap",
+    "likely_label_map",
     "load_label_map",
     "normalise_key",
+    "shipped_map_of_vision_info",
 ]
 
 LABEL_MAP_FORMAT = "semantic_map.label_map/1"
@@ -47,6 +50,7 @@ SHIPPED_LABEL_MAPS = {"coco80": ("coco80.json", "id"), "coco80-index": ("coco80.
                       "vocabulary": ("vocabulary.json", "id")}  # fmt: skip
 
 MAX_LABEL_MAP_BYTES = 16 << 20  # a map of every class of the largest detectors is a few hundred kB
+VISION_INFO_PREFIX = "semantic_map/label_maps/"  # VisionInfo.database_location of a shipped map: prefix + name
 _INT_RE = re.compile(r"^[+-]?\d+$")
 
 
@@ -144,6 +148,13 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
     return LabelMap(entries, source, passthrough)
 
 
+@cache
+def _shipped(name: str) -> LabelMap:
+    fname, id_field = SHIPPED_LABEL_MAPS[name]
+    text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
+    return _from_doc(json.loads(text), name, id_field)
+
+
 def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
     """A shipped map by name (``coco80`` default, ``coco80-index``, ``vocabulary``) or a YAML/JSON file."""
     if isinstance(spec, LabelMap):
@@ -151,9 +162,7 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
     if spec is None:
         spec = "coco80"
     if isinstance(spec, str) and spec in SHIPPED_LABEL_MAPS:
-        fname, id_field = SHIPPED_LABEL_MAPS[spec]
-        text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
-        return _from_doc(json.loads(text), spec, id_field)
+        return _shipped(spec)
     path = Path(spec)
     if not path.exists():
         raise DataFormatError(
@@ -208,3 +217,26 @@ def _unique_key_loader() -> type:
             return super().construct_mapping(node, deep)
 
     return UniqueKeyLoader
+
+
+def shipped_map_of_vision_info(database_location: str) -> str | None:
+    """The shipped label map a ``vision_msgs/VisionInfo.database_location`` names
+    (``semantic_map/label_maps/<name>``), else None."""
+    text = database_location.strip()
+    if text.startswith(VISION_INFO_PREFIX) and text[len(VISION_INFO_PREFIX) :] in SHIPPED_LABEL_MAPS:
+        return text[len(VISION_INFO_PREFIX) :]
+    return None
+
+
+def likely_label_map(class_counts: Mapping[str, int], exclude: str = "") -> tuple[str, int] | None:
+    """The shipped map (other than ``exclude``) that maps most of the detections counted per class id, and
+    how many it maps; None when none maps any."""
+    best: tuple[str, int] | None = None
+    for name in SHIPPED_LABEL_MAPS:
+        if name == exclude:
+            continue
+        m = load_label_map(name)
+        n = sum(k for cid, k in class_counts.items() if m.resolve(cid) is not None)
+        if n > 0 and (best is None or n > best[1]):
+            best = (name, n)
+    return best

@@ -22,6 +22,7 @@ __all__ = [
     "POINTCLOUD2",
     "TF_MESSAGE",
     "TF_MESSAGE_ROS1_OLD",
+    "VISION_INFO",
     "RosVersion",
     "dependencies",
     "shipped_definitions",
@@ -35,6 +36,7 @@ TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 TF_MESSAGE_ROS1_OLD = "tf/msg/tfMessage"  # the ROS 1 tf (not tf2) type, same layout
 MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
 POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
+VISION_INFO = "vision_msgs/msg/VisionInfo"  # a detector's metadata; database_location can name the label map
 
 
 def _msg_root(ros_version: RosVersion) -> Traversable:

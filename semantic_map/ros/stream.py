@@ -26,6 +26,7 @@ import contextlib
 import logging
 import math
 import struct
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -35,8 +36,8 @@ from ..errors import BagError, InputError
 from ..progress import Progress
 from ..records import Detection
 from .detections import PositionSource, SensorDetection, detections_from_array
-from .label_map import LabelMap, load_label_map
-from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD
+from .label_map import LabelMap, likely_label_map, load_label_map, shipped_map_of_vision_info
+from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, VISION_INFO
 from .reader import BagReader
 from .summary import DropReason, ReplayStats
 from .tf_buffer import TfBuffer, TfStatus, Transform, normalise_frame, transforms_of
@@ -46,6 +47,7 @@ __all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_optio
 log = logging.getLogger("semantic_map.ros")
 
 TF_TYPES = (TF_MESSAGE, TF_MESSAGE_ROS1_OLD)
+UNMAPPED_WARNING_SHARE = 0.5  # warn when more than this share of the labelled detections is unmapped
 MAX_DURATION_S = 1e6  # no duration option may exceed this (about 11.6 days; nanoseconds stay far inside int64)
 
 
@@ -55,7 +57,8 @@ class ReplayOptions:
 
     detections_topic: the Detection3DArray topic; None finds it by type (the one with most messages).
     label_map: class ids -> vocabulary types: a LabelMap, a shipped name (``coco80``, ``coco80-index``,
-      ``vocabulary``) or a YAML/JSON file; None is ``coco80``.
+      ``vocabulary``) or a YAML/JSON file; None: the shipped map a ``vision_msgs/VisionInfo`` message of the
+      bag names (``database_location: semantic_map/label_maps/<name>``), else ``coco80``.
     min_score: detections whose best hypothesis scores below this are dropped (``low_score``).
     map_frame: the frame of the map; ``map`` falls back to ``odom`` (warning) when the bag has no ``map``.
     base_frame: the robot frame whose origin makes the trajectory.
@@ -179,13 +182,30 @@ def _choose_map_frame(wanted: str, frames: set[str], has_tf: bool) -> str:
     )
 
 
+def _choose_label_map(bag: BagReader, spec: LabelMap | str | Path | None, info_topics: list[str]) -> LabelMap:
+    """``spec`` when given; else the shipped map a ``vision_msgs/VisionInfo`` of the bag names in its
+    ``database_location`` (``semantic_map/label_maps/<name>``); else ``coco80``."""
+    if spec is not None:
+        return load_label_map(spec)
+    for m in bag.messages(info_topics):
+        name = shipped_map_of_vision_info(str(getattr(m.msg, "database_location", "")))
+        if name is not None:
+            log.info("label map %r, as the bag's %s names it", name, m.topic)
+            return load_label_map(name)
+        break
+    return load_label_map(None)
+
+
 class _Stream:
     def __init__(self, bag: BagReader, opts: ReplayOptions, stats: ReplayStats) -> None:
         self.bag = bag
         self.opts = opts
         self.stats = stats
-        self.labels = load_label_map(opts.label_map)
+        self.info_topics = [t.name for t in bag.topics if t.msgtype == VISION_INFO]
+        self.labels = _choose_label_map(bag, opts.label_map, self.info_topics)
+        stats.label_map = self.labels.source
         self._label_cache: dict[str, str | None] = {}
+        self._class_counts: Counter[str] = Counter()  # detections per class id that reached the label map
         self.det_topic = _find_detection_topic(bag, opts.detections_topic)
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
@@ -226,6 +246,7 @@ class _Stream:
                 st.dropped[DropReason.LOW_SCORE] += 1
                 continue
             cid = d.class_id
+            self._class_counts[cid] += 1
             if cid in self._label_cache:
                 label = self._label_cache[cid]
             else:
@@ -333,18 +354,35 @@ class _Stream:
             return None
         return detections_from_array(msg, self.opts.position_source) if is_det else transforms_of(msg)
 
+    def _warn_if_mostly_unmapped(self) -> None:
+        """One warning when more than UNMAPPED_WARNING_SHARE of the labelled detections were unmapped, naming
+        the shipped label map that maps most of them (the usual cause: the wrong map for the detector)."""
+        unmapped = self.stats.dropped[DropReason.UNMAPPED]
+        labelled = sum(self._class_counts.values())
+        if labelled == 0 or unmapped <= UNMAPPED_WARNING_SHARE * labelled:
+            return
+        likely = likely_label_map(self._class_counts, exclude=self.labels.source)
+        if likely is not None and likely[1] > labelled - unmapped:
+            hint = f"the shipped map {likely[0]!r} maps {likely[1]}: replay with --label-map {likely[0]}"
+        else:
+            hint = "no shipped map fits them better: give the detector's own label map (--label-map FILE)"
+        log.warning(
+            "%d of %d detections (%.0f %%) have class ids the label map %r does not map; %s",
+            unmapped, labelled, 100.0 * unmapped / labelled, self.labels.source, hint,
+        )  # fmt: skip
+
     # ------------------------------------------------------------------ the loop
     def events(self, progress: bool) -> Iterator[Detection | Pose]:
-        topics = {self.det_topic, *self.tf_topics}
+        topics = {self.det_topic, *self.tf_topics, *self.info_topics}  # VisionInfo: read (counted), not used
         total = self.bag.count(topics)
         out: list[tuple[int, int, Any]] = []
         with Progress(total, "replay", unit="msg", enabled=progress) as bar:
             pending_updates = 0
-            det_topic, static_topics = self.det_topic, self.static_topics
+            det_topic, static_topics, tf_set = self.det_topic, self.static_topics, set(self.tf_topics)
             for conn, log_ns, raw in self.bag.raw_messages(topics):
                 self.stats.messages_read += 1
                 is_det = conn.topic == det_topic
-                decoded = self._decode(conn, raw, is_det)
+                decoded = self._decode(conn, raw, is_det) if is_det or conn.topic in tf_set else None
                 if decoded is not None:
                     if is_det:
                         self._queue(decoded, log_ns)
@@ -367,6 +405,7 @@ class _Stream:
             for item in out:
                 yield item[2]
         self.stats.undecodable.update(self.bag.undecodable)
+        self._warn_if_mostly_unmapped()
         if self.stats.poses == 0 and self.tf_topics:
             log.warning("no robot trajectory: frame %r never connected to %r", self.base_frame, self.map_frame)
 

@@ -45,6 +45,7 @@ class ReplayStats:
     undecodable: Counter[str] = field(default_factory=Counter)
     detections_topic: str = ""
     map_frame: str = ""
+    label_map: str = ""  # the label map used (a shipped name or a file)
     objects: int = 0
     groups: int = 0
     places: int = 0
@@ -72,6 +73,7 @@ class ReplayStats:
             "undecodable": dict(sorted(self.undecodable.items())),
             "detections_topic": self.detections_topic,
             "map_frame": self.map_frame,
+            "label_map": self.label_map,
         }
 
 

@@ -142,3 +142,25 @@ def test_sigterm_during_replay_leaves_no_temporary_files(bag, tmp_path):
     assert proc.returncode == 143, err
     assert "Traceback" not in err and "error: terminated" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # the temporary folder is gone, nothing half-written
+
+
+def test_mostly_unmapped_detections_warn_once_and_name_the_likely_map(tmp_path, caplog):
+    # vocabulary ids (0 desk, 1 office_chair, ...) read with the COCO map: 0 is no COCO id, 1 is a person
+    path = simple_bag(tmp_path / "ids.mcap", frames=10, labels=("0", "1", "2"))
+    stats = ReplayStats()
+    with caplog.at_level("WARNING", logger="semantic_map.ros"):
+        replay(path, stats=stats, label_map="coco80")
+    warnings = [r.getMessage() for r in caplog.records if "does not map" in r.getMessage()]
+    assert warnings == ["33 of 33 detections (100 %) have class ids the label map 'coco80' does not map; the shipped "
+                        "map 'vocabulary' maps 33: replay with --label-map vocabulary"]  # fmt: skip
+    caplog.clear()
+    with caplog.at_level("WARNING", logger="semantic_map.ros"):
+        replay(path, stats=ReplayStats(), label_map="vocabulary")
+    assert not [r for r in caplog.records if "does not map" in r.getMessage()]
+
+
+def test_a_bag_without_vision_info_uses_coco80(tmp_path):
+    path = simple_bag(tmp_path / "plain.mcap", frames=3, labels=("bottle",))
+    stats = ReplayStats()
+    replay(path, stats=stats)
+    assert stats.label_map == "coco80" and stats.detections_used == 4

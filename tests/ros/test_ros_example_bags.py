@@ -70,3 +70,12 @@ def test_rooms_are_typed_and_objects_counted():
     for place_index, place in enumerate(doc["places"]):
         members = [objs[i] for gid in place["groups"] for i in by_group[gid]["objects"]]
         assert members and all(room(o) == place_index for o in members)
+
+
+@pytest.mark.parametrize("name", FORMS)
+def test_every_form_replays_right_with_the_default_label_map(name):
+    st = ReplayStats()
+    smap = replay(BAGS / name, models=models(), stats=st)  # no label_map: the bag's VisionInfo names it
+    assert st.label_map == "vocabulary"
+    assert [p.type for p in smap.places] == ["office", "kitchen"]
+    assert json.dumps(map_document(smap), sort_keys=True) == replayed(BAGS / name)[0]

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 99741000002
-    message_count: 6984
+    message_count: 6985
     path: office_kitchen_sqlite3.db3
     starting_time:
       nanoseconds_since_epoch: 1699999999999000000
-  message_count: 6984
+  message_count: 6985
   relative_file_paths:
   - office_kitchen_sqlite3.db3
   ros_distro: rosbags
@@ -58,4 +58,27 @@ rosbag2_bagfile_information:
       type: vision_msgs/msg/Detection3DArray
       type_description_hash: 
         RIHS01_793f5eab9595ac1c0da07873cc859db42eae51f0ee76056db8562515d830e018
+  - message_count: 1
+    topic_metadata:
+      name: /detections/vision_info
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
+      serialization_format: cdr
+      type: vision_msgs/msg/VisionInfo
+      type_description_hash: 
+        RIHS01_95d3116a17484ad91c9a2686e1d54890bbfc3ff6c6a2de137738c4950d45d284
   version: 9
