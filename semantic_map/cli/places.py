@@ -9,6 +9,7 @@ from typing import Any
 
 from ..concepts import ConstraintPositives, OccurrenceMode
 from ..errors import InputError
+from .paths import check_outputs
 
 DEFAULT_DATA = Path("datasets/places")
 
@@ -79,6 +80,7 @@ def _train(args: argparse.Namespace) -> int:
     from ..atomic import check_output
     from ..concepts import train_model_set
 
+    check_outputs([("--data", args.data)], [("--out", args.out)])
     check_output(args.out, "--out")
     places = _with_truth_groups(_load(args.data), args.data)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
@@ -97,6 +99,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     from ..concepts import load_model_set, train_model_set
     from ..evaluation import evaluate_places, format_tables
 
+    check_outputs([("--data", args.data), ("--models", args.models)], [("--json", args.json),
+                                                                        ("--figures", args.figures)])  # fmt: skip
     if args.json is not None:
         check_output(args.json, "--json")
     if args.figures is not None:

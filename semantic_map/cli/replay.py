@@ -8,9 +8,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from ..ros.stream import MAX_DURATION_S
+from .argtypes import bounded_float
 from .export import add_graph_options, add_rerun_option, graph_outputs, live_logger
 
-__all__ = ["add_replay_options", "register", "replay_kwargs", "run_replay"]
+__all__ = ["add_replay_options", "register", "replay_inputs", "replay_kwargs", "run_replay"]
 
 _DESCRIPTION = """\
 Replay a ROS 1 .bag, a ROS 2 bag folder (sqlite3 or mcap) or a bare .db3/.mcap file into a semantic map.
@@ -22,13 +24,16 @@ after the bag (<name>_map.json, <name>_markers.mcap, <name>_map.png); with any o
 def add_replay_options(p: argparse.ArgumentParser) -> None:
     """The options of how a bag is read into a map, shared by ``replay`` and ``replay-batch``."""
     p.add_argument("--detections", metavar="TOPIC", help="the Detection3DArray topic (default: found by type)")
-    p.add_argument("--label-map", metavar="FILE", default="coco80",
-                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (default; COCO category ids), "
-                        "coco80-index (0..79 ids), vocabulary (the vocabulary's own names and ids)")  # fmt: skip
-    p.add_argument("--min-score", type=float, default=0.0, metavar="S", help="drop detections scoring below S")
+    p.add_argument("--label-map", metavar="FILE",
+                   help="class ids -> vocabulary types: a YAML/JSON file, or coco80 (COCO category ids), "
+                        "coco80-index (0..79 ids), vocabulary (the vocabulary's own names and ids); default: the "
+                        "map the bag's vision_msgs/VisionInfo names, else coco80")  # fmt: skip
+    p.add_argument("--min-score", type=bounded_float(0.0, 1.0), default=0.0, metavar="S",
+                   help="drop detections scoring below S (0..1)")  # fmt: skip
     p.add_argument("--map-frame", default="map", help="the map frame (default map; falls back to odom if absent)")
     p.add_argument("--base-frame", default="base_link", help="the robot frame of the trajectory")
-    p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
+    p.add_argument("--tf-wait", type=bounded_float(0.0, MAX_DURATION_S, low_open=True, unit="seconds"), default=0.5,
+                   metavar="SECONDS",
                    help="how long a detection may wait for its transform (bag time; default 0.5)")
     p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
 
@@ -40,6 +45,14 @@ def replay_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "min_score": args.min_score, "map_frame": args.map_frame, "base_frame": args.base_frame,
         "tf_wait_s": args.tf_wait,
     }  # fmt: skip
+
+
+def replay_inputs(args: argparse.Namespace, bags: list[Path]) -> list[tuple[str, Path | None]]:
+    """The files a replay reads (for :func:`semantic_map.cli.paths.check_outputs`): the bags, the label map
+    and model files."""
+    label_map = Path(args.label_map) if args.label_map and Path(args.label_map).exists() else None
+    return [*(("the input bag", b) for b in bags), ("--label-map", label_map),
+            ("--models", Path(args.models) if args.models else None)]  # fmt: skip
 
 
 def register(top: Any, groups: dict[str, Any]) -> None:
@@ -61,6 +74,7 @@ def run_replay(args: argparse.Namespace) -> int:
     from ..ros import ReplayStats, format_summary, replay
     from ..ros.outputs import ReplayOutputs, default_outputs, write_replay_outputs
     from ..ros.reader import bag_kind
+    from .paths import check_outputs
 
     bag = Path(args.bag)
     bag_kind(bag)  # a clear error before anything else
@@ -68,6 +82,8 @@ def run_replay(args: argparse.Namespace) -> int:
     outputs = ReplayOutputs(*(Path(x) if x else None for x in outs)) if any(outs) else default_outputs(bag)
     graph, graph_format = graph_outputs(args)
     outputs = replace(outputs, graph=graph, graph_format=graph_format)
+    check_outputs(replay_inputs(args, [bag]), [("--out", outputs.map_json), ("--markers", outputs.markers),
+                                               ("--png", outputs.png), ("--graph", outputs.graph)])  # fmt: skip
     for path in outputs.paths():  # a folder that cannot be made fails now, not after the replay
         path.parent.mkdir(parents=True, exist_ok=True)
     stats = ReplayStats()

@@ -21,22 +21,37 @@ import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cache
 from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 from ..errors import DataFormatError
+from ..jsonio import loads, read_text_file
 from ..vocabulary import load_places_vocabulary, nearest
 from ..yaml_errors import yaml_error_source, yaml_problem
 
-__all__ = ["DOOR_LABEL", "LABEL_MAP_FORMAT", "SHIPPED_LABEL_MAPS", "LabelMap", "load_label_map", "normalise_key"]
+__all__ = [
+    "DOOR_LABEL",
+    "LABEL_MAP_FORMAT",
+    "MAX_LABEL_MAP_BYTES",
+    "SHIPPED_LABEL_MAPS",
+    "VISION_INFO_PREFIX",
+    "LabelMap",
+    "likely_label_map",
+    "load_label_map",
+    "normalise_key",
+    "shipped_map_of_vision_info",
+]
 
 LABEL_MAP_FORMAT = "semantic_map.label_map/1"
 DOOR_LABEL = "door"
 SHIPPED_LABEL_MAPS = {"coco80": ("coco80.json", "id"), "coco80-index": ("coco80.json", "index"),
                       "vocabulary": ("vocabulary.json", "id")}  # fmt: skip
 
+MAX_LABEL_MAP_BYTES = 16 << 20  # a map of every class of the largest detectors is a few hundred kB
+VISION_INFO_PREFIX = "semantic_map/label_maps/"  # VisionInfo.database_location of a shipped map: prefix + name
 _INT_RE = re.compile(r"^[+-]?\d+$")
 
 
@@ -102,7 +117,9 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
     if "format" in doc:
         if doc["format"] != LABEL_MAP_FORMAT:
             raise DataFormatError(source, "format", f"expected {LABEL_MAP_FORMAT!r}, got {doc['format']!r}")
-        passthrough = bool(doc.get("passthrough", True))
+        passthrough = doc.get("passthrough", True)
+        if not isinstance(passthrough, bool):
+            raise DataFormatError(source, "passthrough", f"expected true or false, got {passthrough!r}")
         if "classes" in doc:
             field = id_field or str(doc.get("id_field", "id"))
             classes = doc["classes"]
@@ -132,6 +149,13 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
     return LabelMap(entries, source, passthrough)
 
 
+@cache
+def _shipped(name: str) -> LabelMap:
+    fname, id_field = SHIPPED_LABEL_MAPS[name]
+    text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
+    return _from_doc(json.loads(text), name, id_field)
+
+
 def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
     """A shipped map by name (``coco80`` default, ``coco80-index``, ``vocabulary``) or a YAML/JSON file."""
     if isinstance(spec, LabelMap):
@@ -139,25 +163,78 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
     if spec is None:
         spec = "coco80"
     if isinstance(spec, str) and spec in SHIPPED_LABEL_MAPS:
-        fname, id_field = SHIPPED_LABEL_MAPS[spec]
-        text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
-        return _from_doc(json.loads(text), spec, id_field)
+        return _shipped(spec)
     path = Path(spec)
-    if not path.is_file():
+    if not path.exists():
         raise DataFormatError(
             str(path), "<file>",
             f"no such label map file; give a YAML/JSON file or one of {', '.join(SHIPPED_LABEL_MAPS)}",
         )  # fmt: skip
-    text = path.read_text(encoding="utf-8")
-    try:
-        if path.suffix.lower() in (".yaml", ".yml"):
-            import yaml
-
-            doc = yaml.safe_load(text)
-        else:
-            doc = json.loads(text)
-    except Exception as exc:
-        kind = path.suffix.lstrip(".") or "JSON"
-        raise DataFormatError(yaml_error_source(str(path), exc), "<document>",
-                              f"not valid {kind}: {yaml_problem(exc)}") from None
+    text = read_text_file(path, max_bytes=MAX_LABEL_MAP_BYTES, what="label map")
+    doc = _load_yaml(text, str(path)) if path.suffix.lower() in (".yaml", ".yml") else loads(text, str(path))
     return _from_doc(doc, str(path))
+
+
+def _load_yaml(text: str, source: str) -> Any:
+    """YAML with :class:`_UniqueKeyLoader`; a syntax error is one line naming where."""
+    import yaml
+
+    loader = _unique_key_loader()(text)
+    loader.name = source
+    try:
+        return loader.get_single_data()
+    except DataFormatError:
+        raise
+    except yaml.YAMLError as exc:
+        problem = f"not valid YAML: {yaml_problem(exc)}"
+        raise DataFormatError(yaml_error_source(source, exc), "<document>", problem) from None
+    finally:
+        loader.dispose()
+
+
+@cache
+def _unique_key_loader() -> type:
+    """A ``yaml.SafeLoader`` that refuses a key given twice in one mapping (as place files refuse it)."""
+    import yaml
+
+    class UniqueKeyLoader(yaml.SafeLoader):
+        def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
+            seen: dict[Any, int] = {}
+            for key_node, _value in node.value:
+                key = self.construct_object(key_node, deep=True)
+                line = key_node.start_mark.line + 1
+                try:
+                    first = seen.setdefault(key, line)
+                except TypeError:  # an unhashable key: the base class reports it
+                    continue
+                if first != line:
+                    raise DataFormatError(
+                        self.name, str(key), f"appears twice in one mapping (line {line}, first at line {first}); "
+                        "keep one"
+                    )  # fmt: skip
+            return super().construct_mapping(node, deep)
+
+    return UniqueKeyLoader
+
+
+def shipped_map_of_vision_info(database_location: str) -> str | None:
+    """The shipped label map a ``vision_msgs/VisionInfo.database_location`` names
+    (``semantic_map/label_maps/<name>``), else None."""
+    text = database_location.strip()
+    if text.startswith(VISION_INFO_PREFIX) and text[len(VISION_INFO_PREFIX) :] in SHIPPED_LABEL_MAPS:
+        return text[len(VISION_INFO_PREFIX) :]
+    return None
+
+
+def likely_label_map(class_counts: Mapping[str, int], exclude: str = "") -> tuple[str, int] | None:
+    """The shipped map (other than ``exclude``) that maps most of the detections counted per class id, and
+    how many it maps; None when none maps any."""
+    best: tuple[str, int] | None = None
+    for name in SHIPPED_LABEL_MAPS:
+        if name == exclude:
+            continue
+        m = load_label_map(name)
+        n = sum(k for cid, k in class_counts.items() if m.resolve(cid) is not None)
+        if n > 0 and (best is None or n > best[1]):
+            best = (name, n)
+    return best

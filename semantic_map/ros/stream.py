@@ -7,7 +7,9 @@ Per message, in log-time order:
 - after each message the queue is drained: an entry whose transform ``map <- sensor`` at its stamp is
   known leaves as map-frame :class:`~semantic_map.records.Detection` records; one whose stamp lies before
   the oldest transform kept is dropped (``tf_past``); one still waiting ``tf_wait_s`` after its arrival
-  is dropped (``tf_timeout``); at the end of the bag the rest are dropped (``end_of_bag``) — all counted.
+  is dropped (``tf_timeout``); at the end of the bag the rest are dropped (``end_of_bag``); one of these
+  whose frame has not appeared in the TF is dropped as ``unknown_frame`` instead (counted per frame) —
+  all counted.
 - robot poses ``map <- base_frame`` are sampled every ``pose_period_s`` of stamp time as soon as TF
   covers them.
 Detections and poses that become ready together leave in stamp order, so a map sees the path and the
@@ -27,6 +29,7 @@ import contextlib
 import logging
 import math
 import struct
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -36,8 +39,8 @@ from ..errors import BagError, InputError
 from ..progress import Progress
 from ..records import Box3D, Detection
 from .detections import PositionSource, SensorBox, SensorDetection, detections_from_array
-from .label_map import LabelMap, load_label_map
-from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD
+from .label_map import LabelMap, likely_label_map, load_label_map, shipped_map_of_vision_info
+from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, VISION_INFO
 from .reader import BagReader
 from .summary import DropReason, ReplayStats
 from .tf_buffer import TfBuffer, TfStatus, Transform, normalise_frame, transforms_of
@@ -47,6 +50,8 @@ __all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_optio
 log = logging.getLogger("semantic_map.ros")
 
 TF_TYPES = (TF_MESSAGE, TF_MESSAGE_ROS1_OLD)
+UNMAPPED_WARNING_SHARE = 0.5  # warn when more than this share of the labelled detections is unmapped
+MAX_DURATION_S = 1e6  # no duration option may exceed this (about 11.6 days; nanoseconds stay far inside int64)
 
 
 @dataclass(frozen=True)
@@ -55,7 +60,8 @@ class ReplayOptions:
 
     detections_topic: the Detection3DArray topic; None finds it by type (the one with most messages).
     label_map: class ids -> vocabulary types: a LabelMap, a shipped name (``coco80``, ``coco80-index``,
-      ``vocabulary``) or a YAML/JSON file; None is ``coco80``.
+      ``vocabulary``) or a YAML/JSON file; None: the shipped map a ``vision_msgs/VisionInfo`` message of the
+      bag names (``database_location: semantic_map/label_maps/<name>``), else ``coco80``.
     min_score: detections whose best hypothesis scores below this are dropped (``low_score``).
     map_frame: the frame of the map; ``map`` falls back to ``odom`` (warning) when the bag has no ``map``.
     base_frame: the robot frame whose origin makes the trajectory.
@@ -78,8 +84,10 @@ class ReplayOptions:
     def __post_init__(self) -> None:
         for name in ("tf_wait_s", "tf_cache_s", "pose_period_s"):
             v = float(getattr(self, name))
-            if not (math.isfinite(v) and v > 0):
-                raise InputError(f"{name} must be a positive number of seconds, got {getattr(self, name)!r}")
+            if not (math.isfinite(v) and 0 < v <= MAX_DURATION_S):
+                raise InputError(
+                    f"{name} must be a positive number of seconds up to {MAX_DURATION_S:g}, got {getattr(self, name)!r}"
+                )
             object.__setattr__(self, name, v)
         ms = float(self.min_score)
         if not (0.0 <= ms <= 1.0):
@@ -206,13 +214,30 @@ def _map_quats(transform: Any, items: list[Any]) -> list[tuple[float, float, flo
     return [(a, b, c, d) for a, b, c, d in rot.as_quat().tolist()]
 
 
+def _choose_label_map(bag: BagReader, spec: LabelMap | str | Path | None, info_topics: list[str]) -> LabelMap:
+    """``spec`` when given; else the shipped map a ``vision_msgs/VisionInfo`` of the bag names in its
+    ``database_location`` (``semantic_map/label_maps/<name>``); else ``coco80``."""
+    if spec is not None:
+        return load_label_map(spec)
+    for m in bag.messages(info_topics):
+        name = shipped_map_of_vision_info(str(getattr(m.msg, "database_location", "")))
+        if name is not None:
+            log.info("label map %r, as the bag's %s names it", name, m.topic)
+            return load_label_map(name)
+        break
+    return load_label_map(None)
+
+
 class _Stream:
     def __init__(self, bag: BagReader, opts: ReplayOptions, stats: ReplayStats) -> None:
         self.bag = bag
         self.opts = opts
         self.stats = stats
-        self.labels = load_label_map(opts.label_map)
+        self.info_topics = [t.name for t in bag.topics if t.msgtype == VISION_INFO]
+        self.labels = _choose_label_map(bag, opts.label_map, self.info_topics)
+        stats.label_map = self.labels.source
         self._label_cache: dict[str, str | None] = {}
+        self._class_counts: Counter[str] = Counter()  # detections per class id that reached the label map
         self.det_topic = _find_detection_topic(bag, opts.detections_topic)
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
@@ -253,6 +278,7 @@ class _Stream:
                 st.dropped[DropReason.LOW_SCORE] += 1
                 continue
             cid = d.class_id
+            self._class_counts[cid] += 1
             if cid in self._label_cache:
                 label = self._label_cache[cid]
             else:
@@ -284,6 +310,16 @@ class _Stream:
             mbox = None if box is None or quat is None else Box3D(centre, box[0], quat)
             out.append((entry.stamp_ns, 1, Detection(label, centre, score, stamp, box=mbox)))
 
+    def _drop_waiting(self, entry: _Pending, reason: DropReason) -> None:
+        """Drop an entry that waited in vain: as ``unknown_frame`` (counted per frame) when its frame has not
+        appeared in the TF so far, else for ``reason``."""
+        n = len(entry.items)
+        if entry.frame != self.map_frame and entry.frame not in self.tf.frames:
+            self.stats.dropped[DropReason.UNKNOWN_FRAME] += n
+            self.stats.unknown_frames[entry.frame] += n
+        else:
+            self.stats.dropped[reason] += n
+
     def _drain(self, now_ns: int | None, out: list[tuple[int, int, Any]], tf_changed: bool = True) -> None:
         """Release or drop queued detections; ``now_ns`` None means the bag has ended. Without new TF
         (``tf_changed`` False) only the newest entries are looked up; the others only face their deadline."""
@@ -293,7 +329,7 @@ class _Stream:
         for entry in self.pending:
             if not tf_changed and entry.looked_up:
                 if now_ns is not None and now_ns > entry.deadline_ns:
-                    self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                    self._drop_waiting(entry, DropReason.TF_TIMEOUT)
                 else:
                     keep.append(entry)
                 continue
@@ -305,9 +341,9 @@ class _Stream:
             if res.status is TfStatus.PAST:
                 self.stats.dropped[DropReason.TF_PAST] += len(entry.items)
             elif now_ns is None:
-                self.stats.dropped[DropReason.END_OF_BAG] += len(entry.items)
+                self._drop_waiting(entry, DropReason.END_OF_BAG)
             elif now_ns > entry.deadline_ns:
-                self.stats.dropped[DropReason.TF_TIMEOUT] += len(entry.items)
+                self._drop_waiting(entry, DropReason.TF_TIMEOUT)
                 log.debug("dropping %d detections at %d: %s", len(entry.items), entry.stamp_ns, res.detail)
             else:
                 keep.append(entry)
@@ -354,18 +390,35 @@ class _Stream:
             return None
         return detections_from_array(msg, self.opts.position_source) if is_det else transforms_of(msg)
 
+    def _warn_if_mostly_unmapped(self) -> None:
+        """One warning when more than UNMAPPED_WARNING_SHARE of the labelled detections were unmapped, naming
+        the shipped label map that maps most of them (the usual cause: the wrong map for the detector)."""
+        unmapped = self.stats.dropped[DropReason.UNMAPPED]
+        labelled = sum(self._class_counts.values())
+        if labelled == 0 or unmapped <= UNMAPPED_WARNING_SHARE * labelled:
+            return
+        likely = likely_label_map(self._class_counts, exclude=self.labels.source)
+        if likely is not None and likely[1] > labelled - unmapped:
+            hint = f"the shipped map {likely[0]!r} maps {likely[1]}: replay with --label-map {likely[0]}"
+        else:
+            hint = "no shipped map fits them better: give the detector's own label map (--label-map FILE)"
+        log.warning(
+            "%d of %d detections (%.0f %%) have class ids the label map %r does not map; %s",
+            unmapped, labelled, 100.0 * unmapped / labelled, self.labels.source, hint,
+        )  # fmt: skip
+
     # ------------------------------------------------------------------ the loop
     def events(self, progress: bool) -> Iterator[Detection | Pose]:
-        topics = {self.det_topic, *self.tf_topics}
+        topics = {self.det_topic, *self.tf_topics, *self.info_topics}  # VisionInfo: read (counted), not used
         total = self.bag.count(topics)
         out: list[tuple[int, int, Any]] = []
         with Progress(total, "replay", unit="msg", enabled=progress) as bar:
             pending_updates = 0
-            det_topic, static_topics = self.det_topic, self.static_topics
+            det_topic, static_topics, tf_set = self.det_topic, self.static_topics, set(self.tf_topics)
             for conn, log_ns, raw in self.bag.raw_messages(topics):
                 self.stats.messages_read += 1
                 is_det = conn.topic == det_topic
-                decoded = self._decode(conn, raw, is_det)
+                decoded = self._decode(conn, raw, is_det) if is_det or conn.topic in tf_set else None
                 if decoded is not None:
                     if is_det:
                         self._queue(decoded, log_ns)
@@ -388,6 +441,7 @@ class _Stream:
             for item in out:
                 yield item[2]
         self.stats.undecodable.update(self.bag.undecodable)
+        self._warn_if_mostly_unmapped()
         if self.stats.poses == 0 and self.tf_topics:
             log.warning("no robot trajectory: frame %r never connected to %r", self.base_frame, self.map_frame)
 
