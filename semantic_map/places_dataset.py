@@ -237,23 +237,24 @@ def _object_doc(obj: LabelledObject) -> dict[str, Any]:
             "group": obj.group, "concept": obj.concept}
 
 
-def place_to_dict(place: LabelledPlace) -> dict[str, Any]:
-    """The place as a JSON-ready document (validated: the same checks as :func:`load_place`)."""
+def place_to_dict(place: LabelledPlace, vocabulary: PlacesVocabulary | None = None) -> dict[str, Any]:
+    """The place as a JSON-ready document (validated against ``vocabulary``, default the places one: the same
+    checks as :func:`load_place`)."""
     doc: dict[str, Any] = {"format": PLACE_FORMAT, "place_id": place.place_id, "place_type": place.place_type,
                            "split": place.split}
     if place.polygon_xy is not None:
         doc["polygon"] = [[float(x), float(y)] for x, y in place.polygon_xy]
     doc["objects"] = [_object_doc(o) for o in place.objects]
-    place_from_dict(doc, f"<place {place.place_id!r}>")
+    place_from_dict(doc, f"<place {place.place_id!r}>", vocabulary)
     return doc
 
 
-def place_to_json(place: LabelledPlace) -> str:
+def place_to_json(place: LabelledPlace, vocabulary: PlacesVocabulary | None = None) -> str:
     """The canonical text of a place file: one object per line, floats as Python's shortest repr.
 
     The place is validated first, so what is saved loads again and equals ``place``.
     """
-    doc = place_to_dict(place)
+    doc = place_to_dict(place, vocabulary)
     lines = ["{"]
     for key, value in doc.items():
         if key != "objects":
@@ -267,6 +268,7 @@ def place_to_json(place: LabelledPlace) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save_place(place: LabelledPlace, path: str | os.PathLike[str]) -> None:
+def save_place(place: LabelledPlace, path: str | os.PathLike[str],
+               vocabulary: PlacesVocabulary | None = None) -> None:
     """Validate ``place`` and write it to ``path`` atomically (temporary file, then rename)."""
-    atomic_write_text(path, place_to_json(place))
+    atomic_write_text(path, place_to_json(place, vocabulary))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
 from typing import Any
@@ -19,12 +19,19 @@ from .errors import DataFormatError, UnknownLabelError
 __all__ = [
     "PlacesVocabulary",
     "TabletopVocabulary",
+    "VOCABULARY_NAMES",
+    "load_home_vocabulary",
     "load_places_vocabulary",
     "load_tabletop_vocabulary",
+    "load_vocabulary",
+    "vocabulary_for_digest",
     "vocabulary_text",
 ]
 
 PLACES_FORMAT = "semantic_map.vocabulary/1"
+# The shipped place vocabularies: "places" is the office/kitchen study's, "home" the homes-and-offices one.
+VOCABULARY_FILES = {"places": "places_vocabulary.json", "home": "home_vocabulary.json"}
+VOCABULARY_NAMES = tuple(VOCABULARY_FILES)
 TABLETOP_FORMAT = "semantic_map.tabletop_vocabulary/1"
 
 
@@ -43,7 +50,11 @@ def _require(doc: dict[str, Any], key: str, source: str, fmt: str) -> Any:
 
 @dataclass(frozen=True)
 class PlacesVocabulary:
-    """Object types, functional-group concepts and place types of the office/kitchen study."""
+    """Object types, functional-group concepts and place types (of the office/kitchen study, or of homes).
+
+    A concept's ``place`` in the file is one place type or a list of them (a concept at home in several
+    rooms); ``concept_place`` holds the first, ``concept_places`` all of them.
+    """
 
     object_types: tuple[str, ...]
     concepts: tuple[str, ...]
@@ -53,9 +64,11 @@ class PlacesVocabulary:
     optional: dict[str, tuple[str, ...]]
     free_standing: tuple[str, ...]
     digest: str
+    concept_places: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    name: str = ""
 
     @classmethod
-    def from_json(cls, text: str, source: str = "<vocabulary>") -> PlacesVocabulary:
+    def from_json(cls, text: str, source: str = "<vocabulary>", name: str = "") -> PlacesVocabulary:
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -70,8 +83,11 @@ class PlacesVocabulary:
             for t in (*spec.get("core", ()), *spec.get("optional", ())):
                 if t not in known:
                     raise DataFormatError(source, f"concepts.{c}", f"member {t!r} is not an object type")
-            if spec.get("place") not in place_types:
-                raise DataFormatError(source, f"concepts.{c}.place", f"{spec.get('place')!r} is no place type")
+            homes = spec.get("place")
+            homes = homes if isinstance(homes, list) and homes else [homes]
+            for h in homes:
+                if h not in place_types:
+                    raise DataFormatError(source, f"concepts.{c}.place", f"{h!r} is no place type")
         digest = hashlib.sha256(
             json.dumps([object_types, names, place_types], separators=(",", ":")).encode()
         ).hexdigest()[:16]
@@ -79,11 +95,13 @@ class PlacesVocabulary:
             object_types=object_types,
             concepts=names,
             place_types=place_types,
-            concept_place={c: s["place"] for c, s in concepts.items()},
+            concept_place={c: _places_of(s)[0] for c, s in concepts.items()},
             core={c: tuple(s.get("core", ())) for c, s in concepts.items()},
             optional={c: tuple(s.get("optional", ())) for c, s in concepts.items()},
             free_standing=free,
             digest=digest,
+            concept_places={c: _places_of(s) for c, s in concepts.items()},
+            name=name,
         )
 
     @property
@@ -109,6 +127,11 @@ class PlacesVocabulary:
         if name in self.place_types:
             return name
         raise UnknownLabelError(name, "place type", nearest(name, self.place_types))
+
+
+def _places_of(spec: dict[str, Any]) -> tuple[str, ...]:
+    place = spec["place"]
+    return tuple(place) if isinstance(place, list) else (place,)
 
 
 @cache
@@ -166,7 +189,31 @@ class TabletopVocabulary:
 @cache
 def load_places_vocabulary() -> PlacesVocabulary:
     """The shipped office/kitchen vocabulary (cached)."""
-    return PlacesVocabulary.from_json(vocabulary_text("places_vocabulary.json"), "places_vocabulary.json")
+    return load_vocabulary("places")
+
+
+@cache
+def load_home_vocabulary() -> PlacesVocabulary:
+    """The shipped homes-and-offices vocabulary (cached)."""
+    return load_vocabulary("home")
+
+
+@cache
+def load_vocabulary(name: str) -> PlacesVocabulary:
+    """A shipped place vocabulary by name: ``places`` (office/kitchen) or ``home`` (cached)."""
+    if name not in VOCABULARY_FILES:
+        raise UnknownLabelError(name, "vocabulary", nearest(name, VOCABULARY_NAMES))
+    fname = VOCABULARY_FILES[name]
+    return PlacesVocabulary.from_json(vocabulary_text(fname), fname, name)
+
+
+def vocabulary_for_digest(digest: str) -> PlacesVocabulary | None:
+    """The shipped place vocabulary whose digest is ``digest`` (None when none is)."""
+    for name in VOCABULARY_NAMES:
+        vocab = load_vocabulary(name)
+        if vocab.digest == digest:
+            return vocab
+    return None
 
 
 @cache

@@ -60,7 +60,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--seeds", type=parse_seeds, required=True, help="seeds, e.g. 0-9 or 3,5,11")
     e.add_argument("--frames", type=int, metavar="K", help="frames per apartment (default: 4 per second of driving)")
     e.add_argument("--small", action="store_true", help="small apartments")
-    e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
+    e.add_argument("--models", metavar="NAME|FILE",
+                   help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=run_evaluate_apartment)
@@ -121,8 +122,10 @@ def run_evaluate_apartment(args: argparse.Namespace) -> int:
 
     if args.frames is not None and args.frames <= 0:
         raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
-    if args.models is not None and not args.models.is_file():
-        raise InputError(f"--models {str(args.models)!r} is no file; give a model file (train places --out ...)")
+    if args.models is not None:
+        from ..concepts.bundle import resolve_model_path
+
+        args.models = resolve_model_path(args.models)  # a shipped name or a file; raises naming both
     settings = SimulationSettings()
     if args.small:
         settings = replace(settings, apartment=small_apartment())

@@ -90,7 +90,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--frames", type=_positive_int, metavar="K",
                    help="frames per apartment (default: 4 per second of driving)")
     e.add_argument("--small", action="store_true", help="small apartments")
-    e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
+    e.add_argument("--models", metavar="NAME|FILE",
+                   help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     _cluster_options(e)
     e.set_defaults(func=run_evaluate_apartments)

@@ -9,14 +9,27 @@ from typing import Any
 
 from ..concepts import ConstraintPositives, OccurrenceMode
 from ..errors import InputError
+from ..vocabulary import VOCABULARY_NAMES
 
 DEFAULT_DATA = Path("datasets/places")
 
 
 def register(top: Any, groups: dict[str, Any]) -> None:
     del top
-    t = groups["train"].add_parser("places", help="train the office/kitchen concept and place models")
+    t = groups["train"].add_parser(
+        "places", help="train the concept and place models (office/kitchen, or homes)",
+        description="Train both model variants on the train split of a place dataset. The vocabulary is the "
+        "one the files use (--vocabulary auto): datasets/places the paper's office/kitchen one, datasets/homes "
+        "the home one.",
+    )
     t.add_argument("--data", type=Path, default=DEFAULT_DATA, help="folder of place files (default %(default)s)")
+    t.add_argument("--vocabulary", choices=["auto", *VOCABULARY_NAMES], default="auto",
+                   help="vocabulary of the files: auto (default) picks the first of places, home that holds "
+                   "every label and place type of the files")
+    t.add_argument("--place-types", nargs="+", metavar="T",
+                   help="train the place layer on rooms of these types only; the model then types rooms as "
+                   "one of them or leaves them untyped. Rooms of the other types train no place type (they are "
+                   "neither positive nor negative exemplars), but their groups still train the concept layer")
     t.add_argument("--out", type=Path, required=True, help="model file to write (JSON, written atomically)")
     t.add_argument("--kappa", type=float, help="distinctiveness threshold of the concept layer")
     t.add_argument("--place-kappa", type=float, help="distinctiveness threshold of the place layer")
@@ -26,21 +39,50 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     t.add_argument("--acceptance", type=float, help="posterior at which a concept is accepted")
     t.set_defaults(func=_train)
 
-    e = groups["evaluate"].add_parser("places", help="Tables I-IV of the office/kitchen protocol")
+    e = groups["evaluate"].add_parser(
+        "places", help="Tables I-IV of the office/kitchen protocol, and the place confusion matrix",
+        description="Tables I-IV, then the confusion matrix of true × typed place type (an 'unknown' column "
+        "for rooms given no single type) with per-type accuracy, of the constrained model.",
+    )
     e.add_argument("--data", type=Path, default=DEFAULT_DATA, help="folder of place files (default %(default)s)")
-    e.add_argument("--models", type=Path, help="model file to evaluate without retraining (default: train on --data)")
+    e.add_argument("--models", help="a shipped model's name (office_kitchen, home) or a model file, evaluated "
+                   "without retraining (default: train on --data)")
+    e.add_argument("--split", choices=["all", "train", "test"], default="all",
+                   help="evaluate the places of this split only (default all)")
     e.add_argument("--json", type=Path, help="write the tables as numbers to this file")
     e.add_argument("--figures", type=Path, help="write a top-down PNG per place (like Fig. 3/4) into this folder")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
 
 
-def _load(data: Path) -> list[Any]:
+def _vocabulary_of(data: Path) -> Any:
+    """The first shipped vocabulary (places, then home) that holds every label and place type of the files."""
+    import json
+
+    from ..vocabulary import load_vocabulary
+
+    labels: set[str] = set()
+    types: set[str] = set()
+    for path in sorted(data.glob("*.json")):
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+            types.add(str(doc["place_type"]))
+            labels.update(str(o["label"]) for o in doc["objects"])
+        except (ValueError, KeyError, TypeError, OSError):
+            continue  # the loader reports what is wrong with the file
+    for name in VOCABULARY_NAMES:
+        vocab = load_vocabulary(name)
+        if types <= set(vocab.place_types) and labels <= set(vocab.object_types):
+            return vocab
+    return load_vocabulary(VOCABULARY_NAMES[0])
+
+
+def _load(data: Path, vocabulary: Any = None) -> list[Any]:
     from ..places_dataset import load_places
 
     if not data.is_dir():
         raise InputError(f"--data {str(data)!r} is not a folder of place files; pass the dataset folder")
-    places = load_places(data)
+    places = load_places(data, vocabulary if vocabulary is not None else _vocabulary_of(data))
     if not places:
         raise InputError(f"--data {str(data)!r} holds no place files (*.json)")
     return places
@@ -57,6 +99,7 @@ def _train_params(args: argparse.Namespace) -> Any:
             "occurrence_mode": getattr(args, "occurrence_mode", None),
             "constraint_positives": getattr(args, "constraint_positives", None),
             "acceptance": getattr(args, "acceptance", None),
+            "place_types": tuple(args.place_types) if getattr(args, "place_types", None) else None,
         }.items()
         if v is not None
     }
@@ -66,9 +109,14 @@ def _train_params(args: argparse.Namespace) -> Any:
 def _train(args: argparse.Namespace) -> int:
     from ..concepts import train_model_set
 
-    places = _load(args.data)
+    from ..vocabulary import load_vocabulary
+
+    vocab = _vocabulary_of(args.data) if args.vocabulary == "auto" else load_vocabulary(args.vocabulary)
+    places = _load(args.data, vocab)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
-    model_set = train_model_set(places, _train_params(args), command=command)
+    if args.place_types:
+        command += " --place-types " + " ".join(args.place_types)
+    model_set = train_model_set(places, _train_params(args), vocab=vocab, command=command)
     model_set.save(args.out)
     prov = model_set.provenance["data"]
     print(
@@ -81,19 +129,29 @@ def _train(args: argparse.Namespace) -> int:
 def _evaluate(args: argparse.Namespace) -> int:
     from ..atomic import atomic_write_text
     from ..concepts import load_model_set, train_model_set
-    from ..evaluation import evaluate_places, format_tables
+    from ..concepts.bundle import resolve_model_path
+    from ..evaluation import evaluate_places, format_confusion, format_tables
 
-    places = _load(args.data)
     if args.models is not None:
-        models = load_model_set(args.models)
-        source = f"model file {args.models}"
+        path = resolve_model_path(args.models)
+        models = load_model_set(path)
+        places = _load(args.data, models.vocabulary)
+        source = f"model file {path}" if str(path) == args.models else f"model {args.models} ({path.name})"
     else:
-        models = train_model_set(places, _train_params(args))
+        vocab = _vocabulary_of(args.data)
+        places = _load(args.data, vocab)
+        models = train_model_set(places, _train_params(args), vocab=vocab)
         source = f"models trained on the train split of {args.data}"
+    if args.split != "all":
+        places = [p for p in places if p.split == args.split]
+        if not places:
+            raise InputError(f"--data {str(args.data)!r} holds no places of split {args.split!r}")
     report = evaluate_places(places, models, progress=not args.quiet)
     n_obj = report.clustering["total"]
-    print(f"{len(places)} places, {n_obj} objects; {source}\n")
+    split = "" if args.split == "all" else f" (split {args.split})"
+    print(f"{len(places)} places{split}, {n_obj} objects; {source}\n")
     print(format_tables(report))
+    print(format_confusion(report.confusion, f"PLACES  true type x typed type ({report.cluster_variant} model)"))
     if args.json is not None:
         atomic_write_text(args.json, report.to_json())
         print(f"wrote {args.json}")

@@ -27,7 +27,8 @@ def add_replay_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--base-frame", default="base_link", help="the robot frame of the trajectory")
     p.add_argument("--tf-wait", type=float, default=0.5, metavar="SECONDS",
                    help="how long a detection may wait for its transform (bag time; default 0.5)")
-    p.add_argument("--models", metavar="FILE", help="concept model file (default: the shipped models)")
+    p.add_argument("--models", metavar="NAME|FILE",
+                   help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
 
 
 def replay_kwargs(args: argparse.Namespace) -> dict[str, Any]:

@@ -24,24 +24,28 @@ from .._version import __version__
 from ..atomic import atomic_write_text
 from ..errors import DataFormatError, ModelError
 from ..records import LabelledPlace
-from ..vocabulary import PlacesVocabulary, load_places_vocabulary
+from ..vocabulary import PlacesVocabulary, load_places_vocabulary, vocabulary_for_digest
 from .model import ConceptModel
 from .training import TrainParams, group_exemplars, train_layers
 
 __all__ = [
     "MODELS_FORMAT",
+    "SHIPPED_MODELS",
     "VARIANTS",
     "ModelBundle",
     "ModelSet",
     "data_digest",
     "load_model_set",
     "load_models",
+    "resolve_model_path",
     "shipped_models_path",
     "train_model_set",
 ]
 
 MODELS_FORMAT = "semantic_map.models/1"
 VARIANTS = ("distinctiveness", "constrained")
+# Shipped model files by name (copies of place_models/<name>.json inside the package).
+SHIPPED_MODELS = {"office_kitchen": "office_kitchen.json", "home": "home.json"}
 
 
 @dataclass(frozen=True)
@@ -62,6 +66,19 @@ class ModelSet:
     vocabulary_digest: str
     default_variant: str = "constrained"
     provenance: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def vocabulary(self) -> PlacesVocabulary:
+        """The shipped vocabulary the models were trained on."""
+        vocab = vocabulary_for_digest(self.vocabulary_digest)
+        if vocab is None:
+            raise ModelError(f"no shipped vocabulary has the digest {self.vocabulary_digest}; retrain the model")
+        return vocab
+
+    @property
+    def place_types(self) -> tuple[str, ...]:
+        """The place types the place layer was trained on (all of the vocabulary's, or a subset)."""
+        return self.bundle().places.classes_
 
     def bundle(self, variant: str | None = None) -> ModelBundle:
         name = variant or self.default_variant
@@ -91,7 +108,6 @@ class ModelSet:
     def from_json(
         cls, text: str, source: str = "<models>", vocab: PlacesVocabulary | None = None
     ) -> ModelSet:
-        vocab = vocab or load_places_vocabulary()
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -105,6 +121,8 @@ class ModelSet:
         for key in ("vocabulary_digest", "variants", "default_variant"):
             if key not in doc:
                 raise DataFormatError(source, key, "missing")
+        if vocab is None:
+            vocab = vocabulary_for_digest(str(doc["vocabulary_digest"])) or load_places_vocabulary()
         if doc["vocabulary_digest"] != vocab.digest:
             raise DataFormatError(
                 source,
@@ -126,7 +144,9 @@ class ModelSet:
                     raise DataFormatError(source, f"{where}.{exc.args[0] if exc.args else ''}", "missing") from exc
                 except (ValueError, ModelError) as exc:
                     raise DataFormatError(source, where, str(exc)) from exc
-                if model.classes_ != classes or model.feature_names_ != features:
+                # the place layer may know only some place types (trained with --place-types)
+                known = model.classes_ == classes or (layer == "places" and set(model.classes_) <= set(classes))
+                if not known or model.feature_names_ != features:
                     raise DataFormatError(source, where, "classes/features differ from the vocabulary")
                 models[layer] = model
             variants[name] = ModelBundle(models["concepts"], models["places"], name, vocab.digest)
@@ -152,7 +172,8 @@ def train_model_set(
     vocab: PlacesVocabulary | None = None,
     command: str = "",
 ) -> ModelSet:
-    """Train both variants on the places of ``params.splits``."""
+    """Train both variants on the places of ``params.splits`` (see :func:`train_layers` for
+    ``params.place_types``)."""
     vocab = vocab or load_places_vocabulary()
     variants = {}
     for name in VARIANTS:
@@ -172,24 +193,41 @@ def train_model_set(
     return ModelSet(variants, vocab.digest, "constrained", provenance)
 
 
-def shipped_models_path() -> Path:
-    """The model file that ships inside the package (a copy of place_models/office_kitchen.json)."""
-    return Path(str(resources.files("semantic_map").joinpath("data", "models", "office_kitchen.json")))
+def shipped_models_path(name: str = "office_kitchen") -> Path:
+    """A model file that ships inside the package (a copy of place_models/<name>.json)."""
+    return Path(str(resources.files("semantic_map").joinpath("data", "models", SHIPPED_MODELS[name])))
+
+
+def resolve_model_path(models: str | os.PathLike[str] | None = None) -> Path:
+    """The model file that ``models`` names: None is the shipped ``office_kitchen`` model, a shipped model's
+    name (``office_kitchen``, ``home``) its file, anything else a path to a model file.
+
+    A shipped name wins over a file of that name in the working directory; write ``./home`` for the file.
+    Every ``models=`` argument and every ``--models`` option goes through this function.
+    """
+    if models is None:
+        return shipped_models_path()
+    if isinstance(models, str) and models in SHIPPED_MODELS:
+        return shipped_models_path(models)
+    p = Path(models)
+    if not p.is_file():
+        raise ModelError(
+            f"model file {str(p)!r} does not exist; give a shipped model's name ({', '.join(SHIPPED_MODELS)}) "
+            "or a model file, or train one with "
+            "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`"
+        )
+    return p
 
 
 def load_model_set(path: str | os.PathLike[str] | None = None) -> ModelSet:
-    """Load a model file (default: the shipped one)."""
-    p = Path(path) if path is not None else shipped_models_path()
-    if not p.is_file():
-        raise ModelError(
-            f"model file {str(p)!r} does not exist; train one with "
-            "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`"
-        )
+    """Load a model file: a shipped model's name, a path, or None (the shipped office/kitchen model)."""
+    p = resolve_model_path(path)
     return ModelSet.from_json(p.read_text(encoding="utf-8"), str(p))
 
 
 def load_models(path: str | os.PathLike[str] | None = None, variant: str = "constrained") -> ModelBundle:
-    """One variant of a model file (default: the shipped file, constrained variant)."""
+    """One variant of a model file (a shipped model's name or a path; default: the shipped office/kitchen
+    file, constrained variant)."""
     return load_model_set(path).bundle(variant)
 
 

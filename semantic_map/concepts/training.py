@@ -42,6 +42,10 @@ class TrainParams:
     place_acceptance: a place type is accepted when P(type=1 | concepts) ≥ place_acceptance.
     free_standing_negatives: free-standing objects are negative exemplars of every concept.
     splits: the splits whose places train (the paper trains on all but the test-only places).
+    place_types: the place types the place layer learns (None: every type of the vocabulary). Rooms of the
+        other types train no place type — they are neither positive nor negative exemplars, so the model
+        knows nothing of them, as of a room type it has never met — while their groups still train the
+        concept layer (the model still knows a bed when it sees one).
     """
 
     lam: float = DEFAULT_LAMBDA
@@ -56,10 +60,15 @@ class TrainParams:
     place_acceptance: float = 0.5
     free_standing_negatives: bool = True
     splits: tuple[str, ...] = ("train",)
+    place_types: tuple[str, ...] | None = None
 
     def as_dict(self) -> dict[str, object]:
         d = asdict(self)
         d["splits"] = list(self.splits)
+        if self.place_types is None:
+            del d["place_types"]  # model files written before the parameter existed stay byte-identical
+        else:
+            d["place_types"] = list(self.place_types)
         return d
 
 
@@ -138,8 +147,15 @@ def train_layers(
     concepts = layer(params.kappa, params.prior, params.acceptance).fit(
         Xg, yg, classes=vocab.concepts, feature_names=vocab.object_types
     )
+    classes = vocab.place_types
+    if params.place_types is not None:
+        chosen = {vocab.check_place_type(t) for t in params.place_types}
+        classes = tuple(t for t in vocab.place_types if t in chosen)
+        train = [p for p in train if p.place_type in chosen]
+        if not train:
+            raise InputError(f"no training places of the types {sorted(chosen)}")
     Xp, yp = place_exemplars(train, vocab)
     place_model = layer(params.place_kappa, params.place_prior, params.place_acceptance).fit(
-        Xp, yp, classes=vocab.place_types, feature_names=vocab.concepts
+        Xp, yp, classes=classes, feature_names=vocab.concepts
     )
     return concepts, place_model

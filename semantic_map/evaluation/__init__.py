@@ -1,5 +1,6 @@
 """The papers' evaluation protocols: office/kitchen Tables I–IV (seed 001)."""
 
+from .confusion import UNKNOWN, confusion_matrix, format_confusion, per_type_accuracy
 from .protocol import PlaceResult, PlacesReport, evaluate_place, evaluate_places
 from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, true_groups
 from .tables import PAPER, format_tables
@@ -10,10 +11,14 @@ __all__ = [
     "ConceptCase",
     "PlaceResult",
     "PlacesReport",
+    "UNKNOWN",
     "cluster_cases",
     "concept_case",
+    "confusion_matrix",
     "evaluate_place",
     "evaluate_places",
+    "format_confusion",
     "format_tables",
+    "per_type_accuracy",
     "true_groups",
 ]

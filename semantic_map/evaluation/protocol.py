@@ -17,6 +17,7 @@ from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
 from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
 from ..progress import Progress
 from ..records import LabelledPlace
+from .confusion import confusion_matrix, per_type_accuracy
 from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases
 
 __all__ = ["PlaceResult", "PlacesReport", "evaluate_place", "evaluate_places"]
@@ -48,12 +49,26 @@ class PlacesReport:
     places: dict[str, dict[str, list[int]]]
     results: tuple[PlaceResult, ...] = field(repr=False)
     cluster_variant: str = "constrained"
+    place_types: tuple[str, ...] = ()  # the model's place types (the confusion matrix's columns)
+
+    @property
+    def confusion(self) -> dict[str, dict[str, int]]:
+        """True type × typed type (or ``unknown``) of the ``cluster_variant``'s place decisions."""
+        return confusion_matrix(
+            [r.place.place_type for r in self.results],
+            [r.place_decisions[self.cluster_variant] for r in self.results],
+            self.place_types,
+        )
 
     def to_dict(self) -> dict[str, object]:
+        confusion = self.confusion
+        places: dict[str, object] = dict(self.places)
+        places["confusion"] = confusion
+        places["accuracy"] = per_type_accuracy(confusion)
         return {
             "clustering": self.clustering,
             "conceptualization": self.conceptualization,
-            "places": self.places,
+            "places": places,
         }
 
     def to_json(self) -> str:
@@ -125,4 +140,5 @@ def evaluate_places(
             rs = [r for r in results if r.place.place_type == t]
             ok = sum(1 for r in rs if r.place_decisions[v].label == t)
             table4[v][t] = [ok, len(rs)]
-    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant)
+    model_types = tuple(models.bundle(cluster_variant).places.classes_)
+    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant, model_types)

@@ -53,12 +53,17 @@ class SemanticMap:
     ``SemanticMap(models=None, *, variant="constrained", params=None, unknown="error", label_map=None,
     room_polygons=None)``
 
-    - models: None loads the shipped office/kitchen bundle (``semantic_map.concepts.load_models()``), or a
-      model file path, a ModelSet or a ModelBundle (whose own variant is then used).
+    - models: None loads the shipped office/kitchen bundle (``semantic_map.concepts.load_models()``), a
+      shipped model's name (``"office_kitchen"``, ``"home"``), a model file path, a ModelSet or a ModelBundle
+      (whose own variant is then used).
     - params: :class:`MapParams` (None: the defaults).
     - unknown: "error" raises :class:`UnknownLabelError` for a label that is no object type of the model;
       "count" drops the detection and counts it in ``unknown_labels``.
-    - label_map: detector label -> vocabulary name, applied first; unmapped labels pass unchanged.
+    - label_map: detector label -> vocabulary name, applied first; unmapped labels pass unchanged. A
+      mapping, a :class:`~semantic_map.ros.LabelMap`, or a shipped map's name (``coco80``, ``coco80-index``,
+      ``lvis`` ...) or a label map file, taken for the models' vocabulary (``coco80`` with the ``home``
+      models is the COCO map to the home types); a named map's keys match case- and space-insensitively
+      (``"Dining Table"``, ``"dining table"``).
     - room_polygons: room outlines (xy) — then places are these polygons; otherwise places come from door
       crossings of the robot's path (``add_pose``), and with neither the map is one place (id 0).
 
@@ -73,7 +78,7 @@ class SemanticMap:
         variant: str = "constrained",
         params: MapParams | None = None,
         unknown: UnknownLabels | str = UnknownLabels.ERROR,
-        label_map: Mapping[str, str] | None = None,
+        label_map: Mapping[str, str] | str | os.PathLike[str] | None = None,
         room_polygons: Sequence[Sequence[Sequence[float]]] | None = None,
     ) -> None:
         self._bundle = resolve_models(models, variant)
@@ -82,7 +87,19 @@ class SemanticMap:
             self._unknown_mode = UnknownLabels(unknown)
         except ValueError as exc:
             raise InputError(f"unknown must be 'error' or 'count', got {unknown!r}") from exc
-        self._label_map = None if label_map is None else {str(k): str(v) for k, v in label_map.items()}
+        self._label_key = None
+        if isinstance(label_map, str | os.PathLike) or hasattr(label_map, "mapping"):
+            from ..ros.label_map import load_label_map, normalise_key
+            from ..vocabulary import vocabulary_for_digest
+
+            vocab = vocabulary_for_digest(self._bundle.vocabulary_digest)
+            named = load_label_map(label_map, vocabulary=vocab.name if vocab is not None else None)  # type: ignore[arg-type]
+            self._label_map: dict[str, str] | None = named.mapping()
+            self._label_key = normalise_key
+        elif label_map is None:
+            self._label_map = None
+        else:
+            self._label_map = {str(k): str(v) for k, v in label_map.items()}
         self._door_labels = frozenset(self.params.door_labels)
         self._polygons = None if room_polygons is None else PolygonSegmentation(room_polygons)
         concepts = self._bundle.concepts
@@ -107,7 +124,10 @@ class SemanticMap:
         when it was a door or an unknown label counted under ``unknown="count"``."""
         label = detection.label
         if self._label_map is not None:
-            label = self._label_map.get(label, label)
+            mapped = self._label_map.get(label)
+            if mapped is None and self._label_key is not None:
+                mapped = self._label_map.get(self._label_key(label))
+            label = mapped if mapped is not None else label
         x, y, z = detection.position
         if label in self._door_labels:
             self._doorseg.add_door(label, x, y, z, detection.score, detection.stamp, detection.covariance_m2)

@@ -1,18 +1,22 @@
 """Label maps: a detector's class ids (names or numbers) -> the vocabulary's object types (or ``door``).
 
-Shipped maps (``semantic_map/data/label_maps``): ``coco80`` (COCO names and official category ids 1..90),
-``coco80-index`` (names and the contiguous 0..79 index YOLO-family detectors use) and ``vocabulary``
-(the vocabulary's own names and integer ids, for detectors trained on it; the example bags use it).
+A label map targets one vocabulary (``places``, the office/kitchen one, or ``home``). Shipped maps
+(``semantic_map/data/label_maps``), by name and vocabulary: ``coco80`` (COCO names and official category
+ids 1..90) and ``coco80-index`` (names and the contiguous 0..79 index YOLO-family detectors use) for both;
+``vocabulary`` (the office/kitchen vocabulary's own names and integer ids; the example bags use it);
+``lvis`` (LVIS v1 names, synonyms and ids) and ``behavior`` (BEHAVIOR-1K object categories) for ``home``.
 A user's map is a YAML or JSON file in one of three shapes:
 
 - ``{"format": "semantic_map.label_map/1", "classes": [{"name": ..., "id": ..., "type": ...}, ...]}``
+  (a class may list ``"synonyms"``, further names that map the same)
 - ``{"format": "semantic_map.label_map/1", "map": {class id or name: type or null}}``
 - a bare mapping ``{class id or name: type or null}``
 
 ``null`` marks a class as known but not mapped (its detections are dropped and counted). Keys are
 normalised: numbers to their integer text (``"07"`` -> ``"7"``), names to lower case with spaces and
 hyphens as underscores (``"Dining Table"`` -> ``"dining_table"``). With ``passthrough`` (default on),
-a class id that already is an object type of the vocabulary, or ``door``, maps to itself.
+a class id that already is an object type of the vocabulary, or ``door``, maps to itself. A file may
+name its vocabulary (``"vocabulary": "home"``; default ``places``).
 """
 
 from __future__ import annotations
@@ -27,14 +31,32 @@ from types import MappingProxyType
 from typing import Any
 
 from ..errors import DataFormatError
-from ..vocabulary import load_places_vocabulary, nearest
+from ..errors import InputError
+from ..vocabulary import VOCABULARY_NAMES, PlacesVocabulary, load_vocabulary, nearest
 
-__all__ = ["DOOR_LABEL", "LABEL_MAP_FORMAT", "SHIPPED_LABEL_MAPS", "LabelMap", "load_label_map", "normalise_key"]
+__all__ = [
+    "DOOR_LABEL",
+    "LABEL_MAP_FORMAT",
+    "SHIPPED_LABEL_MAPS",
+    "SHIPPED_LABEL_MAP_FILES",
+    "LabelMap",
+    "load_label_map",
+    "normalise_key",
+]
 
 LABEL_MAP_FORMAT = "semantic_map.label_map/1"
 DOOR_LABEL = "door"
 SHIPPED_LABEL_MAPS = {"coco80": ("coco80.json", "id"), "coco80-index": ("coco80.json", "index"),
-                      "vocabulary": ("vocabulary.json", "id")}  # fmt: skip
+                      "vocabulary": ("vocabulary.json", "id"), "lvis": ("lvis.json", "id"),
+                      "behavior": ("behavior.json", "id")}  # fmt: skip
+# (vocabulary, name) -> (file, id field): the map of that name for that vocabulary.
+SHIPPED_LABEL_MAP_FILES = {
+    ("places", "coco80"): ("coco80.json", "id"), ("places", "coco80-index"): ("coco80.json", "index"),
+    ("places", "vocabulary"): ("vocabulary.json", "id"),
+    ("home", "coco80"): ("coco80_home.json", "id"), ("home", "coco80-index"): ("coco80_home.json", "index"),
+    ("home", "lvis"): ("lvis.json", "id"), ("home", "behavior"): ("behavior.json", "id"),
+}  # fmt: skip
+_SENSE_RE = re.compile(r"_\([^)]*\)$")
 
 _INT_RE = re.compile(r"^[+-]?\d+$")
 
@@ -60,6 +82,7 @@ class LabelMap:
     entries: Mapping[str, str | None]
     source: str = "<label map>"
     passthrough: bool = True
+    vocabulary: str = "places"  # the name of the vocabulary it maps to
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "entries", MappingProxyType(dict(self.entries)))
@@ -69,35 +92,42 @@ class LabelMap:
         key = normalise_key(class_id)
         if key in self.entries:
             return self.entries[key]
-        if self.passthrough and (key == DOOR_LABEL or key in load_places_vocabulary().type_index):
+        if self.passthrough and (key == DOOR_LABEL or key in load_vocabulary(self.vocabulary).type_index):
             return key
         return None
+
+    def mapping(self) -> dict[str, str]:
+        """The mapped entries as a plain dictionary (normalised class key -> type)."""
+        return {k: v for k, v in self.entries.items() if v is not None}
 
     def __len__(self) -> int:
         return len(self.entries)
 
 
-def _check_type(value: object, source: str, field: str) -> str | None:
+def _check_type(value: object, source: str, field: str, vocab: PlacesVocabulary) -> str | None:
     if value is None:
         return None
     if not isinstance(value, str):
         raise DataFormatError(source, field, f"expected an object type name or null, got {value!r}")
-    vocab = load_places_vocabulary()
     if value == DOOR_LABEL or value in vocab.type_index:
         return value
     near = nearest(value, (*vocab.object_types, DOOR_LABEL))
     hint = f" (nearest: {', '.join(near)})" if near else ""
     raise DataFormatError(
-        source, field, f"{value!r} is neither an object type of the vocabulary nor 'door'{hint}; "
+        source, field, f"{value!r} is neither an object type of the {vocab.name} vocabulary nor 'door'{hint}; "
         "map the class to a vocabulary type, or to null to drop it"
     )
 
 
-def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
+def _from_doc(doc: Any, source: str, id_field: str | None = None, vocabulary: str | None = None) -> LabelMap:
     if not isinstance(doc, Mapping):
         raise DataFormatError(source, "<document>", f"expected a mapping, got {type(doc).__name__}")
     passthrough = True
     entries: dict[str, str | None] = {}
+    name = str(doc.get("vocabulary", vocabulary or "places")) if "format" in doc else (vocabulary or "places")
+    if name not in VOCABULARY_NAMES:
+        raise DataFormatError(source, "vocabulary", f"{name!r} is no vocabulary; use one of {', '.join(VOCABULARY_NAMES)}")
+    vocab = load_vocabulary(name)
     if "format" in doc:
         if doc["format"] != LABEL_MAP_FORMAT:
             raise DataFormatError(source, "format", f"expected {LABEL_MAP_FORMAT!r}, got {doc['format']!r}")
@@ -110,35 +140,64 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None) -> LabelMap:
             for i, c in enumerate(classes):
                 if not isinstance(c, Mapping) or "type" not in c:
                     raise DataFormatError(source, f"classes[{i}]", "expected a mapping with 'type'")
-                target = _check_type(c["type"], source, f"classes[{i}].type")
+                target = _check_type(c["type"], source, f"classes[{i}].type", vocab)
                 keys = [c[k] for k in ("name", field) if c.get(k) is not None]
                 if not keys:
                     raise DataFormatError(source, f"classes[{i}]", f"needs 'name' or {field!r}")
-                for k in keys:
+                synonyms = c.get("synonyms", [])
+                if not isinstance(synonyms, list):
+                    raise DataFormatError(source, f"classes[{i}].synonyms", "expected a list of names")
+                for k in (*keys, *synonyms):
                     entries[normalise_key(k)] = target
+            # a name's bare word ('mouse' for 'mouse_(computer_equipment)') where no class uses it already
+            bare: dict[str, set[str | None]] = {}
+            for k, v in entries.items():
+                stripped = _SENSE_RE.sub("", k)
+                if stripped != k and stripped:
+                    bare.setdefault(stripped, set()).add(v)
+            for k, targets in bare.items():
+                if k not in entries and len(targets) == 1:
+                    entries[k] = next(iter(targets))
         elif "map" in doc:
             if not isinstance(doc["map"], Mapping):
                 raise DataFormatError(source, "map", "expected a mapping {class: type}")
             for k, v in doc["map"].items():
-                entries[normalise_key(k)] = _check_type(v, source, f"map[{k!r}]")
+                entries[normalise_key(k)] = _check_type(v, source, f"map[{k!r}]", vocab)
         else:
             raise DataFormatError(source, "classes", "missing (or give 'map')")
     else:
         for k, v in doc.items():
-            entries[normalise_key(k)] = _check_type(v, source, repr(k))
+            entries[normalise_key(k)] = _check_type(v, source, repr(k), vocab)
     if not entries:
         raise DataFormatError(source, "<document>", "the label map maps no class")
-    return LabelMap(entries, source, passthrough)
+    return LabelMap(entries, source, passthrough, name)
 
 
-def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
-    """A shipped map by name (``coco80`` default, ``coco80-index``, ``vocabulary``) or a YAML/JSON file."""
+def load_label_map(spec: str | Path | LabelMap | None = None, vocabulary: str | None = None) -> LabelMap:
+    """A shipped map by name (``coco80`` default, ``coco80-index``, ``vocabulary``, ``lvis``, ``behavior``)
+    or a YAML/JSON file, for ``vocabulary`` (a shipped vocabulary's name; None: the map's own, and for a
+    shipped name that exists for both, ``places``). A map that targets another vocabulary than the one asked
+    for is an error."""
     if isinstance(spec, LabelMap):
-        return spec
+        label_map = spec
+    else:
+        label_map = _load(spec, vocabulary)
+    if vocabulary is not None and label_map.vocabulary != vocabulary:
+        raise InputError(
+            f"label map {label_map.source!r} maps to the {label_map.vocabulary} vocabulary, but the models use "
+            f"the {vocabulary} one; give a map for {vocabulary}"
+        )
+    return label_map
+
+
+def _load(spec: str | Path | None, vocabulary: str | None) -> LabelMap:
     if spec is None:
         spec = "coco80"
     if isinstance(spec, str) and spec in SHIPPED_LABEL_MAPS:
-        fname, id_field = SHIPPED_LABEL_MAPS[spec]
+        key = (vocabulary or "places", spec)
+        if key not in SHIPPED_LABEL_MAP_FILES:
+            key = next(k for k in SHIPPED_LABEL_MAP_FILES if k[1] == spec)
+        fname, id_field = SHIPPED_LABEL_MAP_FILES[key]
         text = resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text(encoding="utf-8")
         return _from_doc(json.loads(text), spec, id_field)
     path = Path(spec)
@@ -158,4 +217,4 @@ def load_label_map(spec: str | Path | LabelMap | None = None) -> LabelMap:
     except Exception as exc:
         kind = path.suffix.lstrip(".") or "JSON"
         raise DataFormatError(str(path), "<document>", f"not valid {kind}: {exc}") from None
-    return _from_doc(doc, str(path))
+    return _from_doc(doc, str(path), vocabulary=vocabulary)

@@ -64,6 +64,7 @@ def replay(
     with open_stream(path, opts, st) as stream:  # bag errors come before the models load
         if smap is None:
             smap = SemanticMap(models, unknown="count")
+        _label_map_for(stream, opts, smap)
         add, add_pose = smap.add, smap.add_pose
         unknown_before = sum(smap.unknown_labels.values())
         for ev in stream.events(progress):
@@ -79,6 +80,21 @@ def replay(
         st.dropped[DropReason.UNKNOWN_LABEL] += rejected
     st.objects, st.groups, st.places = len(smap.objects), len(smap.groups), len(smap.places)
     return smap
+
+
+def _label_map_for(stream: Any, opts: ReplayOptions, smap: SemanticMap) -> None:
+    """A named or file label map is the one for the models' vocabulary (``coco80`` for ``home`` models is
+    the COCO map to the home types)."""
+    from ..vocabulary import vocabulary_for_digest
+    from .label_map import LabelMap, load_label_map
+
+    vocab = vocabulary_for_digest(smap.models.vocabulary_digest)
+    if vocab is None:
+        return
+    if isinstance(opts.label_map, LabelMap):
+        load_label_map(opts.label_map, vocabulary=vocab.name)  # raises when it maps to another vocabulary
+    elif vocab.name != "places":
+        stream.labels = load_label_map(opts.label_map, vocabulary=vocab.name)
 
 
 def map_document(smap: SemanticMap, stats: ReplayStats | None = None) -> dict[str, Any]:
