@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +38,13 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     t.add_argument("--constraint-positives", choices=[m.value for m in ConstraintPositives],
                    help="positive entries the constrained model keeps: all (default) or only the distinctive ones")
     t.add_argument("--acceptance", type=float, help="posterior at which a concept is accepted")
+    t.add_argument("--place-evidence", choices=["true", "clustered"],
+                   help="place layer features: the true groups' concepts (true; default for the office/kitchen "
+                   "vocabulary) or those of the groups the clusterer makes (clustered; default for home)")
+    t.add_argument("--place-rule", choices=["one_vs_rest", "typical"],
+                   help="how a room gets its type: exactly one one-vs-rest place model accepts it (one_vs_rest; "
+                   "default for the office/kitchen vocabulary) or its most likely type unless the room is typical "
+                   "of none (typical; default for home): an untyped room is 'unknown'")
     t.set_defaults(func=_train)
 
     e = groups["evaluate"].add_parser(
@@ -100,6 +108,7 @@ def _train_params(args: argparse.Namespace) -> Any:
             "constraint_positives": getattr(args, "constraint_positives", None),
             "acceptance": getattr(args, "acceptance", None),
             "place_types": tuple(args.place_types) if getattr(args, "place_types", None) else None,
+            "place_evidence": getattr(args, "place_evidence", None),
         }.items()
         if v is not None
     }
@@ -116,7 +125,17 @@ def _train(args: argparse.Namespace) -> int:
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
     if args.place_types:
         command += " --place-types " + " ".join(args.place_types)
-    model_set = train_model_set(places, _train_params(args), vocab=vocab, command=command)
+    params = _train_params(args)
+    if vocab.name == "home":
+        # many room types: the evidence the place layer meets, and the typical-room rule (unknown rooms)
+        params = replace(params, place_evidence=args.place_evidence or "clustered",
+                         place_rule=args.place_rule or "typical")
+    elif args.place_rule is not None:
+        params = replace(params, place_rule=args.place_rule)
+    # home: the distinctiveness-only concept layer is the default (the constraint's extra positive entries
+    # make a sofa with cushions an acceptable sleeping-space)
+    default = "distinctiveness" if vocab.name == "home" else "constrained"
+    model_set = train_model_set(places, params, vocab=vocab, command=command, default_variant=default)
     model_set.save(args.out)
     prov = model_set.provenance["data"]
     print(
@@ -140,7 +159,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     else:
         vocab = _vocabulary_of(args.data)
         places = _load(args.data, vocab)
-        models = train_model_set(places, _train_params(args), vocab=vocab)
+        models = train_model_set(places, _train_params(args), vocab=vocab)  # as trained with the defaults
         source = f"models trained on the train split of {args.data}"
     if args.split != "all":
         places = [p for p in places if p.split == args.split]
@@ -151,7 +170,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     split = "" if args.split == "all" else f" (split {args.split})"
     print(f"{len(places)} places{split}, {n_obj} objects; {source}\n")
     print(format_tables(report))
-    print(format_confusion(report.confusion, f"PLACES  true type x typed type ({report.cluster_variant} model)"))
+    print(format_confusion(report.confusion, f"PLACES  true type x typed type ({report.cluster_variant} model, the file's default)"))
     if args.json is not None:
         atomic_write_text(args.json, report.to_json())
         print(f"wrote {args.json}")

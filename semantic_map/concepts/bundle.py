@@ -22,11 +22,12 @@ from typing import Any
 
 from .._version import __version__
 from ..atomic import atomic_write_text
-from ..errors import DataFormatError, ModelError
+from ..errors import DataFormatError, InputError, ModelError
 from ..records import LabelledPlace
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary, vocabulary_for_digest
-from .model import ConceptModel
-from .training import TrainParams, group_exemplars, train_layers
+from .model import ConceptModel, Decision
+from .place_rule import TypicalPlaceRule
+from .training import TrainParams, group_exemplars, place_training_exemplars, train_layers
 
 __all__ = [
     "MODELS_FORMAT",
@@ -56,6 +57,13 @@ class ModelBundle:
     places: ConceptModel
     variant: str
     vocabulary_digest: str
+    place_rule: TypicalPlaceRule | None = None  # None: the paper's one-vs-rest rule
+
+    def decide_place(self, counts: Any) -> Decision:
+        """The place decision for a room's concept counts (by ``place_rule``)."""
+        if self.place_rule is None:
+            return self.places.decide(counts)
+        return self.place_rule.decide(self.places, counts)
 
 
 @dataclass(frozen=True)
@@ -94,7 +102,8 @@ class ModelSet:
             "default_variant": self.default_variant,
             "provenance": self.provenance,
             "variants": {
-                name: {"concepts": b.concepts.to_dict(), "places": b.places.to_dict()}
+                name: {"concepts": b.concepts.to_dict(), "places": b.places.to_dict(),
+                       **({"place_rule": b.place_rule.to_dict()} if b.place_rule is not None else {})}
                 for name, b in sorted(self.variants.items())
             },
         }
@@ -149,7 +158,13 @@ class ModelSet:
                 if not known or model.feature_names_ != features:
                     raise DataFormatError(source, where, "classes/features differ from the vocabulary")
                 models[layer] = model
-            variants[name] = ModelBundle(models["concepts"], models["places"], name, vocab.digest)
+            rule = None
+            if "place_rule" in layers:
+                try:
+                    rule = TypicalPlaceRule.from_dict(layers["place_rule"])
+                except (KeyError, TypeError, ValueError, AttributeError) as exc:
+                    raise DataFormatError(source, f"variants.{name}.place_rule", str(exc)) from exc
+            variants[name] = ModelBundle(models["concepts"], models["places"], name, vocab.digest, rule)
         if doc["default_variant"] not in variants:
             raise DataFormatError(source, "default_variant", f"{doc['default_variant']!r} is not a variant")
         return cls(variants, vocab.digest, doc["default_variant"], dict(doc.get("provenance", {})))
@@ -171,15 +186,23 @@ def train_model_set(
     *,
     vocab: PlacesVocabulary | None = None,
     command: str = "",
+    default_variant: str = "constrained",
 ) -> ModelSet:
     """Train both variants on the places of ``params.splits`` (see :func:`train_layers` for
     ``params.place_types``)."""
     vocab = vocab or load_places_vocabulary()
     variants = {}
+    train = [p for p in places if p.split in params.splits]
     for name in VARIANTS:
         concepts, place_model = train_layers(places, constrained=(name == "constrained"), params=params, vocab=vocab)
-        variants[name] = ModelBundle(concepts, place_model, name, vocab.digest)
-    train = [p for p in places if p.split in params.splits]
+        rule = None
+        if params.place_rule == "typical":
+            known = [p for p in train if p.place_type in place_model.classes_]
+            Xp, yp = place_training_exemplars(known, concepts, params, vocab)
+            rule = TypicalPlaceRule.fit(place_model, Xp, yp, params.typical_quantile, params.typical_margin)
+        elif params.place_rule != "one_vs_rest":
+            raise InputError(f"place_rule {params.place_rule!r} unknown; use 'one_vs_rest' or 'typical'")
+        variants[name] = ModelBundle(concepts, place_model, name, vocab.digest, rule)
     _, labels = group_exemplars(train, vocab, free_standing=params.free_standing_negatives)
     provenance = {
         "command": command,
@@ -190,7 +213,9 @@ def train_model_set(
         },
         "parameters": params.as_dict(),
     }
-    return ModelSet(variants, vocab.digest, "constrained", provenance)
+    if default_variant not in variants:
+        raise InputError(f"default variant {default_variant!r} unknown; use one of {', '.join(VARIANTS)}")
+    return ModelSet(variants, vocab.digest, default_variant, provenance)
 
 
 def shipped_models_path(name: str = "office_kitchen") -> Path:
@@ -225,9 +250,9 @@ def load_model_set(path: str | os.PathLike[str] | None = None) -> ModelSet:
     return ModelSet.from_json(p.read_text(encoding="utf-8"), str(p))
 
 
-def load_models(path: str | os.PathLike[str] | None = None, variant: str = "constrained") -> ModelBundle:
+def load_models(path: str | os.PathLike[str] | None = None, variant: str | None = None) -> ModelBundle:
     """One variant of a model file (a shipped model's name or a path; default: the shipped office/kitchen
-    file, constrained variant)."""
+    file) — ``variant`` None is the file's default variant (constrained for the office/kitchen model)."""
     return load_model_set(path).bundle(variant)
 
 

@@ -22,7 +22,14 @@ from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA
 from .model import ConceptModel, OccurrenceMode
 from .selection import ConstraintPositives
 
-__all__ = ["TrainParams", "group_exemplars", "place_exemplars", "train_layers"]
+__all__ = [
+    "TrainParams",
+    "clustered_place_exemplars",
+    "group_exemplars",
+    "place_exemplars",
+    "place_training_exemplars",
+    "train_layers",
+]
 
 
 @dataclass(frozen=True)
@@ -42,6 +49,17 @@ class TrainParams:
     place_acceptance: a place type is accepted when P(type=1 | concepts) ≥ place_acceptance.
     free_standing_negatives: free-standing objects are negative exemplars of every concept.
     splits: the splits whose places train (the paper trains on all but the test-only places).
+    place_rule: how a room gets its type: "one_vs_rest" (exactly one place model accepts it, the paper's)
+        or "typical" (the most likely type, none when the room is typical of no type; see place_rule.py).
+    typical_quantile, typical_margin: the "typical" rule's threshold: this quantile of the training rooms'
+        log-likelihoods under their own type, less this many nats.
+    place_occurrence_mode: the occurrence mode of the place layer (None: ``occurrence_mode``); "presence"
+        counts a concept once however many groups of it a room holds (a dining table broken into three
+        groups is one dining-space).
+    place_evidence: what a training place's features are: "true" (the counts of its true groups' concepts,
+        the paper's IV.A) or "clustered" (the concepts the trained concept layer gives the groups the
+        incremental clusterer makes of its objects — the evidence the place layer meets at inference, so it
+        learns that a living room's stray cushion pile can look like a sleeping-space).
     place_types: the place types the place layer learns (None: every type of the vocabulary). Rooms of the
         other types train no place type — they are neither positive nor negative exemplars, so the model
         knows nothing of them, as of a room type it has never met — while their groups still train the
@@ -61,14 +79,26 @@ class TrainParams:
     free_standing_negatives: bool = True
     splits: tuple[str, ...] = ("train",)
     place_types: tuple[str, ...] | None = None
+    place_evidence: str = "true"
+    place_occurrence_mode: str | None = None
+    place_rule: str = "one_vs_rest"
+    typical_quantile: float = 0.0
+    typical_margin: float = 3.0
 
     def as_dict(self) -> dict[str, object]:
         d = asdict(self)
         d["splits"] = list(self.splits)
+        # model files written before these parameters existed stay byte-identical
         if self.place_types is None:
-            del d["place_types"]  # model files written before the parameter existed stay byte-identical
+            del d["place_types"]
         else:
             d["place_types"] = list(self.place_types)
+        if self.place_evidence == "true":
+            del d["place_evidence"]
+        if self.place_occurrence_mode is None:
+            del d["place_occurrence_mode"]
+        if self.place_rule == "one_vs_rest":
+            del d["place_rule"], d["typical_quantile"], d["typical_margin"]
         return d
 
 
@@ -119,6 +149,28 @@ def place_exemplars(
     return X, [p.place_type for p in places]
 
 
+def clustered_place_exemplars(
+    places: Sequence[LabelledPlace], concepts: ConceptModel, multiple_evidence: str = "each"
+) -> tuple[NDArray[np.float64], list[str | None]]:
+    """Count matrix (places × concepts) of the concepts ``concepts`` gives the groups the incremental
+    clusterer makes of each place's objects (fed in their recorded order), and each place's type; a group
+    of several accepted concepts counts as ``multiple_evidence`` says (see MultipleEvidence)."""
+    from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
+
+    params = MapParams(multiple_evidence=multiple_evidence)  # type: ignore[arg-type]
+    rows = []
+    for place in places:
+        clusterer = IncrementalClusterer(concepts, params)
+        for obj in place.objects:
+            clusterer.add(obj.id, obj.label, obj.position)
+        members: dict[int, list[str]] = defaultdict(list)
+        for obj in place.objects:
+            members[clusterer.assignments()[obj.id]].append(obj.label)
+        decisions = [concepts.decide(concepts.counts(labels)) for labels in members.values()]
+        rows.append(place_concept_counts(decisions, concepts.classes_, params))
+    return np.vstack(rows), [p.place_type for p in places]
+
+
 def train_layers(
     places: Sequence[LabelledPlace],
     *,
@@ -131,14 +183,14 @@ def train_layers(
     train = [p for p in places if p.split in params.splits]
     if not train:
         raise InputError(f"no places of split {list(params.splits)} to train on (got {len(places)} places)")
-    def layer(kappa: float, prior: float | None, acceptance: float) -> ConceptModel:
+    def layer(kappa: float, prior: float | None, acceptance: float, mode: str | None = None) -> ConceptModel:
         return ConceptModel(
             lam=params.lam,
             delta=params.delta,
             kappa=kappa,
             constrained=constrained,
             constraint_positives=params.constraint_positives,
-            occurrence_mode=params.occurrence_mode,
+            occurrence_mode=mode or params.occurrence_mode,
             prior=prior,
             acceptance=acceptance,
         )
@@ -154,8 +206,20 @@ def train_layers(
         train = [p for p in train if p.place_type in chosen]
         if not train:
             raise InputError(f"no training places of the types {sorted(chosen)}")
-    Xp, yp = place_exemplars(train, vocab)
-    place_model = layer(params.place_kappa, params.place_prior, params.place_acceptance).fit(
+    Xp, yp = place_training_exemplars(train, concepts, params, vocab)
+    place_model = layer(params.place_kappa, params.place_prior, params.place_acceptance,
+                        params.place_occurrence_mode).fit(
         Xp, yp, classes=classes, feature_names=vocab.concepts
     )
     return concepts, place_model
+
+
+def place_training_exemplars(
+    train: Sequence[LabelledPlace], concepts: ConceptModel, params: TrainParams, vocab: PlacesVocabulary
+) -> tuple[NDArray[np.float64], list[str | None]]:
+    """The place layer's exemplars of the training places ``train`` (per ``params.place_evidence``)."""
+    if params.place_evidence == "clustered":
+        return clustered_place_exemplars(train, concepts, "best" if params.place_rule == "typical" else "each")
+    if params.place_evidence == "true":
+        return place_exemplars(train, vocab)
+    raise InputError(f"place_evidence {params.place_evidence!r} unknown; use 'true' or 'clustered'")

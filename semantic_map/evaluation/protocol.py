@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
 from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
@@ -83,10 +83,12 @@ def _cluster(place: LabelledPlace, bundle: ModelBundle, params: MapParams) -> di
 
 
 def evaluate_place(
-    place: LabelledPlace, models: ModelSet, *, cluster_variant: str = "constrained", params: MapParams | None = None
+    place: LabelledPlace, models: ModelSet, *, cluster_variant: str | None = None, params: MapParams | None = None
 ) -> PlaceResult:
-    """Cluster one place with ``cluster_variant`` and classify its groups and itself with every variant."""
+    """Cluster one place with ``cluster_variant`` (None: the file's default variant) and classify its groups
+    and itself with every variant."""
     params = params or MapParams()
+    cluster_variant = cluster_variant or models.default_variant
     assignment = _cluster(place, models.bundle(cluster_variant), params)
     members: dict[int, list[str]] = {}
     for obj in place.objects:
@@ -98,8 +100,10 @@ def evaluate_place(
         bundle = models.bundle(variant)
         decisions = {g: bundle.concepts.decide(bundle.concepts.counts(labels)) for g, labels in members.items()}
         group_decisions[variant] = decisions
-        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, params)
-        place_decisions[variant] = bundle.places.decide(counts)
+        rule = getattr(bundle, "place_rule", None)
+        evidence = params if rule is None else replace(params, multiple_evidence=rule.multiple_evidence)
+        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, evidence)
+        place_decisions[variant] = bundle.decide_place(counts)
         concept_cases[variant] = {o.id: concept_case(decisions[assignment[o.id]], o.concept) for o in place.objects}
     return PlaceResult(
         place=place,
@@ -115,11 +119,13 @@ def evaluate_places(
     places: Sequence[LabelledPlace],
     models: ModelSet,
     *,
-    cluster_variant: str = "constrained",
+    cluster_variant: str | None = None,
     params: MapParams | None = None,
     progress: bool = False,
 ) -> PlacesReport:
-    """Tables I–IV over ``places`` (every object counts once)."""
+    """Tables I–IV over ``places`` (every object counts once), clustered with ``cluster_variant`` (None: the
+    file's default variant, whose place decisions also make the confusion matrix)."""
+    cluster_variant = cluster_variant or models.default_variant
     results = []
     with Progress(len(places), "evaluate", unit="places", enabled=progress) as bar:
         for place in places:

@@ -7,7 +7,8 @@ around a table, a nightstand beside a bed) — and the small members stand on or
 group's furniture. Anchors keep ``GROUP_SEPARATION_M`` from one another where the room allows (a small
 bathroom does not, and its groups then stand close, as real ones do). Free-standing objects and clutter
 stand anywhere, away from the anchors when they can. Objects are listed in the order a robot sweeping the
-room along its width sees them, each group's members together. Same seed, same room.
+room along its width sees them, each group's members together, its furniture before the small objects
+(furniture is seen from farther away). Same seed, same room.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ __all__ = ["DEFAULT_HOME_COUNTS", "DEFAULT_HOME_SEED", "generate_home_room", "ge
 
 DEFAULT_HOME_SEED = 2024
 DEFAULT_HOME_COUNTS: Mapping[str, int] = {
-    "office": 40, "kitchen": 40, "bedroom": 40, "living_room": 40, "bathroom": 40, "dining_room": 32, "corridor": 32,
+    "office": 60, "kitchen": 60, "bedroom": 60, "living_room": 60, "bathroom": 60, "dining_room": 48, "corridor": 48,
 }
 # A room seen by a detector that has no word for the specific kind reports the generic one (LVIS and most
 # open-vocabulary detectors say "cabinet" for wall and base units alike, COCO says "chair"): this share of
@@ -102,7 +103,9 @@ def _layout_group(concept: str, labels: list[str], anchor: tuple[float, float], 
         _, (hx, hy, hz) = hosts[int(rng.integers(len(hosts)))]
         x, y = hx + float(rng.normal(0, 0.18)), hy + float(rng.normal(0, 0.18))
         placed.append((t, (_clip(x, w), _clip(y, d), round(hz * 2 + 0.05, 3) if hz < 0.6 else hz + 0.05)))
-    order = rng.permutation(len(placed))
+    # furniture is seen from farther away than what stands on it: a group's furniture first, then the rest
+    n_big = len(placed) - len(small)
+    order = [*rng.permutation(n_big), *(n_big + rng.permutation(len(small)))]
     return [placed[int(i)] for i in order]
 
 

@@ -10,7 +10,8 @@ room gets some clutter — portable objects of any room. ``datasets/homes/README
 counts per room type beside the inventories' (``tools/inventory_stats.py``).
 
 Where the inventories and a detector differ, the tables follow what a camera sees: the 40 plates of an
-inventory kitchen are mostly stacked inside its cabinets, so a kitchen shows a few.
+inventory kitchen are mostly stacked inside its cabinets, so a kitchen shows a few; a fridge and a dishwasher
+mostly stand in the cabinet run, as fitted kitchens have them.
 """
 
 from __future__ import annotations
@@ -141,7 +142,7 @@ ROOMS: dict[str, RoomSpec] = {
         (
             _g("counter-run", 0.95, (
                 ("countertop", 0.8, 1, 2), ("base_cabinet", 0.95, 1, 3), ("wall_cabinet", 0.85, 1, 4),
-                ("sink", 0.6, 1, 1), ("dishwasher", 0.4, 1, 1), ("fridge", 0.45, 1, 1), ("microwave", 0.35, 1, 1), ("kettle", 0.3, 1, 1),
+                ("sink", 0.6, 1, 1), ("dishwasher", 0.55, 1, 1), ("fridge", 0.7, 1, 1), ("microwave", 0.35, 1, 1), ("kettle", 0.3, 1, 1),
                 ("toaster", 0.25, 1, 1), ("coffee_maker", 0.3, 1, 1), ("blender", 0.1, 1, 1),
                 ("chopping_board", 0.3, 1, 1), ("knife", 0.25, 1, 2), ("dish_rack", 0.2, 1, 1),
                 ("spice_rack", 0.15, 1, 1), ("bottle", 0.3, 1, 3), ("mug", 0.2, 1, 3), ("bowl", 0.2, 1, 3),
@@ -159,7 +160,7 @@ ROOMS: dict[str, RoomSpec] = {
             ), need=("shelf", "bookcase", "cabinet")),
         ),
         (
-            ("fridge", 0.45, 1, 1), ("trash_can", 0.6, 1, 1), ("dishwasher", 0.25, 1, 1), ("pot_plant", 0.15, 1, 1),
+            ("fridge", 0.2, 1, 1), ("trash_can", 0.6, 1, 1), ("dishwasher", 0.05, 1, 1), ("pot_plant", 0.15, 1, 1),
             ("picture", 0.15, 1, 1), ("clock", 0.2, 1, 1), ("radiator", 0.15, 1, 1), ("fire_extinguisher", 0.15, 1, 1),
             ("stool", 0.15, 1, 3), ("chair", 0.1, 1, 1), ("washing_machine", 0.1, 1, 1), ("curtain", 0.1, 1, 1),
         ),
@@ -168,7 +169,7 @@ ROOMS: dict[str, RoomSpec] = {
         (3.0, 5.5, 3.0, 5.0),
         (
             _g("sleeping-space", 1.0, (
-                ("bed", 1.0, 1, 1), ("pillow", 0.7, 1, 4), ("blanket", 0.4, 1, 1), ("nightstand", 0.55, 1, 2),
+                ("bed", 1.0, 1, 1), ("pillow", 0.5, 1, 3), ("blanket", 0.4, 1, 1), ("nightstand", 0.55, 1, 2),
                 ("lamp", 0.55, 1, 2), ("alarm_clock", 0.2, 1, 1), ("teddy_bear", 0.1, 1, 1), ("book", 0.2, 1, 3),
                 ("cell_phone", 0.15, 1, 1), ("clock", 0.1, 1, 1),
             )),

@@ -11,6 +11,7 @@ Concepts the place model does not know are ignored. The place type is then ``pla
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -61,9 +62,12 @@ def classify_place(
     decisions: Iterable[DecisionLike],
     place_model: ConceptModelLike,
     mode: MultipleEvidence = MultipleEvidence.EACH,
+    rule: Any = None,
 ) -> PlaceEstimate:
-    """The :class:`PlaceEstimate` of one place from its groups' decisions."""
-    d = place_model.decide(place_evidence(decisions, place_model, mode))
+    """The :class:`PlaceEstimate` of one place from its groups' decisions; ``rule`` (a model bundle's
+    ``place_rule``) decides instead of ``place_model.decide`` when given."""
+    counts = place_evidence(decisions, place_model, mode)
+    d = place_model.decide(counts) if rule is None else rule.decide(place_model, counts)
     return PlaceEstimate(
         id=place_id,
         type=d.label,

@@ -20,7 +20,7 @@ from ..records import Detection, Group, MapObject, PlaceEstimate
 from ..vocabulary import nearest
 from .clustering import IncrementalClusterer
 from .fusion import InstanceFuser, Track
-from .params import MapParams, UnknownLabels
+from .params import MapParams, MultipleEvidence, UnknownLabels
 from .places import classify_place
 from .protocols import BundleLike
 from .segmentation import Crossing, Door, DoorSegmentation, PolygonSegmentation
@@ -32,8 +32,10 @@ log = logging.getLogger("semantic_map.mapping")
 ModelsArg = BundleLike | str | os.PathLike[str] | None
 
 
-def resolve_models(models: object, variant: str = "constrained") -> BundleLike:
-    """A model bundle from None (the shipped file), a path to a model file, a ModelSet or a ModelBundle."""
+def resolve_models(models: object, variant: str | None = None) -> BundleLike:
+    """A model bundle from None (the shipped file), a shipped model's name, a path to a model file, a ModelSet
+    or a ModelBundle; ``variant`` None is the file's default variant (constrained for office_kitchen,
+    distinctiveness for home)."""
     from ..concepts import ModelSet, load_models
 
     if models is None or isinstance(models, str | os.PathLike):
@@ -50,7 +52,7 @@ def resolve_models(models: object, variant: str = "constrained") -> BundleLike:
 class SemanticMap:
     """Objects fused into instances, clustered into functional groups, grouped into typed places.
 
-    ``SemanticMap(models=None, *, variant="constrained", params=None, unknown="error", label_map=None,
+    ``SemanticMap(models=None, *, variant=None, params=None, unknown="error", label_map=None,
     room_polygons=None)``
 
     - models: None loads the shipped office/kitchen bundle (``semantic_map.concepts.load_models()``), a
@@ -75,7 +77,7 @@ class SemanticMap:
         self,
         models: ModelsArg = None,
         *,
-        variant: str = "constrained",
+        variant: str | None = None,
         params: MapParams | None = None,
         unknown: UnknownLabels | str = UnknownLabels.ERROR,
         label_map: Mapping[str, str] | str | os.PathLike[str] | None = None,
@@ -240,11 +242,12 @@ class SemanticMap:
         if self._places is None:
             out = []
             model = self._bundle.places
-            mode = self.params.multiple_evidence
+            rule = getattr(self._bundle, "place_rule", None)
+            mode = self.params.multiple_evidence if rule is None else MultipleEvidence(rule.multiple_evidence)
             for pid in self.place_ids():
                 gids = sorted(self._clusterer.place_groups(pid))
                 decisions = [self._clusterer.decide(g) for g in gids]
-                out.append(classify_place(pid, gids, decisions, model, mode))
+                out.append(classify_place(pid, gids, decisions, model, mode, rule))
             self._places = tuple(out)
         return self._places
 

@@ -1,0 +1,108 @@
+"""The typical-room place rule: one type per room from the place layer's likelihoods, or none when the room
+is typical of no type.
+
+The paper's rule types a room when exactly one one-vs-rest place model accepts it. With many room types
+that rule fails both ways: rooms whose concepts several types share (a dining table in a kitchen, a living
+room and a dining room) are accepted by several types or by none, and the "rest" of a one-vs-rest model
+never holds a room type it has not seen, so an unseen type's room is typed by elimination. The typical-room
+rule instead reads the place layer's positive tables P(o_c | type) as class-conditional likelihoods:
+
+- the room's type is the argmax over the known types of log P(type) + log P(x | type) (a multi-class naive
+  Bayes over all concepts, nothing pruned; P(type) the training frequency), and
+- the room gets **no type** when log P(x | best type) is below that type's ``min_log_likelihood`` — the
+  ``quantile`` of the log-likelihoods of the type's own training rooms, less ``margin`` nats: the room is
+  clearly less typical of its best type than (nearly) every training room of that type was. A concept no
+  training room of a type held has a δ-smoothed rate of about δ/n there (log λδ/n ≈ −10 for 30 rooms), far
+  beyond the margin, so a bedroom's sleeping-space makes it atypical of every type but bedroom, while a room
+  that merely holds a rarer mix of known concepts stays typed.
+
+Decision: CLASSIFIED with the best type, or NOT_CLASSIFIED; ``posterior`` holds the multi-class posteriors.
+
+A group the concept layer accepts as several concepts counts as its best one only (``multiple_evidence =
+"best"``), in training and at inference alike: a sofa with cushions that is also an acceptable sleeping-space
+is a lounge, not a lounge and a bed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import gammaln
+
+from ..errors import InputError
+from ..records import Outcome
+from .model import ConceptModel, Decision, OccurrenceMode
+
+__all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood"]
+
+PLACE_RULES = ("one_vs_rest", "typical")
+
+
+def class_log_likelihood(model: ConceptModel, X: ArrayLike) -> NDArray[np.float64]:
+    """log P(x | class) per class from the positive tables, every feature (shape (..., n_classes))."""
+    k = np.asarray(X, dtype=np.float64)
+    p = np.clip(model.p_pos_, 1e-12, 1 - 1e-12)
+    mode = OccurrenceMode(model.occurrence_mode)
+    if mode is OccurrenceMode.PRESENCE:
+        present = (k > 0).astype(np.float64)
+        return present @ np.log(p).T + (1 - present) @ np.log1p(-p).T
+    if mode is OccurrenceMode.REPEAT:
+        present = (k > 0).astype(np.float64)
+        return k @ np.log(p).T + (1 - present) @ np.log1p(-p).T
+    rate = model.lam * model.x_pos_  # Poisson: k ~ Poisson(λx)
+    return k @ np.log(rate).T - rate.sum(axis=1) - gammaln(k + 1).sum(axis=-1, keepdims=True)
+
+
+@dataclass(frozen=True)
+class TypicalPlaceRule:
+    """See the module docstring. ``min_log_likelihood[type]``: below it, a room is typical of no type."""
+
+    quantile: float
+    margin: float
+    min_log_likelihood: Mapping[str, float]
+    multiple_evidence: str = "best"
+
+    @classmethod
+    def fit(cls, model: ConceptModel, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
+            margin: float = 3.0) -> TypicalPlaceRule:
+        """Thresholds from the training rooms (``X`` the place layer's exemplars, ``y`` their types)."""
+        if not (0.0 <= quantile < 1.0):
+            raise InputError(f"the typical-room quantile must lie in [0, 1), got {quantile!r}")
+        if not (margin >= 0.0 and math.isfinite(margin)):
+            raise InputError(f"the typical-room margin must be a finite number of nats >= 0, got {margin!r}")
+        ll = class_log_likelihood(model, X)
+        out = {}
+        for k, t in enumerate(model.classes_):
+            rows = [i for i, label in enumerate(y) if label == t]
+            out[t] = float(np.quantile(ll[rows, k], quantile)) - margin if rows else -math.inf
+        return cls(quantile, margin, out)
+
+    def decide(self, model: ConceptModel, x: ArrayLike) -> Decision:
+        ll = class_log_likelihood(model, np.asarray(x, dtype=np.float64).reshape(1, -1))[0]
+        log_prior = np.log(np.maximum(model.n_pos_, model.delta) / np.maximum(model.n_pos_, model.delta).sum())
+        joint = ll + log_prior
+        post = np.exp(joint - np.logaddexp.reduce(joint))
+        best = int(np.argmax(joint))
+        name = model.classes_[best]
+        posterior = {c: float(v) for c, v in zip(model.classes_, post, strict=True)}
+        if ll[best] < self.min_log_likelihood.get(name, -math.inf):
+            return Decision(Outcome.NOT_CLASSIFIED, (), None, posterior)
+        return Decision(Outcome.CLASSIFIED, (name,), name, posterior)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"rule": "typical", "quantile": self.quantile, "margin": self.margin,
+                "multiple_evidence": self.multiple_evidence,
+                "min_log_likelihood": {k: round(v, 6) for k, v in self.min_log_likelihood.items()}}
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, Any]) -> TypicalPlaceRule:
+        if doc.get("rule") != "typical":
+            raise ValueError(f"unknown place rule {doc.get('rule')!r}; expected 'typical'")
+        return cls(float(doc["quantile"]), float(doc["margin"]),
+                   {str(k): float(v) for k, v in doc["min_log_likelihood"].items()},
+                   str(doc.get("multiple_evidence", "best")))
