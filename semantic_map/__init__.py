@@ -39,7 +39,13 @@ from .evaluation import PlacesReport, evaluate_places, format_tables
 from .mapping import IncrementalClusterer, MapParams, SemanticMap
 from .places_dataset import load_place, load_places, save_place
 from .records import Detection, Group, LabelledObject, LabelledPlace, MapObject, Outcome, PlaceEstimate
-from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabulary, load_tabletop_vocabulary
+from .vocabulary import (
+    PlacesVocabulary,
+    TabletopVocabulary,
+    load_home_vocabulary,
+    load_places_vocabulary,
+    load_tabletop_vocabulary,
+)
 
 __all__ = [
     "BagError",
@@ -77,6 +83,7 @@ __all__ = [
     "load_models",
     "load_place",
     "load_places",
+    "load_home_vocabulary",
     "load_places_vocabulary",
     "load_tabletop_vocabulary",
     "save_place",

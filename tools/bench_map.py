@@ -8,10 +8,13 @@ shuffled order, with 5 cm Gaussian position noise and scores in [0.5, 1]: most d
 updates, while new objects keep arriving. Only the ``add`` calls are timed (detections are built
 beforehand). Models: the shipped model file, or — while it does not exist — models trained with
 ``semantic_map.concepts.train_layers`` on synthetic rooms from the same generator (another seed).
+With ``--models home`` (or another model file of the home vocabulary) the rooms are the home layout model's
+(every home place type in turn, ``semantic_map.layout.home``), laid out on a grid of 8 m x 11 m cells.
 
 Target on one core: >= 20,000 detections/s at 1e5, and per-insert cost at 1e5 over 1e3 <= 2.
 
     .venv/bin/python tools/bench_map.py [--sizes 1000 10000 100000] [--repeats 7 5 3] [--profile]
+    .venv/bin/python tools/bench_map.py --models home
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from semantic_map.concepts import ModelBundle, load_models, train_layers
+from semantic_map.concepts import ModelBundle, load_model_set, load_models, train_layers
 from semantic_map.errors import SemanticMapError
 from semantic_map.mapping import SemanticMap
 from semantic_map.records import Detection, LabelledObject, LabelledPlace
@@ -80,14 +83,35 @@ def make_room(index: int, vocab: PlacesVocabulary, rng: np.random.Generator, fir
     return Room(kind, polygon, tuple(objects))
 
 
+HOME_CELL_M = (8.0, 11.0)
+
+
+def make_home_room(index: int, vocab: PlacesVocabulary, rng: np.random.Generator, first_id: int) -> Room:
+    """Room ``index`` of a grid of home-layout-model rooms (each place type in turn)."""
+    from semantic_map.layout.home import generate_home_room
+
+    kind = vocab.place_types[index % len(vocab.place_types)]
+    place = generate_home_room(kind, int(rng.integers(2**31)), vocab=vocab)
+    ox, oy = (index % ROOMS_PER_ROW) * HOME_CELL_M[0], (index // ROOMS_PER_ROW) * HOME_CELL_M[1]
+    assert place.polygon_xy is not None
+    polygon = tuple((ox + x, oy + y) for x, y in place.polygon_xy)
+    objects = tuple(
+        LabelledObject(first_id + i, o.label, (ox + o.position[0], oy + o.position[1], o.position[2]), o.group,
+                       o.concept)
+        for i, o in enumerate(place.objects)
+    )
+    return Room(kind, polygon, objects)
+
+
 def make_stream(n: int, vocab: PlacesVocabulary, seed: int, sightings: float) -> tuple[list[Detection], list[Room]]:
     """Exactly ``n`` detections over as many rooms as they need."""
     rng = np.random.default_rng(seed)
     dets: list[Detection] = []
     rooms: list[Room] = []
     t = 0.0
+    room_maker = make_home_room if vocab.name == "home" else make_room
     while len(dets) < n:
-        room = make_room(len(rooms), vocab, rng, sum(len(r.objects) for r in rooms))
+        room = room_maker(len(rooms), vocab, rng, sum(len(r.objects) for r in rooms))
         rooms.append(room)
         seen = [o for o in room.objects for _ in range(max(1, int(rng.poisson(sightings))))]
         for j in rng.permutation(len(seen)):
@@ -98,7 +122,9 @@ def make_stream(n: int, vocab: PlacesVocabulary, seed: int, sightings: float) ->
     return dets[:n], rooms
 
 
-def bench_models(vocab: PlacesVocabulary) -> tuple[ModelBundle, str]:
+def bench_models(vocab: PlacesVocabulary, name: str | None = None) -> tuple[ModelBundle, str]:
+    if name is not None:
+        return load_models(name), f"model {name}"
     try:
         return load_models(), "shipped model file"
     except SemanticMapError:
@@ -127,9 +153,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sightings", type=float, default=20.0, help="mean sightings per object")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--profile", action="store_true", help="cProfile the largest size")
+    ap.add_argument("--models", help="a shipped model's name (office_kitchen, home) or a model file "
+                    "(default: the shipped office/kitchen model); its vocabulary picks the rooms")
     args = ap.parse_args(argv)
     vocab = load_places_vocabulary()
-    models, source = bench_models(vocab)
+    if args.models is not None:
+        try:
+            vocab = load_model_set(args.models).vocabulary
+        except SemanticMapError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    models, source = bench_models(vocab, args.models)
     print(f"models: {source}")
     per_insert: dict[int, float] = {}
     for k, n in enumerate(args.sizes):

@@ -30,7 +30,7 @@ def dataset_files(seed: int, inventories: Path | None) -> dict[str, str]:
     files = {f"{p.place_id}.json": place_to_json(p, vocab) for p in places}
     command = f"python tools/make_homes_dataset.py --seed {seed} --out datasets/homes"
     if inventories is not None:
-        command += " --inventories " + inventories.as_posix()
+        command += " --inventories " + inventories.name  # the BEHAVIOR-1K file, wherever it is kept
     files["README.md"] = render_homes_readme(places, seed, command, inventories)
     return files
 

@@ -2,24 +2,36 @@
 
 from .bundle import (
     MODELS_FORMAT,
+    SHIPPED_MODELS,
     VARIANTS,
     ModelBundle,
     ModelSet,
     data_digest,
     load_model_set,
     load_models,
+    resolve_model_path,
     shipped_models_path,
     train_model_set,
 )
+from .place_rule import PLACE_RULES, TypicalPlaceRule
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
 from .model import ConceptModel, Decision, OccurrenceMode
 from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
-from .training import TrainParams, group_exemplars, place_exemplars, train_layers
+from .training import (
+    TrainParams,
+    clustered_place_exemplars,
+    group_exemplars,
+    place_exemplars,
+    place_training_exemplars,
+    train_layers,
+)
 
 __all__ = [
     "DEFAULT_DELTA",
     "DEFAULT_LAMBDA",
     "MODELS_FORMAT",
+    "PLACE_RULES",
+    "SHIPPED_MODELS",
     "VARIANTS",
     "ConceptModel",
     "ConstraintPositives",
@@ -28,6 +40,8 @@ __all__ = [
     "ModelSet",
     "OccurrenceMode",
     "TrainParams",
+    "TypicalPlaceRule",
+    "clustered_place_exemplars",
     "constrain",
     "constraint_candidates",
     "data_digest",
@@ -37,6 +51,8 @@ __all__ = [
     "load_model_set",
     "load_models",
     "place_exemplars",
+    "place_training_exemplars",
+    "resolve_model_path",
     "shipped_models_path",
     "smoothed_ratio",
     "train_layers",
