@@ -17,9 +17,9 @@ from typing import Any
 from .errors import DataFormatError, UnknownLabelError
 
 __all__ = [
+    "VOCABULARY_NAMES",
     "PlacesVocabulary",
     "TabletopVocabulary",
-    "VOCABULARY_NAMES",
     "load_home_vocabulary",
     "load_places_vocabulary",
     "load_tabletop_vocabulary",

@@ -99,7 +99,7 @@ def _load(data: Path, vocabulary: Any = None) -> list[Any]:
 def _train_params(args: argparse.Namespace) -> Any:
     from ..concepts import TrainParams
 
-    overrides = {
+    overrides: dict[str, Any] = {
         k: v
         for k, v in {
             "kappa": getattr(args, "kappa", None),
@@ -117,7 +117,6 @@ def _train_params(args: argparse.Namespace) -> Any:
 
 def _train(args: argparse.Namespace) -> int:
     from ..concepts import train_model_set
-
     from ..vocabulary import load_vocabulary
 
     vocab = _vocabulary_of(args.data) if args.vocabulary == "auto" else load_vocabulary(args.vocabulary)
@@ -170,7 +169,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     split = "" if args.split == "all" else f" (split {args.split})"
     print(f"{len(places)} places{split}, {n_obj} objects; {source}\n")
     print(format_tables(report))
-    print(format_confusion(report.confusion, f"PLACES  true type x typed type ({report.cluster_variant} model, the file's default)"))
+    title = f"PLACES  true type x typed type ({report.cluster_variant} model, the file's default)"
+    print(format_confusion(report.confusion, title))
     if args.json is not None:
         atomic_write_text(args.json, report.to_json())
         print(f"wrote {args.json}")

@@ -13,9 +13,9 @@ from .bundle import (
     shipped_models_path,
     train_model_set,
 )
-from .place_rule import PLACE_RULES, TypicalPlaceRule
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
 from .model import ConceptModel, Decision, OccurrenceMode
+from .place_rule import PLACE_RULES, TypicalPlaceRule
 from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
 from .training import (
     TrainParams,

@@ -7,11 +7,11 @@ from .tables import PAPER, format_tables
 
 __all__ = [
     "PAPER",
+    "UNKNOWN",
     "ClusterCase",
     "ConceptCase",
     "PlaceResult",
     "PlacesReport",
-    "UNKNOWN",
     "cluster_cases",
     "concept_case",
     "confusion_matrix",

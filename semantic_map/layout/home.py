@@ -20,7 +20,7 @@ import numpy as np
 
 from ..records import LabelledObject, LabelledPlace
 from ..vocabulary import PlacesVocabulary, load_home_vocabulary
-from .home_catalog import BIG, CLUTTER, HEIGHT_M, ROOMS, RUN_CONCEPTS, GroupSpec, Member
+from .home_catalog import BIG, CLUTTER, HEIGHT_M, ROOMS, RUN_CONCEPTS, GroupSpec
 
 __all__ = ["DEFAULT_HOME_COUNTS", "DEFAULT_HOME_SEED", "generate_home_room", "generate_homes"]
 
@@ -154,7 +154,7 @@ def generate_home_room(place_type: str, seed: int | tuple[int, ...], place_id: s
         chunks.append((xyz[0], [(t, xyz, None, None)]))
     chunks.sort(key=lambda c: c[0])
     generic = rng.random() < GENERIC_ROOM_SHARE
-    objects = []
+    objects: list[LabelledObject] = []
     for _, items in chunks:
         for t, (x, y, z), group, concept in items:
             t = GENERIC_NAMES.get(t, t) if generic else t

@@ -142,7 +142,8 @@ ROOMS: dict[str, RoomSpec] = {
         (
             _g("counter-run", 0.95, (
                 ("countertop", 0.8, 1, 2), ("base_cabinet", 0.95, 1, 3), ("wall_cabinet", 0.85, 1, 4),
-                ("sink", 0.6, 1, 1), ("dishwasher", 0.55, 1, 1), ("fridge", 0.7, 1, 1), ("microwave", 0.35, 1, 1), ("kettle", 0.3, 1, 1),
+                ("sink", 0.6, 1, 1), ("dishwasher", 0.55, 1, 1), ("fridge", 0.7, 1, 1), ("microwave", 0.35, 1, 1),
+                ("kettle", 0.3, 1, 1),
                 ("toaster", 0.25, 1, 1), ("coffee_maker", 0.3, 1, 1), ("blender", 0.1, 1, 1),
                 ("chopping_board", 0.3, 1, 1), ("knife", 0.25, 1, 2), ("dish_rack", 0.2, 1, 1),
                 ("spice_rack", 0.15, 1, 1), ("bottle", 0.3, 1, 3), ("mug", 0.2, 1, 3), ("bowl", 0.2, 1, 3),
@@ -177,7 +178,7 @@ ROOMS: dict[str, RoomSpec] = {
                 ("wardrobe", 0.6, 1, 2), ("dresser", 0.6, 1, 1), ("mirror", 0.35, 1, 1), ("laundry_basket", 0.25, 1, 1),
                 ("chair", 0.2, 1, 1), ("coat", 0.1, 1, 2), ("shoe", 0.15, 1, 3), ("box", 0.1, 1, 1),
             ), need=("wardrobe", "dresser")),
-            _g("storage-space", 0.4, _SHELVES + (("toy", 0.1, 1, 3),), need=("cabinet", "bookcase", "shelf")),
+            _g("storage-space", 0.4, (*_SHELVES, ("toy", 0.1, 1, 3)), need=("cabinet", "bookcase", "shelf")),
             _g("work-space", 0.2, _HOME_DESK),
             _g("lounge", 0.12, _ARMCHAIR),
             _g("media-space", 0.12, _TV),

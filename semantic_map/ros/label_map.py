@@ -30,8 +30,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from ..errors import DataFormatError
-from ..errors import InputError
+from ..errors import DataFormatError, InputError
 from ..vocabulary import VOCABULARY_NAMES, PlacesVocabulary, load_vocabulary, nearest
 
 __all__ = [
@@ -126,7 +125,8 @@ def _from_doc(doc: Any, source: str, id_field: str | None = None, vocabulary: st
     entries: dict[str, str | None] = {}
     name = str(doc.get("vocabulary", vocabulary or "places")) if "format" in doc else (vocabulary or "places")
     if name not in VOCABULARY_NAMES:
-        raise DataFormatError(source, "vocabulary", f"{name!r} is no vocabulary; use one of {', '.join(VOCABULARY_NAMES)}")
+        raise DataFormatError(source, "vocabulary",
+                              f"{name!r} is no vocabulary; use one of {', '.join(VOCABULARY_NAMES)}")
     vocab = load_vocabulary(name)
     if "format" in doc:
         if doc["format"] != LABEL_MAP_FORMAT:
@@ -178,10 +178,7 @@ def load_label_map(spec: str | Path | LabelMap | None = None, vocabulary: str | 
     or a YAML/JSON file, for ``vocabulary`` (a shipped vocabulary's name; None: the map's own, and for a
     shipped name that exists for both, ``places``). A map that targets another vocabulary than the one asked
     for is an error."""
-    if isinstance(spec, LabelMap):
-        label_map = spec
-    else:
-        label_map = _load(spec, vocabulary)
+    label_map = spec if isinstance(spec, LabelMap) else _load(spec, vocabulary)
     if vocabulary is not None and label_map.vocabulary != vocabulary:
         raise InputError(
             f"label map {label_map.source!r} maps to the {label_map.vocabulary} vocabulary, but the models use "

@@ -1,3 +1,5 @@
+import re
+
 import pytest
 
 from semantic_map import Detection, SemanticMap
@@ -19,7 +21,8 @@ def test_a_path_resolves_to_itself(tmp_path):
 
 
 def test_an_unknown_name_is_an_error_naming_the_shipped_ones():
-    with pytest.raises(ModelError, match="'nosuch' does not exist; give a shipped model's name \\(office_kitchen, home\\)"):
+    msg = "'nosuch' does not exist; give a shipped model's name (office_kitchen, home)"
+    with pytest.raises(ModelError, match=re.escape(msg)):
         resolve_model_path("nosuch")
 
 

@@ -1,4 +1,5 @@
 import math
+import re
 
 import numpy as np
 import pytest
@@ -47,9 +48,9 @@ def test_thresholds_are_the_training_rooms_minimum_less_the_margin():
 
 def test_bad_rule_parameters_are_errors():
     model, X, y = _place_model()
-    with pytest.raises(InputError, match="quantile must lie in \\[0, 1\\), got 1.5"):
+    with pytest.raises(InputError, match=re.escape("quantile must lie in [0, 1), got 1.5")):
         TypicalPlaceRule.fit(model, X, y, quantile=1.5)
-    with pytest.raises(InputError, match="margin must be a finite number of nats >= 0, got -1"):
+    with pytest.raises(InputError, match=re.escape("margin must be a finite number of nats >= 0, got -1")):
         TypicalPlaceRule.fit(model, X, y, margin=-1)
 
 

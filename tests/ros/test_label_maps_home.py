@@ -4,7 +4,7 @@ from importlib import resources
 import pytest
 
 from semantic_map.errors import DataFormatError, InputError
-from semantic_map.ros.label_map import SHIPPED_LABEL_MAP_FILES, _SENSE_RE, load_label_map, normalise_key
+from semantic_map.ros.label_map import _SENSE_RE, SHIPPED_LABEL_MAP_FILES, load_label_map, normalise_key
 from semantic_map.vocabulary import load_vocabulary
 
 
