@@ -237,9 +237,9 @@ def resolve_model_path(models: str | os.PathLike[str] | None = None) -> Path:
     p = Path(models)
     if not p.is_file():
         raise ModelError(
-            f"model file {str(p)!r} does not exist; give a shipped model's name ({', '.join(SHIPPED_MODELS)}) "
-            "or a model file, or train one with "
-            "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`"
+            f"model file {str(p)!r} does not exist; train one with "
+            "`semantic-map train places --data datasets/places --out place_models/office_kitchen.json`, "
+            f"or give a shipped model's name ({', '.join(SHIPPED_MODELS)})"
         )
     return p
 

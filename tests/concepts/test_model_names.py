@@ -21,9 +21,10 @@ def test_a_path_resolves_to_itself(tmp_path):
 
 
 def test_an_unknown_name_is_an_error_naming_the_shipped_ones():
-    msg = "'nosuch' does not exist; give a shipped model's name (office_kitchen, home)"
-    with pytest.raises(ModelError, match=re.escape(msg)):
+    msg = "'nosuch' does not exist; train one with"
+    with pytest.raises(ModelError, match=re.escape(msg)) as err:
         resolve_model_path("nosuch")
+    assert str(err.value).endswith("or give a shipped model's name (office_kitchen, home)")
 
 
 def test_semantic_map_with_the_home_model_and_a_detectors_label_map():
