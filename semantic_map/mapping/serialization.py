@@ -254,6 +254,17 @@ def map_from_json(text: str, models: ModelsArg = None, *, source: str = "<map>")
     minfo = r.get(state, "models", "state")
     variant = r.str_(minfo, "variant", "state.models")
     digest = r.str_(minfo, "vocabulary_digest", "state.models")
+    if models is None:
+        # the shipped model of the map's vocabulary (home maps load the home model)
+        from ..concepts import SHIPPED_MODELS, load_model_set
+
+        for name in SHIPPED_MODELS:
+            try:
+                if load_model_set(name).vocabulary_digest == digest:
+                    models = name
+                    break
+            except SemanticMapError:
+                continue
     bundle = resolve_models(models, variant)
     if bundle.vocabulary_digest != digest:
         raise ModelError(

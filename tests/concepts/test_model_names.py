@@ -42,3 +42,11 @@ def test_the_office_kitchen_model_stays_the_default():
     assert smap.models.variant == "constrained"
     with pytest.raises(UnknownLabelError):
         smap.add(Detection(label="sofa", position=(0.0, 0.0, 0.0)))
+
+
+def test_a_home_map_reloads_with_the_home_model():
+    smap = SemanticMap(models="home")
+    smap.add(Detection(label="bed", position=(1.0, 1.0, 0.3)))
+    again = SemanticMap.from_json(smap.to_json())
+    assert again.models.vocabulary_digest == smap.models.vocabulary_digest
+    assert again.places[0].type == smap.places[0].type == "bedroom"
