@@ -123,9 +123,12 @@ def run_evaluate_apartment(args: argparse.Namespace) -> int:
     if args.frames is not None and args.frames <= 0:
         raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
     if args.models is not None:
-        from ..concepts.bundle import resolve_model_path
+        from ..concepts.bundle import SHIPPED_MODELS, resolve_model_path
 
-        args.models = resolve_model_path(args.models)  # a shipped name or a file; raises naming both
+        if args.models not in SHIPPED_MODELS and not Path(args.models).is_file():
+            raise InputError(f"--models {args.models!r} is no file; give a model file (train places --out ...) "
+                             f"or a shipped model's name ({', '.join(SHIPPED_MODELS)})")
+        args.models = resolve_model_path(args.models)
     settings = SimulationSettings()
     if args.small:
         settings = replace(settings, apartment=small_apartment())

@@ -56,11 +56,12 @@ def prepare_models(models: Any) -> Any:
     """A model file loaded here (a bad file fails before the batch; workers need not see it); None (the
     shipped models, which every worker has) and loaded bundles pass through."""
     if isinstance(models, str | os.PathLike):
-        from ..concepts import load_models
+        from ..concepts import SHIPPED_MODELS, load_models
 
-        if not Path(models).is_file():
+        if not (isinstance(models, str) and models in SHIPPED_MODELS) and not Path(models).is_file():
             raise InputError(f"model file {str(models)!r} does not exist; give a model file "
-                             "(semantic-map train places --out ...) or none for the shipped models")  # fmt: skip
+                             "(semantic-map train places --out ...), a shipped model's name "
+                             f"({', '.join(SHIPPED_MODELS)}) or none for the shipped models")  # fmt: skip
         return load_models(models)
     return models
 
