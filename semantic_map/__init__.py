@@ -49,7 +49,13 @@ from .records import (
     Outcome,
     PlaceEstimate,
 )
-from .vocabulary import PlacesVocabulary, TabletopVocabulary, load_places_vocabulary, load_tabletop_vocabulary
+from .vocabulary import (
+    PlacesVocabulary,
+    TabletopVocabulary,
+    load_home_vocabulary,
+    load_places_vocabulary,
+    load_tabletop_vocabulary,
+)
 
 __all__ = [
     "BagError",
@@ -85,6 +91,7 @@ __all__ = [
     "__version__",
     "evaluate_places",
     "format_tables",
+    "load_home_vocabulary",
     "load_model_set",
     "load_models",
     "load_place",

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from ..concepts import ConstraintPositives, OccurrenceMode
 from ..errors import InputError
+from ..vocabulary import VOCABULARY_NAMES
 from .paths import check_outputs
 
 DEFAULT_DATA = Path("datasets/places")
@@ -16,8 +18,20 @@ DEFAULT_DATA = Path("datasets/places")
 
 def register(top: Any, groups: dict[str, Any]) -> None:
     del top
-    t = groups["train"].add_parser("places", help="train the office/kitchen concept and place models")
+    t = groups["train"].add_parser(
+        "places", help="train the concept and place models (office/kitchen, or homes)",
+        description="Train both model variants on the train split of a place dataset. The vocabulary is the "
+        "one the files use (--vocabulary auto): datasets/places the paper's office/kitchen one, datasets/homes "
+        "the home one.",
+    )
     t.add_argument("--data", type=Path, default=DEFAULT_DATA, help="folder of place files (default %(default)s)")
+    t.add_argument("--vocabulary", choices=["auto", *VOCABULARY_NAMES], default="auto",
+                   help="vocabulary of the files: auto (default) picks the first of places, home that holds "
+                   "every label and place type of the files")
+    t.add_argument("--place-types", nargs="+", metavar="T",
+                   help="train the place layer on rooms of these types only; the model then types rooms as "
+                   "one of them or leaves them untyped. Rooms of the other types train no place type (they are "
+                   "neither positive nor negative exemplars), but their groups still train the concept layer")
     t.add_argument("--out", type=Path, required=True, help="model file to write (JSON, written atomically)")
     t.add_argument("--kappa", type=float, help="distinctiveness threshold of the concept layer")
     t.add_argument("--place-kappa", type=float, help="distinctiveness threshold of the place layer")
@@ -25,23 +39,59 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     t.add_argument("--constraint-positives", choices=[m.value for m in ConstraintPositives],
                    help="positive entries the constrained model keeps: all (default) or only the distinctive ones")
     t.add_argument("--acceptance", type=float, help="posterior at which a concept is accepted")
+    t.add_argument("--place-evidence", choices=["true", "clustered"],
+                   help="place layer features: the true groups' concepts (true; default for the office/kitchen "
+                   "vocabulary) or those of the groups the clusterer makes (clustered; default for home)")
+    t.add_argument("--place-rule", choices=["one_vs_rest", "typical"],
+                   help="how a room gets its type: exactly one one-vs-rest place model accepts it (one_vs_rest; "
+                   "default for the office/kitchen vocabulary) or its most likely type unless the room is typical "
+                   "of none (typical; default for home): an untyped room is 'unknown'")
     t.set_defaults(func=_train)
 
-    e = groups["evaluate"].add_parser("places", help="Tables I-IV of the office/kitchen protocol")
+    e = groups["evaluate"].add_parser(
+        "places", help="Tables I-IV of the office/kitchen protocol, and the place confusion matrix",
+        description="Tables I-IV, then the confusion matrix of true × typed place type (an 'unknown' column "
+        "for rooms given no single type) with per-type accuracy, of the constrained model.",
+    )
     e.add_argument("--data", type=Path, default=DEFAULT_DATA, help="folder of place files (default %(default)s)")
-    e.add_argument("--models", type=Path, help="model file to evaluate without retraining (default: train on --data)")
+    e.add_argument("--models", help="a shipped model's name (office_kitchen, home) or a model file, evaluated "
+                   "without retraining (default: train on --data)")
+    e.add_argument("--split", choices=["all", "train", "test"], default="all",
+                   help="evaluate the places of this split only (default all)")
     e.add_argument("--json", type=Path, help="write the tables as numbers to this file")
     e.add_argument("--figures", type=Path, help="write a top-down PNG per place (like Fig. 3/4) into this folder")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
 
 
-def _load(data: Path) -> list[Any]:
+def _vocabulary_of(data: Path) -> Any:
+    """The first shipped vocabulary (places, then home) that holds every label and place type of the files."""
+    import json
+
+    from ..vocabulary import load_vocabulary
+
+    labels: set[str] = set()
+    types: set[str] = set()
+    for path in sorted(data.glob("*.json")):
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+            types.add(str(doc["place_type"]))
+            labels.update(str(o["label"]) for o in doc["objects"])
+        except (ValueError, KeyError, TypeError, OSError):
+            continue  # the loader reports what is wrong with the file
+    for name in VOCABULARY_NAMES:
+        vocab = load_vocabulary(name)
+        if types <= set(vocab.place_types) and labels <= set(vocab.object_types):
+            return vocab
+    return load_vocabulary(VOCABULARY_NAMES[0])
+
+
+def _load(data: Path, vocabulary: Any = None) -> list[Any]:
     from ..places_dataset import load_places
 
     if not data.is_dir():
         raise InputError(f"--data {str(data)!r} is not a folder of place files; pass the dataset folder")
-    places = load_places(data)
+    places = load_places(data, vocabulary if vocabulary is not None else _vocabulary_of(data))
     if not places:
         raise InputError(f"--data {str(data)!r} holds no place files (*.json)")
     return places
@@ -62,7 +112,7 @@ def _with_truth_groups(places: list[Any], data: Path) -> list[Any]:
 def _train_params(args: argparse.Namespace) -> Any:
     from ..concepts import TrainParams
 
-    overrides = {
+    overrides: dict[str, Any] = {
         k: v
         for k, v in {
             "kappa": getattr(args, "kappa", None),
@@ -70,6 +120,8 @@ def _train_params(args: argparse.Namespace) -> Any:
             "occurrence_mode": getattr(args, "occurrence_mode", None),
             "constraint_positives": getattr(args, "constraint_positives", None),
             "acceptance": getattr(args, "acceptance", None),
+            "place_types": tuple(args.place_types) if getattr(args, "place_types", None) else None,
+            "place_evidence": getattr(args, "place_evidence", None),
         }.items()
         if v is not None
     }
@@ -79,12 +131,26 @@ def _train_params(args: argparse.Namespace) -> Any:
 def _train(args: argparse.Namespace) -> int:
     from ..atomic import check_output
     from ..concepts import train_model_set
+    from ..vocabulary import load_vocabulary
 
     check_outputs([("--data", args.data)], [("--out", args.out)])
     check_output(args.out, "--out")
-    places = _with_truth_groups(_load(args.data), args.data)
+    vocab = _vocabulary_of(args.data) if args.vocabulary == "auto" else load_vocabulary(args.vocabulary)
+    places = _with_truth_groups(_load(args.data, vocab), args.data)
     command = "semantic-map train places --data " + args.data.as_posix() + " --out " + args.out.as_posix()
-    model_set = train_model_set(places, _train_params(args), command=command)
+    if args.place_types:
+        command += " --place-types " + " ".join(args.place_types)
+    params = _train_params(args)
+    if vocab.name == "home":
+        # many room types: the evidence the place layer meets, and the typical-room rule (unknown rooms)
+        params = replace(params, place_evidence=args.place_evidence or "clustered",
+                         place_rule=args.place_rule or "typical")
+    elif args.place_rule is not None:
+        params = replace(params, place_rule=args.place_rule)
+    # home: the distinctiveness-only concept layer is the default (the constraint's extra positive entries
+    # make a sofa with cushions an acceptable sleeping-space)
+    default = "distinctiveness" if vocab.name == "home" else "constrained"
+    model_set = train_model_set(places, params, vocab=vocab, command=command, default_variant=default)
     model_set.save(args.out)
     prov = model_set.provenance["data"]
     print(
@@ -97,7 +163,8 @@ def _train(args: argparse.Namespace) -> int:
 def _evaluate(args: argparse.Namespace) -> int:
     from ..atomic import atomic_write_text, check_output
     from ..concepts import load_model_set, train_model_set
-    from ..evaluation import evaluate_places, format_tables
+    from ..concepts.bundle import resolve_model_path
+    from ..evaluation import evaluate_places, format_confusion, format_tables
 
     check_outputs([("--data", args.data), ("--models", args.models)], [("--json", args.json),
                                                                         ("--figures", args.figures)])  # fmt: skip
@@ -105,17 +172,28 @@ def _evaluate(args: argparse.Namespace) -> int:
         check_output(args.json, "--json")
     if args.figures is not None:
         check_output(args.figures, "--figures", folder=True)
-    places = _load(args.data)
     if args.models is not None:
-        models = load_model_set(args.models)
-        source = f"model file {args.models}"
+        path = resolve_model_path(args.models)
+        models = load_model_set(path)
+        places = _load(args.data, models.vocabulary)
+        source = f"model file {path}" if str(path) == args.models else f"model {args.models} ({path.name})"
     else:
-        models = train_model_set(_with_truth_groups(places, args.data), _train_params(args))
+        vocab = _vocabulary_of(args.data)
+        places = _load(args.data, vocab)
+        # as trained with the defaults
+        models = train_model_set(_with_truth_groups(places, args.data), _train_params(args), vocab=vocab)
         source = f"models trained on the train split of {args.data}"
+    if args.split != "all":
+        places = [p for p in places if p.split == args.split]
+        if not places:
+            raise InputError(f"--data {str(args.data)!r} holds no places of split {args.split!r}")
     report = evaluate_places(places, models, progress=not args.quiet)
     n_obj = sum(len(p.objects) for p in places)
-    print(f"{len(places)} places, {n_obj} objects; {source}\n")
+    split = "" if args.split == "all" else f" (split {args.split})"
+    print(f"{len(places)} places{split}, {n_obj} objects; {source}\n")
     print(format_tables(report))
+    title = f"PLACES  true type x typed type ({report.cluster_variant} model, the file's default)"
+    print(format_confusion(report.confusion, title))
     if args.json is not None:
         atomic_write_text(args.json, report.to_json())
         print(f"wrote {args.json}")

@@ -3,19 +3,29 @@ model files."""
 
 from .bundle import (
     MODELS_FORMAT,
+    SHIPPED_MODELS,
     VARIANTS,
     ModelBundle,
     ModelSet,
     data_digest,
     load_model_set,
     load_models,
+    resolve_model_path,
     shipped_models_path,
     train_model_set,
 )
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
 from .model import ConceptModel, Decision, NotFittedModelError, OccurrenceMode
+from .place_rule import PLACE_RULES, TypicalPlaceRule
 from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
-from .training import TrainParams, group_exemplars, place_exemplars, train_layers
+from .training import (
+    TrainParams,
+    clustered_place_exemplars,
+    group_exemplars,
+    place_exemplars,
+    place_training_exemplars,
+    train_layers,
+)
 from .tuning import KAPPA_GRID, KappaSearch, search_kappa
 
 __all__ = [
@@ -23,6 +33,8 @@ __all__ = [
     "DEFAULT_LAMBDA",
     "KAPPA_GRID",
     "MODELS_FORMAT",
+    "PLACE_RULES",
+    "SHIPPED_MODELS",
     "VARIANTS",
     "ConceptModel",
     "ConstraintPositives",
@@ -33,6 +45,8 @@ __all__ = [
     "NotFittedModelError",
     "OccurrenceMode",
     "TrainParams",
+    "TypicalPlaceRule",
+    "clustered_place_exemplars",
     "constrain",
     "constraint_candidates",
     "data_digest",
@@ -42,6 +56,8 @@ __all__ = [
     "load_model_set",
     "load_models",
     "place_exemplars",
+    "place_training_exemplars",
+    "resolve_model_path",
     "search_kappa",
     "shipped_models_path",
     "smoothed_ratio",

@@ -12,12 +12,13 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..concepts import VARIANTS, Decision, ModelBundle, ModelSet
 from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
 from ..progress import Progress
 from ..records import LabelledPlace, ObjectId
+from .confusion import confusion_matrix, per_type_accuracy
 from .scoring import ClusterCase, ConceptCase, cluster_cases, concept_case, count_cases, has_truth_groups
 
 __all__ = ["PlaceResult", "PlacesReport", "evaluate_place", "evaluate_places"]
@@ -54,18 +55,32 @@ class PlacesReport:
     results: tuple[PlaceResult, ...] = field(repr=False)
     cluster_variant: str = "constrained"
     no_truth_groups: tuple[str, ...] = ()
+    place_types: tuple[str, ...] = ()  # the model's place types (the confusion matrix's columns)
 
     @property
     def groups_scored(self) -> bool:
         """Whether Tables I–III were scored: some place has true groups."""
         return len(self.no_truth_groups) < len(self.results)
 
+    @property
+    def confusion(self) -> dict[str, dict[str, int]]:
+        """True type × typed type (or ``unknown``) of the ``cluster_variant``'s place decisions."""
+        return confusion_matrix(
+            [r.place.place_type for r in self.results],
+            [r.place_decisions[self.cluster_variant] for r in self.results],
+            self.place_types,
+        )
+
     def to_dict(self) -> dict[str, object]:
         """The tables as numbers; Tables I–III are null when no place has true groups."""
+        confusion = self.confusion
+        places: dict[str, object] = dict(self.places)
+        places["confusion"] = confusion
+        places["accuracy"] = per_type_accuracy(confusion)
         return {
             "clustering": self.clustering if self.groups_scored else None,
             "conceptualization": self.conceptualization if self.groups_scored else None,
-            "places": self.places,
+            "places": places,
             "no_truth_groups": list(self.no_truth_groups),
         }
 
@@ -83,10 +98,12 @@ def _cluster(place: LabelledPlace, bundle: ModelBundle, params: MapParams) -> di
 
 
 def evaluate_place(
-    place: LabelledPlace, models: ModelSet, *, cluster_variant: str = "constrained", params: MapParams | None = None
+    place: LabelledPlace, models: ModelSet, *, cluster_variant: str | None = None, params: MapParams | None = None
 ) -> PlaceResult:
-    """Cluster one place with ``cluster_variant`` and classify its groups and itself with every variant."""
+    """Cluster one place with ``cluster_variant`` (None: the file's default variant) and classify its groups
+    and itself with every variant."""
     params = params or MapParams()
+    cluster_variant = cluster_variant or models.default_variant
     assignment = _cluster(place, models.bundle(cluster_variant), params)
     members: dict[int, list[str]] = {}
     for obj in place.objects:
@@ -98,8 +115,10 @@ def evaluate_place(
         bundle = models.bundle(variant)
         decisions = {g: bundle.concepts.decide(bundle.concepts.counts(labels)) for g, labels in members.items()}
         group_decisions[variant] = decisions
-        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, params)
-        place_decisions[variant] = bundle.places.decide(counts)
+        rule = getattr(bundle, "place_rule", None)
+        evidence = params if rule is None else replace(params, multiple_evidence=rule.multiple_evidence)
+        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, evidence)
+        place_decisions[variant] = bundle.decide_place(counts)
         concept_cases[variant] = {o.id: concept_case(decisions[assignment[o.id]], o.concept) for o in place.objects}
     return PlaceResult(
         place=place,
@@ -115,11 +134,13 @@ def evaluate_places(
     places: Sequence[LabelledPlace],
     models: ModelSet,
     *,
-    cluster_variant: str = "constrained",
+    cluster_variant: str | None = None,
     params: MapParams | None = None,
     progress: bool = False,
 ) -> PlacesReport:
-    """Tables I–IV over ``places`` (every object counts once)."""
+    """Tables I–IV over ``places`` (every object counts once), clustered with ``cluster_variant`` (None: the
+    file's default variant, whose place decisions also make the confusion matrix)."""
+    cluster_variant = cluster_variant or models.default_variant
     results = []
     with Progress(len(places), "evaluate", unit="places", enabled=progress) as bar:
         for place in places:
@@ -142,4 +163,6 @@ def evaluate_places(
             rs = [r for r in results if r.place.place_type == t]
             ok = sum(1 for r in rs if r.place_decisions[v].label == t)
             table4[v][t] = [ok, len(rs)]
-    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant, no_truth)
+    model_types = tuple(models.bundle(cluster_variant).places.classes_)
+    return PlacesReport(clustering, conceptualization, table4, tuple(results), cluster_variant, no_truth,
+                        model_types)

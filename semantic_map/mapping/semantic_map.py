@@ -22,7 +22,7 @@ from ..records import Box3D, Detection, Group, MapObject, PlaceEstimate
 from ..vocabulary import nearest
 from .clustering import IncrementalClusterer
 from .fusion import InstanceFuser, Track
-from .params import MapParams, UnknownLabels
+from .params import MapParams, MultipleEvidence, UnknownLabels
 from .places import classify_place
 from .protocols import BundleLike
 from .segmentation import Crossing, Door, DoorSegmentation, PolygonSegmentation
@@ -34,8 +34,10 @@ log = logging.getLogger("semantic_map.mapping")
 ModelsArg = BundleLike | str | os.PathLike[str] | None
 
 
-def resolve_models(models: object, variant: str = "constrained") -> BundleLike:
-    """A model bundle from None (the shipped file), a path to a model file, a ModelSet or a ModelBundle."""
+def resolve_models(models: object, variant: str | None = None) -> BundleLike:
+    """A model bundle from None (the shipped file), a shipped model's name, a path to a model file, a ModelSet
+    or a ModelBundle; ``variant`` None is the file's default variant (constrained for office_kitchen,
+    distinctiveness for home)."""
     from ..concepts import ModelSet, load_models
 
     if models is None or isinstance(models, str | os.PathLike):
@@ -59,15 +61,20 @@ def fused_box(t: Track) -> Box3D:
 class SemanticMap:
     """Objects fused into instances, clustered into functional groups, grouped into typed places.
 
-    ``SemanticMap(models=None, *, variant="constrained", params=None, unknown="error", label_map=None,
+    ``SemanticMap(models=None, *, variant=None, params=None, unknown="error", label_map=None,
     room_polygons=None)``
 
-    - models: None loads the shipped office/kitchen bundle (``semantic_map.concepts.load_models()``), or a
-      model file path, a ModelSet or a ModelBundle (whose own variant is then used).
+    - models: None loads the shipped office/kitchen bundle (``semantic_map.concepts.load_models()``), a
+      shipped model's name (``"office_kitchen"``, ``"home"``), a model file path, a ModelSet or a ModelBundle
+      (whose own variant is then used).
     - params: :class:`MapParams` (None: the defaults).
     - unknown: "error" raises :class:`UnknownLabelError` for a label that is no object type of the model;
       "count" drops the detection and counts it in ``unknown_labels``.
-    - label_map: detector label -> vocabulary name, applied first; unmapped labels pass unchanged.
+    - label_map: detector label -> vocabulary name, applied first; unmapped labels pass unchanged. A
+      mapping, a :class:`~semantic_map.ros.LabelMap`, or a shipped map's name (``coco80``, ``coco80-index``,
+      ``lvis`` ...) or a label map file, taken for the models' vocabulary (``coco80`` with the ``home``
+      models is the COCO map to the home types); a named map's keys match case- and space-insensitively
+      (``"Dining Table"``, ``"dining table"``).
     - room_polygons: room outlines (xy) — then places are these polygons; otherwise places come from door
       crossings of the robot's path (``add_pose``), and with neither the map is one place (id 0).
 
@@ -79,10 +86,10 @@ class SemanticMap:
         self,
         models: ModelsArg = None,
         *,
-        variant: str = "constrained",
+        variant: str | None = None,
         params: MapParams | None = None,
         unknown: UnknownLabels | str = UnknownLabels.ERROR,
-        label_map: Mapping[str, str] | None = None,
+        label_map: Mapping[str, str] | str | os.PathLike[str] | None = None,
         room_polygons: Sequence[Sequence[Sequence[float]]] | None = None,
     ) -> None:
         self._bundle = resolve_models(models, variant)
@@ -91,7 +98,19 @@ class SemanticMap:
             self._unknown_mode = UnknownLabels(unknown)
         except ValueError as exc:
             raise InputError(f"unknown must be 'error' or 'count', got {unknown!r}") from exc
-        self._label_map = None if label_map is None else {str(k): str(v) for k, v in label_map.items()}
+        self._label_key = None
+        if isinstance(label_map, str | os.PathLike) or hasattr(label_map, "mapping"):
+            from ..ros.label_map import load_label_map, normalise_key
+            from ..vocabulary import vocabulary_for_digest
+
+            vocab = vocabulary_for_digest(self._bundle.vocabulary_digest)
+            named = load_label_map(label_map, vocabulary=vocab.name if vocab is not None else None)  # type: ignore[arg-type]
+            self._label_map: dict[str, str] | None = named.mapping()
+            self._label_key = normalise_key
+        elif label_map is None:
+            self._label_map = None
+        else:
+            self._label_map = {str(k): str(v) for k, v in label_map.items()}
         self._door_labels = frozenset(self.params.door_labels)
         self._polygons = None if room_polygons is None else PolygonSegmentation(room_polygons)
         concepts = self._bundle.concepts
@@ -121,7 +140,10 @@ class SemanticMap:
             )
         label = detection.label
         if self._label_map is not None:
-            label = self._label_map.get(label, label)
+            mapped = self._label_map.get(label)
+            if mapped is None and self._label_key is not None:
+                mapped = self._label_map.get(self._label_key(label))
+            label = mapped if mapped is not None else label
         x, y, z = detection.position
         if label in self._door_labels:
             self._doorseg.add_door(label, x, y, z, detection.score, detection.stamp, detection.covariance_m2)
@@ -239,11 +261,12 @@ class SemanticMap:
         if self._places is None:
             out = []
             model = self._bundle.places
-            mode = self.params.multiple_evidence
+            rule = getattr(self._bundle, "place_rule", None)
+            mode = self.params.multiple_evidence if rule is None else MultipleEvidence(rule.multiple_evidence)
             for pid in self.place_ids():
                 gids = sorted(self._clusterer.place_groups(pid))
                 decisions = [self._clusterer.decide(g) for g in gids]
-                out.append(classify_place(pid, gids, decisions, model, mode))
+                out.append(classify_place(pid, gids, decisions, model, mode, rule))
             self._places = tuple(out)
         return self._places
 
