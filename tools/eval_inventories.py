@@ -2,7 +2,7 @@
 """How the home model types real rooms: the BEHAVIOR-1K room inventories fed through the concept and place
 layers, per room type, as a detector with each label set would see them.
 
-    python tools/eval_inventories.py ../shared/data/room_inventories/behavior1k_rooms.json --models home
+    python tools/eval_inventories.py INVENTORY_FILE --models home
 
 Each inventory room of a home place type becomes a bag of home-vocabulary objects (its categories mapped by
 the shipped ``behavior`` label map); for a detector view (``--view coco80``/``lvis``) only the types some

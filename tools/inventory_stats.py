@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Mean object counts per room type of real room inventories (BEHAVIOR-1K), in home-vocabulary terms.
 
-    python tools/inventory_stats.py ../shared/data/room_inventories/behavior1k_rooms.json [--types bed sofa ...]
+    python tools/inventory_stats.py INVENTORY_FILE [--types bed sofa ...]
     python tools/inventory_stats.py INVENTORY --compare datasets/homes      # ours / real side by side
 
 Categories map to home types by the shipped ``behavior`` label map; see semantic_map/layout/inventories.py.

@@ -3,7 +3,7 @@
 corridors) with its held-out split, and its README.
 
     python tools/make_homes_dataset.py --seed 2024 --out datasets/homes \\
-        --inventories ../shared/data/room_inventories/behavior1k_rooms.json
+        --inventories INVENTORY_FILE
     python tools/make_homes_dataset.py --check          # exit 1 if the committed place files differ
 
 Same seed, same files, byte for byte. See semantic_map/layout/home.py and home_catalog.py for the model.

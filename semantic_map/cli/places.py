@@ -66,18 +66,18 @@ def register(top: Any, groups: dict[str, Any]) -> None:
 
 def _vocabulary_of(data: Path) -> Any:
     """The first shipped vocabulary (places, then home) that holds every label and place type of the files."""
-    import json
-
+    from ..errors import SemanticMapError
+    from ..jsonio import load_json_file
     from ..vocabulary import load_vocabulary
 
     labels: set[str] = set()
     types: set[str] = set()
     for path in sorted(data.glob("*.json")):
-        try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
+        try:  # read as the loader reads (regular files only: a FIFO is never opened)
+            doc = load_json_file(path, what="place file")
             types.add(str(doc["place_type"]))
             labels.update(str(o["label"]) for o in doc["objects"])
-        except (ValueError, KeyError, TypeError, OSError):
+        except (SemanticMapError, ValueError, KeyError, TypeError, OSError):
             continue  # the loader reports what is wrong with the file
     for name in VOCABULARY_NAMES:
         vocab = load_vocabulary(name)

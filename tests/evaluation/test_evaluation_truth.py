@@ -42,7 +42,8 @@ def test_without_truth_groups_only_table_iv_is_scored(places, models):
     assert not report.groups_scored and report.no_truth_groups == tuple(p.place_id for p in bare)
     assert report.places == truth.places  # Table IV does not need the true groups
     doc = report.to_dict()
-    assert doc["clustering"] is None and doc["conceptualization"] is None and doc["places"] == truth.places
+    table4 = {k: v for k, v in doc["places"].items() if k not in ("confusion", "accuracy")}
+    assert doc["clustering"] is None and doc["conceptualization"] is None and table4 == truth.places
     text = format_tables(report)
     assert text.startswith(NO_TRUTH_LINE + "\n")
     assert "TABLE IV" in text and "TABLE I " not in text and "TABLE II " not in text and "Incorrect" not in text
