@@ -10,6 +10,7 @@ __all__ = [
     "BagError",
     "DataFormatError",
     "InputError",
+    "MissingExtraError",
     "ModelError",
     "SemanticMapError",
     "SimulationError",
@@ -67,3 +68,15 @@ class BagError(SemanticMapError):
 
 class SimulationError(SemanticMapError):
     """A simulated world cannot be built, stepped or rendered."""
+
+
+class MissingExtraError(SemanticMapError, ImportError):
+    """An optional dependency is not installed: names the extra that brings it (see ``semantic_map.extras``).
+
+    Also an :class:`ImportError`, so ``except ImportError`` around an optional import still catches it.
+    """
+
+    def __init__(self, extra: str, what: str) -> None:
+        self.extra = extra
+        self.what = what
+        super().__init__(f"{what!r} needs the {extra} extra: pip install 'semantic-map[{extra}]'")

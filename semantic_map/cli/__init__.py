@@ -7,7 +7,9 @@ top-level subparsers object (for ``replay``, ``query`` ...), ``groups`` maps the
 dependencies (rosbags, mujoco, open3d, matplotlib) inside their handlers, so ``--help`` stays fast.
 
 Bad input: a :class:`~semantic_map.errors.SemanticMapError` (or a missing file) prints ``error: ...``
-and exits 2 — never a traceback.
+and exits 2 — never a traceback. So does a missing optional extra: a command declares the extras it always
+needs with ``set_defaults(extras=(Extra.ROS, ...))`` (checked before it runs); an extra needed only on some
+path is caught as the ImportError of its module (``semantic_map.extras``).
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from ..errors import SemanticMapError
+from ..errors import MissingExtraError, SemanticMapError
+from ..extras import extra_for_import_error, missing_extra, require
 
 __all__ = ["build_parser", "main"]
 
@@ -65,14 +68,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     level = logging.WARNING - 10 * min(int(args.verbose), 2)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    what = " ".join(str(w) for w in (args.command, getattr(args, f"{args.command}_what", None)) if w)
     try:
+        require(what, *getattr(args, "extras", ()))  # a command's declared extras, before it writes anything
         return int(args.func(args))
+    except MissingExtraError as exc:  # named for the command, not the module that found it missing
+        sys.stderr.write(f"error: {MissingExtraError(exc.extra, what)}\n")
+        return 2
     except SemanticMapError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
     except (FileNotFoundError, FileExistsError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
         # a path the user gave cannot be read or made (e.g. --out below an existing file)
         sys.stderr.write(f"error: {exc.strerror}: {exc.filename}; check the path\n")
+        return 2
+    except ImportError as exc:  # an optional dependency the command needs only on some path
+        extra = extra_for_import_error(exc)
+        if extra is None:
+            raise
+        sys.stderr.write(f"error: {missing_extra(extra, what)}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("error: interrupted\n")

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..extras import Extra
 
 __all__ = ["parse_seeds", "register", "run_evaluate_apartment", "run_simulate_apartment"]
 
@@ -63,7 +64,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
-    e.set_defaults(func=run_evaluate_apartment)
+    e.set_defaults(func=run_evaluate_apartment, extras=(Extra.SIM, Extra.ROS))
     p = groups["simulate"].add_parser("apartment", help="simulate a robot exploring an apartment into a rosbag",
                                       description=_DESCRIPTION,
                                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
@@ -77,7 +78,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--pointcloud", action="store_true", help="also record sensor_msgs/PointCloud2 of the depth")
     p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=run_simulate_apartment)
+    p.set_defaults(func=run_simulate_apartment, extras=(Extra.SIM, Extra.ROS))
 
 
 def run_simulate_apartment(args: argparse.Namespace) -> int:

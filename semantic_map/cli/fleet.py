@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..extras import Extra
 from .apartment_sim import parse_seeds
 from .replay import add_replay_options, replay_kwargs
 
@@ -78,7 +79,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--no-png", action="store_true", help="do not draw the top-down PNGs")
     add_replay_options(p)
     _cluster_options(p)
-    p.set_defaults(func=run_replay_batch)
+    p.set_defaults(func=run_replay_batch, extras=(Extra.ROS, Extra.FLEET))
 
     e = groups["evaluate"].add_parser(
         "apartments", help="simulate, replay and score apartments as Dask tasks (one per seed)",
@@ -93,7 +94,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--models", type=Path, metavar="FILE", help="concept model file (default: the shipped models)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     _cluster_options(e)
-    e.set_defaults(func=run_evaluate_apartments)
+    e.set_defaults(func=run_evaluate_apartments, extras=(Extra.SIM, Extra.ROS, Extra.FLEET))
 
 
 def exit_code(total: int, failed: int) -> int:

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..extras import Extra
+
 __all__ = ["add_replay_options", "register", "replay_kwargs", "run_replay"]
 
 _DESCRIPTION = """\
@@ -49,7 +51,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--png", metavar="MAP.png", help="write a top-down figure here")
     add_replay_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=run_replay)
+    p.set_defaults(func=run_replay, extras=(Extra.ROS,))
 
 
 def run_replay(args: argparse.Namespace) -> int:

@@ -9,6 +9,8 @@ import os
 import time
 from typing import Any
 
+from ..extras import Extra
+
 __all__ = ["register", "run_simulate_tabletop"]
 
 log = logging.getLogger("semantic_map.cli")
@@ -88,4 +90,4 @@ def register(top: Any, groups: dict[str, Any]) -> None:
         description="Simulate the 60 tabletop objects, behaviours, formations and test scenes; write the dataset.",
     )
     add_arguments(p)
-    p.set_defaults(func=run_simulate_tabletop)
+    p.set_defaults(func=run_simulate_tabletop, extras=(Extra.SIM, Extra.PERCEPTION))

@@ -9,17 +9,16 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
 from ..atomic import atomic_path
 from ..concepts import Decision
 from ..evaluation.protocol import PlaceResult, PlacesReport
+from ..extras import Extra, import_extra
 from ..records import Outcome
 
 __all__ = ["draw_place", "write_place_figures"]
+
+import_extra("matplotlib", Extra.VIZ, "semantic_map.viz.places_figure").use("Agg")
+plt = import_extra("matplotlib.pyplot", Extra.VIZ, "semantic_map.viz.places_figure")
 
 
 def _describe(d: Decision) -> str:

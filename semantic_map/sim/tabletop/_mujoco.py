@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import os
 
+from ...extras import Extra, import_extra
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
 
-import mujoco
+mujoco = import_extra("mujoco", Extra.SIM, "semantic_map.sim.tabletop")
 
 __all__ = ["mujoco"]

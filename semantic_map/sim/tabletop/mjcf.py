@@ -16,6 +16,13 @@ cage       4       0           rattles only (walls of the cavity inside an objec
 rattle     0       4           cages only
 ========== ======= =========== =====================================================
 
+Contact parameters: an object's geoms have ``priority`` OBJECT_PRIORITY, above the table, fence and tools
+(0), so in those contacts the object's solref, solimp, friction and condim hold outright (MuJoCo's rule for
+unequal priorities, the same in mujoco 4.0 and 4.1): the contact has the stiffness and friction the object's
+adjectives ask for (``solref_for``). The table, fence and tools touch objects only, so they carry no contact
+parameters of their own. Two objects (equal priorities) mix as MuJoCo's defaults do: solref and solimp
+averaged, the larger friction and condim.
+
 Geom group 3 (fence, cage, rattles, tools) is not rendered, so the depth camera sees the table and the
 objects only. The tools (pusher, two-finger gripper) are mocap-driven and parked behind the camera.
 """
@@ -103,6 +110,7 @@ def _f(*v: float) -> str:
 
 
 FINGER_MASS_KG = 0.05
+OBJECT_PRIORITY = 1  # above the table, fence and tools (0): an object's own contact parameters win there
 CONTACT_IMPEDANCE = 0.9  # flat solimp (d0 = dmax): the constraint's impedance at every depth
 
 
@@ -135,7 +143,8 @@ def _contact_attrs(s: ObjectSpec, timestep_s: float) -> str:
     tau, zeta = solref_for(s, timestep_s)
     d = CONTACT_IMPEDANCE
     return (
-        f'contype="3" conaffinity="1" condim="{condim}" friction="{_f(s.friction, 0.005, 0.001)}" '
+        f'contype="3" conaffinity="1" condim="{condim}" priority="{OBJECT_PRIORITY}" '
+        f'friction="{_f(s.friction, 0.005, 0.001)}" '
         f'solref="{_f(tau, zeta)}" solimp="{_f(d, d, 0.001)}" '
         f'density="{s.density_kg_m3:.6g}"'
     )
@@ -340,7 +349,7 @@ def _tools_xml(c: WorldConfig) -> list[str]:
     """The pusher (a mocap plate) and the gripper: a dynamic palm welded to a mocap target, so the palm
     moves with a real velocity (MuJoCo's friction acts on relative velocity; a teleported mocap body drags
     nothing) and carries two fingers on force-driven slide joints."""
-    tool = 'contype="0" conaffinity="2" group="3" condim="4" friction="0.8 0.005 0.001" solref="0.004 1" solmix="0.001"'
+    tool = 'contype="0" conaffinity="2" group="3"'
     o = GRIPPER_OPEN_HALF_M
     stroke = o - GRIPPER_MIN_GAP_M / 2 - FINGER_HALF_THICKNESS_M
     palm = (PARK_POS[0], PARK_POS[1] + 0.5, PARK_POS[2])
@@ -371,11 +380,11 @@ def world_xml(placements: Sequence[Placement], config: WorldConfig | None = None
     c = config or WorldConfig()
     th = c.table_height_m
     (x0, x1), (y0, y1) = c.workspace_x_m, c.workspace_y_m
-    fence = 'contype="8" conaffinity="1" group="3" solref="0.004 1" solmix="0.001"'
+    fence = 'contype="8" conaffinity="1" group="3"'
     table = (
         f'<geom name="table" type="box" size="{_f(c.table_half_x_m, c.table_half_y_m, 0.02)}" '
-        f'pos="{_f(c.table_centre_x_m, 0, th - 0.02)}" contype="1" conaffinity="1" condim="4" '
-        'friction="0.5 0.005 0.0005" solref="0.004 1" solmix="0.001" rgba="0.6 0.5 0.4 1"/>'
+        f'pos="{_f(c.table_centre_x_m, 0, th - 0.02)}" contype="1" conaffinity="1" '
+        'rgba="0.6 0.5 0.4 1"/>'
     )
     fz, fh, ft = th + 0.4, 0.4, 0.05  # centre height, half height, half thickness
     hy_front = (y1 - y0) / 2 + 2 * ft
