@@ -53,8 +53,11 @@ API_SCRIPT = textwrap.dedent(
 )
 
 
-def _run(cmd: list[str | Path], **kw: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300, check=False, **kw)  # type: ignore[call-overload]
+def _run(
+    cmd: list[str | Path], cwd: Path | None = None, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess[str]:
+    argv = [str(c) for c in cmd]
+    return subprocess.run(argv, capture_output=True, text=True, timeout=300, check=False, cwd=cwd, env=env)
 
 
 @pytest.fixture(scope="module")
@@ -69,11 +72,10 @@ def core_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
         install = [venv / "bin" / "python", "-m", "pip", "install", "--quiet"]
         steps = [[sys.executable, "-m", "venv", venv], [*install, "-r", lock]]
     steps.append([*install, "--no-deps", ROOT])
+    shutil.rmtree(ROOT / "build", ignore_errors=True)  # setuptools' staging folder: a stale one ships stale modules
     for step in steps:
         done = _run(step)
         assert done.returncode == 0, f"{step}: {done.stderr[-2000:]}"
-    # the source tree's build leftovers are not the test's business
-    shutil.rmtree(ROOT / "build", ignore_errors=True)
     return venv
 
 
