@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..extras import Extra
 from .export import add_rerun_option, live_logger
 from .paths import check_outputs
 
@@ -66,7 +67,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
                    help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
-    e.set_defaults(func=run_evaluate_apartment)
+    e.set_defaults(func=run_evaluate_apartment, extras=(Extra.SIM, Extra.ROS))
     p = groups["simulate"].add_parser("apartment", help="simulate a robot exploring an apartment into a rosbag",
                                       description=_DESCRIPTION,
                                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
@@ -81,7 +82,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
     add_rerun_option(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=run_simulate_apartment)
+    p.set_defaults(func=run_simulate_apartment, extras=(Extra.SIM, Extra.ROS))
 
 
 def run_simulate_apartment(args: argparse.Namespace) -> int:

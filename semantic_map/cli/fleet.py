@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..extras import Extra
 from .apartment_sim import parse_seeds
 from .export import FORMATS
 from .paths import check_outputs
@@ -82,7 +83,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
                    help="also write each map as a graph: spark-dsg (<stem>_graph.dsg.json), graphml or node-link")
     add_replay_options(p)
     _cluster_options(p)
-    p.set_defaults(func=run_replay_batch)
+    p.set_defaults(func=run_replay_batch, extras=(Extra.ROS, Extra.FLEET))
 
     e = groups["evaluate"].add_parser(
         "apartments", help="simulate, replay and score apartments as Dask tasks (one per seed)",
@@ -98,7 +99,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
                    help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
     _cluster_options(e)
-    e.set_defaults(func=run_evaluate_apartments)
+    e.set_defaults(func=run_evaluate_apartments, extras=(Extra.SIM, Extra.ROS, Extra.FLEET))
 
 
 def exit_code(total: int, failed: int) -> int:

@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from ..extras import Extra
 from ..ros.stream import MAX_DURATION_S
 from .argtypes import bounded_float
 from .export import add_graph_options, add_rerun_option, graph_outputs, live_logger
@@ -68,7 +69,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     add_rerun_option(p)
     add_replay_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=run_replay)
+    p.set_defaults(func=run_replay, extras=(Extra.ROS,))
 
 
 def run_replay(args: argparse.Namespace) -> int:
