@@ -26,6 +26,8 @@ class Extra(Enum):
     PERCEPTION = "perception"
     FLEET = "fleet"
     VIZ = "viz"
+    GRAPH = "graph"
+    LIVE = "live"
 
 
 MODULES: dict[Extra, tuple[str, ...]] = {
@@ -34,6 +36,8 @@ MODULES: dict[Extra, tuple[str, ...]] = {
     Extra.PERCEPTION: ("open3d",),
     Extra.FLEET: ("dask", "distributed"),
     Extra.VIZ: ("matplotlib",),
+    Extra.GRAPH: ("spark_dsg",),
+    Extra.LIVE: ("rerun",),
 }
 _EXTRA_OF_MODULE: dict[str, Extra] = {m: extra for extra, mods in MODULES.items() for m in mods}
 

@@ -85,8 +85,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         require(what, *getattr(args, "extras", ()))  # a command's declared extras, before it writes anything
         return int(args.func(args))
-    except MissingExtraError as exc:  # named for the command, not the module that found it missing
-        sys.stderr.write(f"error: {MissingExtraError(exc.extra, what)}\n")
+    except MissingExtraError as exc:  # named for the command (or an option of it), not the module that found it
+        named = exc if exc.what.startswith(what) else MissingExtraError(exc.extra, what)
+        sys.stderr.write(f"error: {named}\n")
         return 2
     except SemanticMapError as exc:
         sys.stderr.write(f"error: {exc}\n")

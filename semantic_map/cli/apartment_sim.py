@@ -100,7 +100,7 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
     if args.pointcloud or args.drift:
         settings = replace(settings, record=replace(settings.record, pointcloud=args.pointcloud,
                                                     odometry_drift=args.drift))  # fmt: skip
-    live = live_logger(args, "'simulate apartment --rerun'")  # a missing extra fails before the simulation
+    live = live_logger(args, "simulate apartment --rerun")  # a missing extra fails before the simulation
     run = simulate_apartment(args.seed, args.out, truth=args.truth, frames=args.frames, settings=settings,
                              progress=not args.quiet)  # fmt: skip
     rrd = None

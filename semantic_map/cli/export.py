@@ -30,11 +30,12 @@ def graph_outputs(args: argparse.Namespace) -> tuple[Path | None, str | None]:
     """(path, format) of ``--graph``, checked before a replay starts (a bad name, a missing extra)."""
     if args.graph is None:
         return None, None
-    from ..export import GraphFormat, graph_format_of, require_extra
+    from ..export import GraphFormat, graph_format_of
+    from ..extras import Extra, require
 
     fmt = graph_format_of(args.graph, args.graph_format)
     if fmt is GraphFormat.SPARK_DSG:
-        require_extra("spark_dsg", "graph", "'--graph' in spark-dsg format")
+        require("--graph in spark-dsg format", Extra.GRAPH)
     return args.graph, fmt.value
 
 

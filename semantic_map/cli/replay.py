@@ -89,7 +89,7 @@ def run_replay(args: argparse.Namespace) -> int:
     for path in outputs.paths():  # a folder that cannot be made fails now, not after the replay
         path.parent.mkdir(parents=True, exist_ok=True)
     stats = ReplayStats()
-    live = live_logger(args, "'replay --rerun'")
+    live = live_logger(args, "replay --rerun")
     try:
         smap = replay(bag, stats=stats, progress=not args.quiet, observer=live, **replay_kwargs(args))
     except BaseException:

@@ -11,7 +11,7 @@ networkx ships with the core install; spark-dsg is the ``graph`` extra, rerun-sd
 
 from __future__ import annotations
 
-from .extras import MissingExtraError, require_extra
+from ..errors import MissingExtraError
 from .graph import building_node, group_node, object_node, place_node, to_networkx
 from .spark import GROUPS_LAYER, to_spark_dsg
 from .tabletop import interpretation_to_networkx
@@ -27,7 +27,6 @@ __all__ = [
     "interpretation_to_networkx",
     "object_node",
     "place_node",
-    "require_extra",
     "to_networkx",
     "to_spark_dsg",
     "write_graph",

@@ -21,9 +21,9 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ..extras import Extra, import_extra
 from ..records import Detection
 from ..viz.topdown import concept_colour
-from .extras import require_extra
 from .graph import to_networkx
 
 __all__ = ["DEFAULT_HALF_SIZE_M", "TIMELINE", "RerunMapLogger"]
@@ -43,9 +43,9 @@ class RerunMapLogger:
 
     def __init__(
         self, path: str | os.PathLike[str] | None = None, *, spawn: bool = False, map_period_s: float = 0.5,
-        feature: str = "'replay --rerun'",
+        feature: str = "replay --rerun",
     ) -> None:  # fmt: skip
-        self._rr = rr = require_extra("rerun", "live", feature)
+        self._rr = rr = import_extra("rerun", Extra.LIVE, feature)
         self.rec = rr.RecordingStream("semantic_map")
         self.target = None if path is None else Path(path)
         self._tmp: Path | None = None

@@ -28,8 +28,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
+from ..extras import Extra, import_extra
 from ..viz.topdown import concept_colour
-from .extras import require_extra
 
 if TYPE_CHECKING:
     from ..mapping import SemanticMap
@@ -76,7 +76,7 @@ def _rgb(concept: str | None) -> Any:
 
 def to_spark_dsg(source: SemanticMap | Mapping[str, Any]) -> Any:
     """The map (a SemanticMap or its JSON document) as a ``spark_dsg.DynamicSceneGraph`` (module docstring)."""
-    dsg = require_extra("spark_dsg", "graph", "'export --format spark-dsg'")
+    dsg = import_extra("spark_dsg", Extra.GRAPH, "export --format spark-dsg")
     import numpy as np
 
     from .graph import to_networkx
