@@ -98,15 +98,15 @@ def _load(data: Path, vocabulary: Any = None) -> list[Any]:
 
 
 def _with_truth_groups(places: list[Any], data: Path) -> list[Any]:
-    """The places training can learn from: those with true groups (a place without any would teach the
-    place layer a room of no concepts); none at all is bad input."""
+    """The places training learns from. A dataset some of whose places carry true groups is annotated, and
+    every place counts — a place without groups is a room of free-standing objects (a home's corridor); a
+    dataset with no group at all cannot train the concept layer and is bad input."""
     from ..evaluation import has_truth_groups
 
-    usable = [p for p in places if has_truth_groups(p)]
-    if not usable:
+    if not any(has_truth_groups(p) for p in places):
         raise InputError(f"--data {str(data)!r} has no truth groups (every object has \"group\": null), so "
                          "there is nothing to train on; give a model file with --models")  # fmt: skip
-    return usable
+    return places
 
 
 def _train_params(args: argparse.Namespace) -> Any:
