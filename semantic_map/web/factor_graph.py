@@ -30,6 +30,10 @@ __all__ = ["LOG_ZERO", "CompiledGraph", "FactorGraph", "FactorGroup", "Variable"
 #: that exp() of it (and of any realistic sum with it) is exactly 0.
 LOG_ZERO = -1e30
 
+#: Largest edges + variables count for which the belief sum is a segment sum (faster than the sparse
+#: product on small graphs, slower on large ones).
+SEGMENT_SUM_MAX = 2000
+
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
@@ -241,6 +245,8 @@ class FactorGroup:
     ``a`` is original axis ``perms[f, a]``); ``variables[f, a]`` is the variable on canonical axis ``a``;
     the messages of slot ``a`` occupy edge rows ``edge_start[a] : edge_start[a] + F``. ``potentials`` is
     ``exp(tables)`` scaled per factor so that its largest entry is 1 (for probability-space sum-product).
+    ``tables_t`` / ``potentials_t`` are the same arrays with the factor axis last (``(d1, ..., dk, F)``,
+    contiguous): the layout the loopy-BP sweeps contract, states first and factors innermost.
     """
 
     shape: tuple[int, ...]
@@ -250,6 +256,8 @@ class FactorGroup:
     perms: IntArray
     edge_start: tuple[int, ...]
     potentials: FloatArray
+    tables_t: FloatArray
+    potentials_t: FloatArray
 
     @property
     def n_factors(self) -> int:
@@ -267,6 +275,13 @@ class CompiledGraph:
     groups: tuple[FactorGroup, ...]
     edge_var: IntArray  # (E,) variable of each edge
     incidence: sparse.csr_matrix  # (V, E) 0/1: sums factor-to-variable messages into beliefs
+    #: ``[incidence | identity]`` (V, E + V): beliefs = unaries plus incoming messages in one product with the
+    #: state-major ``[messages | unaries]`` (d_max, E + V) array. On small graphs a segment sum beats the
+    #: sparse product's overhead: ``belief_order`` sorts those columns by variable, ``belief_starts[v]`` is
+    #: variable v's first sorted column (every variable has one: its unary); both are None on large graphs.
+    belief_sparse: sparse.csr_matrix
+    belief_order: IntArray | None
+    belief_starts: IntArray | None
     factor_location: tuple[tuple[int, int], ...]  # factor id -> (group, row)
     names: Mapping[str, int]
 
@@ -303,11 +318,27 @@ class CompiledGraph:
             location[fids, 1] = np.arange(len(fids))
             peak = tables.reshape(len(fids), -1).max(axis=1).reshape((-1,) + (1,) * len(shape))
             potentials = np.exp(tables - peak)
-            groups.append(FactorGroup(shape, tables, gvars, fids, perms, tuple(starts), potentials))
+            groups.append(
+                FactorGroup(
+                    shape,
+                    tables,
+                    gvars,
+                    fids,
+                    perms,
+                    tuple(starts),
+                    potentials,
+                    np.ascontiguousarray(np.moveaxis(tables, 0, -1)),
+                    np.ascontiguousarray(np.moveaxis(potentials, 0, -1)),
+                )
+            )
         edge_var = np.concatenate(edge_vars) if edge_vars else np.zeros(0, dtype=np.intp)
         incidence = sparse.csr_matrix(
             (np.ones(n_edges), (edge_var, np.arange(n_edges))), shape=(len(variables), n_edges)
         )
+        belief = sparse.hstack([incidence, sparse.identity(len(variables), format="csr")], format="csr")
+        columns = np.concatenate([edge_var, np.arange(len(variables), dtype=np.intp)])
+        order = np.argsort(columns, kind="stable")
+        small = len(columns) <= SEGMENT_SUM_MAX
         return cls(
             variables=variables,
             cardinality=card,
@@ -316,6 +347,9 @@ class CompiledGraph:
             groups=tuple(groups),
             edge_var=edge_var,
             incidence=incidence,
+            belief_sparse=belief,
+            belief_order=order if small else None,
+            belief_starts=np.searchsorted(columns[order], np.arange(len(variables))) if small else None,
             factor_location=tuple((int(g), int(r)) for g, r in location),
             names={v.name: i for i, v in enumerate(variables)},
         )

@@ -23,9 +23,10 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
-from .factor_graph import LOG_ZERO, CompiledGraph, FactorGroup, FloatArray, IntArray
+from .factor_graph import LOG_ZERO, CompiledGraph, FloatArray, IntArray
 
 __all__ = ["BPResult", "LoopyBP", "Method"]
 
@@ -44,16 +45,6 @@ def _log_normalise(x: FloatArray, axis: int = -1) -> FloatArray:
     return x - (np.log(np.exp(x - m).sum(axis=axis, keepdims=True)) + m)
 
 
-def _reduce(acc: FloatArray, axes: tuple[int, ...], method: Method) -> FloatArray:
-    if not axes:
-        return acc
-    if method is Method.MIN_SUM:
-        return np.asarray(acc.max(axis=axes))
-    m = acc.max(axis=axes, keepdims=True)
-    out = np.log(np.exp(acc - m).sum(axis=axes, keepdims=True)) + m
-    return np.asarray(out.reshape(out.shape[0], -1))
-
-
 def _broadcast(msg: FloatArray, slot: int, k: int) -> FloatArray:
     shape = [msg.shape[0]] + [1] * k
     shape[slot + 1] = msg.shape[1]
@@ -65,38 +56,53 @@ TINY = 1e-300  # floor of a probability-space message before its log
 
 
 def _einsum_spec(k: int, s: int) -> str:
+    """Contraction of a factor-last table ``(d1..dk, F)`` with the other slots' ``(d_t, F)`` messages."""
     axes = _LETTERS[:k]
-    ins = ",".join(f"z{axes[t]}" for t in range(k) if t != s)
-    return f"z{axes}," + ins + f"->z{axes[s]}" if ins else f"z{axes}->z{axes[s]}"
+    ins = ",".join(f"{axes[t]}z" for t in range(k) if t != s)
+    return f"{axes}z," + ins + f"->{axes[s]}z" if ins else f"{axes}z->{axes[s]}z"
 
 
-def _group_messages(group: FactorGroup, v2f: FloatArray, method: Method, prob: FloatArray) -> list[FloatArray]:
-    """New (unnormalised) log factor-to-variable messages of one group, one array per slot.
+@dataclass(frozen=True)
+class _Slot:
+    """Where one slot of one factor group reads and writes in the state-major ``(d_max, E)`` arrays."""
 
-    Sum-product contracts the factor potentials with the incoming messages in probability space (one
-    einsum per slot; ``prob = exp(v2f)``, every row's largest entry 1); min-sum maximises in log space.
-    """
-    k = len(group.shape)
-    n = group.n_factors
-    if method is Method.SUM_PRODUCT:
-        incoming_p = [prob[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]] for a in range(k)]
-        out_p = []
-        for s in range(k):
-            ops = [incoming_p[t] for t in range(k) if t != s]
-            out_p.append(np.log(np.maximum(np.einsum(_einsum_spec(k, s), group.potentials, *ops), TINY)))
-        return out_p
-    incoming = [
-        _broadcast(v2f[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]], a, k) for a in range(k)
-    ]
-    out = []
-    for s in range(k):
-        acc = group.tables
+    rows: int  # the slot variable's cardinality
+    cols: slice  # the slot's edge columns
+
+
+@dataclass(frozen=True)
+class _GroupPlan:
+    potentials: FloatArray  # (d1..dk, F), largest entry 1 per factor
+    tables: FloatArray  # (d1..dk, F) log-potentials
+    slots: tuple[_Slot, ...]
+    specs: tuple[str, ...]  # per slot: the sum-product einsum
+
+
+def _plans(graph: CompiledGraph) -> tuple[_GroupPlan, ...]:
+    plans = []
+    for g in graph.groups:
+        k, n = len(g.shape), g.n_factors
+        slots = tuple(_Slot(g.shape[a], slice(g.edge_start[a], g.edge_start[a] + n)) for a in range(k))
+        plans.append(_GroupPlan(g.potentials_t, g.tables_t, slots, tuple(_einsum_spec(k, s) for s in range(k))))
+    return tuple(plans)
+
+
+def _min_sum_messages(plan: _GroupPlan, v2f: FloatArray, out: FloatArray) -> None:
+    """Min-sum (max-product in log space) factor-to-variable messages of one group into ``out``."""
+    k = len(plan.slots)
+    n = plan.tables.shape[-1]
+    incoming = []
+    for a, slot in enumerate(plan.slots):
+        shape = [1] * k + [n]
+        shape[a] = slot.rows
+        incoming.append(v2f[: slot.rows, slot.cols].reshape(shape))
+    for s, slot in enumerate(plan.slots):
+        acc = plan.tables
         for t in range(k):
             if t != s:
                 acc = acc + incoming[t]
-        axes = tuple(a + 1 for a in range(k) if a != s)
-        out.append(_reduce(acc, axes, method))
-    return out
+        axes = tuple(a for a in range(k) if a != s)
+        out[: slot.rows, slot.cols] = acc.max(axis=axes) if axes else acc
 
 
 @dataclass(frozen=True)
@@ -199,39 +205,29 @@ class LoopyBP:
             raise InputError(f"unary must have shape {graph.unary.shape}, got {u.shape}")
         if clamps:
             u = graph.clamped_unary(clamps, u)
-        n_edges = graph.n_edges
-        pad = np.arange(graph.d_max)[None, :] >= graph.cardinality[graph.edge_var][:, None]
-        f2v = np.zeros((n_edges, graph.d_max)) if init is None else np.array(init, dtype=np.float64)
-        if f2v.shape != (n_edges, graph.d_max):
-            raise InputError(f"init messages must have shape {(n_edges, graph.d_max)}, got {f2v.shape}")
+        n_edges, d_max = graph.n_edges, graph.d_max
+        if init is not None and np.shape(init) != (n_edges, d_max):
+            raise InputError(f"init messages must have shape {(n_edges, d_max)}, got {np.shape(init)}")
+        # State-major layout: row = state, column = edge (or variable); reductions over states are then
+        # reductions over a handful of contiguous rows, which numpy vectorises across all edges at once.
+        # ``stack`` holds the log factor-to-variable messages in its first E columns and the unaries in the
+        # last V, so that one product with ``[incidence | identity]`` gives every belief.
+        pad = np.arange(d_max)[:, None] >= graph.cardinality[graph.edge_var][None, :]
+        stack = np.empty((d_max, n_edges + graph.n_variables))
+        stack[:, n_edges:] = u.T
+        f2v = stack[:, :n_edges]
+        f2v[...] = 0.0 if init is None else np.asarray(init, dtype=np.float64).T
         f2v[pad] = LOG_ZERO  # padding states of narrower variables: impossible, and never mixed in
-        lam = self.damping
-        delta = 0.0
-        iterations = 0
-        converged = n_edges == 0
-        while not converged and iterations < self.max_iter:
-            iterations += 1
-            belief = u + graph.incidence @ f2v
-            v2f = belief[graph.edge_var] - f2v
-            v2f -= v2f.max(axis=1, keepdims=True)
-            prob = np.exp(v2f) if self.method is Method.SUM_PRODUCT else v2f
-            new = np.full_like(f2v, LOG_ZERO)
-            for group in graph.groups:
-                n = group.n_factors
-                for a, msg in enumerate(_group_messages(group, v2f, self.method, prob)):
-                    new[group.edge_start[a] : group.edge_start[a] + n, : group.shape[a]] = msg
-            new = _log_normalise(new)
-            warm = iterations > 1 or init is not None
-            if lam > 0.0 and warm:
-                new = _log_normalise((1.0 - lam) * new + lam * f2v)
-            new[pad] = LOG_ZERO
-            delta = float(np.abs(np.exp(new) - np.exp(f2v)).max()) if warm else np.inf
-            f2v = new
-            converged = delta < self.tol
-        belief = u + graph.incidence @ f2v
-        v2f = belief[graph.edge_var] - f2v
-        log_beliefs = _log_normalise(belief)
-        log_beliefs = np.where(np.arange(graph.d_max)[None, :] < graph.cardinality[:, None], log_beliefs, LOG_ZERO)
+        if self.method is Method.SUM_PRODUCT:
+            iterations, delta = self._sum_product(graph, stack, pad, init is not None)
+        else:
+            iterations, delta = self._min_sum(graph, stack, init is not None)
+        converged = n_edges == 0 or delta < self.tol
+        f2v[pad] = LOG_ZERO
+        belief = _beliefs(graph, stack)
+        v2f = np.take(belief, graph.edge_var, axis=1) - f2v
+        log_beliefs = _log_normalise(belief, axis=0).T
+        log_beliefs = np.where(np.arange(d_max)[None, :] < graph.cardinality[:, None], log_beliefs, LOG_ZERO)
         if not converged:
             log.debug("loopy BP stopped after %d sweeps without converging (max delta %.3g)", iterations, delta)
         return BPResult(
@@ -239,10 +235,105 @@ class LoopyBP:
             method=self.method,
             unary=u,
             log_beliefs=log_beliefs,
-            messages=f2v,
-            v2f=v2f,
+            messages=np.ascontiguousarray(f2v.T),
+            v2f=np.ascontiguousarray(v2f.T),
             iterations=iterations,
             converged=bool(converged),
             max_delta=float(delta) if iterations else 0.0,
             message_updates=2 * n_edges * iterations,
         )
+
+    def _sum_product(self, graph: CompiledGraph, stack: FloatArray, pad: npt.NDArray[np.bool_], warm: bool) -> tuple[int, float]:
+        """Sum-product sweeps in place on ``stack``; returns (sweeps, last largest message change).
+
+        Messages travel in probability space between the log-space belief sums: the cavity
+        ``exp(belief - f2v)`` is ``exp(belief)`` (one exp per variable state) divided by the message
+        ``prob = exp(f2v)``, which is > 0 everywhere (real states >= TINY / d^k, padding TINY).
+        """
+        n_edges = graph.n_edges
+        f2v = stack[:, :n_edges]
+        prob = np.exp(np.maximum(f2v, np.log(TINY)))
+        prob[pad] = TINY
+        sqrt_prob = np.sqrt(prob)
+        ev = graph.edge_var
+        cavity = np.empty_like(prob)
+        new_p = np.zeros_like(prob)  # padding rows are never written: they stay 0, then TINY
+        calls = []
+        for plan in _plans(graph):
+            for s, slot in enumerate(plan.slots):
+                ops = tuple(cavity[: o.rows, o.cols] for t, o in enumerate(plan.slots) if t != s)
+                calls.append((plan.specs[s], plan.potentials, ops, new_p[: slot.rows, slot.cols]))
+        # pairwise contractions cannot overflow (cavity entries <= 1 / TINY, column max >= 1); a wider
+        # factor multiplies several cavities, so they are scaled to a column max of 1 first
+        rescale = any(len(plan.slots) > 2 for plan in _plans(graph))
+        lam = self.damping
+        half = lam == 0.5
+        delta, iterations = np.inf, 0
+        while iterations < self.max_iter and (n_edges and not delta < self.tol):
+            iterations += 1
+            belief = _beliefs(graph, stack)
+            belief -= belief.max(axis=0)
+            np.exp(belief, out=belief)
+            np.take(belief, ev, axis=1, out=cavity)
+            cavity /= prob
+            if rescale:
+                cavity /= cavity.max(axis=0)
+            for spec, potentials, ops, out in calls:
+                np.einsum(spec, potentials, *ops, out=out)
+            np.maximum(new_p, TINY, out=new_p)
+            new_p /= new_p.sum(axis=0)
+            damp = lam > 0.0 and (warm or iterations > 1)
+            if damp and half:  # the geometric mixture with weight 1/2 is a product of square roots
+                new_prob = np.sqrt(new_p)
+                new_prob *= sqrt_prob
+                new_prob /= new_prob.sum(axis=0)
+                np.log(new_prob, out=f2v)
+            elif damp:
+                new = np.log(new_p)
+                new *= 1.0 - lam
+                new += lam * f2v
+                new_prob = np.exp(new)
+                total = new_prob.sum(axis=0)
+                new_prob /= total
+                np.subtract(new, np.log(total), out=f2v)
+            else:
+                new_prob = new_p.copy()
+                np.log(new_prob, out=f2v)
+            if half:
+                sqrt_prob = np.sqrt(new_prob)
+            delta = float(np.abs(new_prob - prob).max()) if warm or iterations > 1 else np.inf
+            prob = new_prob
+        return iterations, delta
+
+    def _min_sum(self, graph: CompiledGraph, stack: FloatArray, warm: bool) -> tuple[int, float]:
+        """Min-sum sweeps in place on ``stack`` (log space throughout); returns (sweeps, last change)."""
+        n_edges = graph.n_edges
+        f2v = stack[:, :n_edges]
+        prob = np.exp(f2v)
+        plans = _plans(graph)
+        new = np.empty_like(prob)
+        lam = self.damping
+        delta, iterations = np.inf, 0
+        while iterations < self.max_iter and (n_edges and not delta < self.tol):
+            iterations += 1
+            v2f = np.take(_beliefs(graph, stack), graph.edge_var, axis=1)
+            v2f -= f2v
+            v2f -= v2f.max(axis=0)
+            new.fill(LOG_ZERO)
+            for plan in plans:
+                _min_sum_messages(plan, v2f, new)
+            mixed = _log_normalise(new, axis=0)
+            if lam > 0.0 and (warm or iterations > 1):
+                mixed = _log_normalise((1.0 - lam) * mixed + lam * f2v, axis=0)
+            new_prob = np.exp(mixed)
+            delta = float(np.abs(new_prob - prob).max()) if warm or iterations > 1 else np.inf
+            f2v[...] = mixed
+            prob = new_prob
+        return iterations, delta
+
+
+def _beliefs(graph: CompiledGraph, stack: FloatArray) -> FloatArray:
+    """Unnormalised log beliefs ``(d_max, V)``: the unaries plus every incoming factor message."""
+    if graph.belief_order is not None and graph.belief_starts is not None:
+        return np.asarray(np.add.reduceat(np.take(stack, graph.belief_order, axis=1), graph.belief_starts, axis=1))
+    return np.asarray((graph.belief_sparse @ stack.T).T)
