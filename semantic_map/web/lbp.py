@@ -281,9 +281,11 @@ class LoopyBP:
             for spec, potentials, ops, out in calls:
                 np.einsum(spec, potentials, *ops, out=out)
             np.maximum(new_p, TINY, out=new_p)
-            new_p /= new_p.sum(axis=0)
             damp = lam > 0.0 and (warm or iterations > 1)
-            if damp and half:  # the geometric mixture with weight 1/2 is a product of square roots
+            if not (damp and half):
+                new_p /= new_p.sum(axis=0)
+            if damp and half:  # the geometric mixture with weight 1/2 is a product of square roots, and
+                # the new messages' normalisation cancels in the mixture's
                 new_prob = np.sqrt(new_p)
                 new_prob *= sqrt_prob
                 new_prob /= new_prob.sum(axis=0)
