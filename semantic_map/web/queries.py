@@ -1,22 +1,28 @@
-"""Spatial queries on an interpreted scene: clamp the mentioned concepts, reset, rerun, read the cliques.
+"""Spatial queries on an interpreted scene: the directed clique beliefs of the mentioned concepts.
 
 A query is the pattern "first RELATION second" (a noun or ``None`` = any other object on each side) and
 the side whose objects are asked for (Table V of the concept-web paper). For every ordered pair (a, b) the
-belief that the directed clique "a RELATION b" is active with a's noun = first and b's noun = second is
-computed by language clamping (reconstruction of the paper's procedure):
+belief that the directed clique "a RELATION b" is active with a's noun = first and b's noun = second is the
+chain ``P(R = a REL b) P(N_a = first | R) P(N_b = second | R, N_a)`` — language clamping: the commanded
+relation is conditioned on, then the first noun (only when it is named). Unnamed nouns contribute 1.
 
-1. ``P(R = a REL b)`` from the scene's converged interpretation;
-2. the relation is clamped (the commanded concept stays active), every message is reset
-   (``reset_messages``) and BP reruns to convergence: ``P(N_a = first | R)``;
-3. the first noun is clamped too — the noun in *first* position — and BP reruns: ``P(N_b = second | R, N_a)``.
+Two ways to condition (``QueryEngine(conditioning=...)``):
 
-The clique belief is the product (the chain rule; exact on trees). Unnamed nouns are not clamped and
-contribute 1. A pair matches when the commanded concepts remain active through the steps (``decision=
-"map"``, default: the relation is its variable's decided state, each named noun its object's most probable
-noun under the clamps) or when its clique belief reaches ``threshold`` (``"probability"``). The answer is
-the asked side of every match; an empty answer is "no such object". Pairs whose running product falls
-below ``prune`` are not rerun; reruns with the same clamps are made once per interpretation (its
-``conditioned`` cache).
+- ``"cliques"`` (default): from the scene's one converged BP run. The conditionals are read from the
+  clique beliefs of the noun-relation factors — the pair cliques' ``b(N_i, R)`` and ``b(R, N_j)``
+  (N_a and N_b independent given R, the Bethe approximation's local tree) or the triple clique's
+  ``b(N_i, R, N_j)``; where a clique is no factor of the graph the noun's marginal stands in for its
+  conditional. No BP reruns: every pair of every query costs a table lookup.
+- ``"rerun"``: clamp the relation, reset the messages and rerun BP to convergence for
+  ``P(N_a = first | R)``, then clamp the first noun too and rerun for ``P(N_b = second | R, N_a)``
+  (reruns with the same clamps are made once per interpretation, its ``conditioned`` cache) — up to two
+  runs per ordered pair; kept as the reference of the clique reading.
+
+A pair matches when the commanded concepts remain active through the steps (``decision="map"``, default:
+the relation is its variable's decided state, each named noun its object's most probable noun under the
+conditioning) or when its clique belief reaches ``threshold`` (``"probability"``). The answer is the asked
+side of every match; an empty answer is "no such object". Pairs whose running product falls below
+``prune`` are not conditioned further.
 """
 
 from __future__ import annotations
@@ -26,11 +32,15 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
 from ..vocabulary import load_tabletop_vocabulary
+from .factor_graph import FloatArray
 from .interpret import SceneInterpretation
-from .scene_model import HybridMRF
+from .lbp import BPResult
+from .scene_model import HybridMRF, SceneGraph
+from .training_labels import AXES
 
 __all__ = ["RELATION_TEXT", "Match", "QueryAnswer", "QueryEngine", "WebQuery"]
 
@@ -132,15 +142,25 @@ class QueryEngine:
         ``threshold``.
     threshold : clique belief needed in the ``"probability"`` mode (default 0.5).
     prune : pairs whose running belief falls below this are not rerun (default 1e-3).
-    reset_messages : rerun from fresh messages (the paper's reset; default True) instead of warm-starting
-        from the scene's fixed point.
+    reset_messages : with ``conditioning="rerun"``, rerun from fresh messages (the paper's reset; default
+        True) instead of warm-starting from the scene's fixed point.
+    conditioning : ``"cliques"`` (default: read the conditionals from the scene run's clique beliefs, no
+        reruns) or ``"rerun"`` (clamp and rerun BP, up to two runs per ordered pair); see the module docstring.
     """
 
     def __init__(
-        self, decision: str = "map", threshold: float = 0.5, prune: float = 1e-3, reset_messages: bool = True
+        self,
+        decision: str = "map",
+        threshold: float = 0.5,
+        prune: float = 1e-3,
+        reset_messages: bool = True,
+        conditioning: str = "cliques",
     ) -> None:
         if decision not in ("map", "probability"):
             raise InputError(f"decision must be 'map' or 'probability', got {decision!r}")
+        if conditioning not in ("cliques", "rerun"):
+            raise InputError(f"conditioning must be 'cliques' or 'rerun', got {conditioning!r}")
+        self.conditioning = conditioning
         if not 0.0 < threshold <= 1.0:
             raise InputError(f"threshold must lie in (0, 1], got {threshold!r}")
         self.decision = decision
@@ -150,6 +170,8 @@ class QueryEngine:
 
     def answer(self, interpretation: SceneInterpretation, query: WebQuery, mrf: HybridMRF) -> QueryAnswer:
         """Answer ``query``; ``mrf`` must be the model that produced ``interpretation``."""
+        if self.conditioning == "cliques":
+            return self._answer_from_cliques(interpretation, query)
         sg = interpretation.scene_graph
         base = interpretation.result
         voc = load_tabletop_vocabulary()
@@ -183,6 +205,53 @@ class QueryEngine:
                     clamps[int(sg.noun_var[pos])] = k
                 if p >= self.prune:
                     scores[(i, j)] = (p, active)
+        return self._collect(sg, query, scores, reruns)
+
+    def _answer_from_cliques(self, interpretation: SceneInterpretation, query: WebQuery) -> QueryAnswer:
+        sg = interpretation.scene_graph
+        base = interpretation.result
+        nouns = load_tabletop_vocabulary().nouns
+        axis = next(a for a, pair in AXES.items() if query.relation in pair)
+        joint = _pair_joints(sg, base, axis)  # (pairs, 6, 3, 6): b(N_lo, R, N_hi), normalised per pair
+        n = sg.n_objects
+        pair_index = np.full((n, n), -1, dtype=np.intp)
+        pair_index[np.triu_indices(n, 1)] = np.arange(joint.shape[0])
+        map_mode = self.decision == "map"
+        scores: dict[tuple[int, int], tuple[float, bool]] = {}
+        for i in range(n):
+            for j in range(n):
+                if i == j:
+                    continue
+                var, state = sg.relation_slot(i, j, query.relation)
+                marg = base.marginal(var)
+                p = float(marg[state])
+                active = int(np.argmax(marg)) == state
+                # the pair's local table given R = state, axes (N_i, N_j) in query order
+                given = joint[pair_index[min(i, j), max(i, j)], :, state, :]
+                given = given if i < j else given.T
+                total = given.sum()
+                given = given / total if total > 0 else np.full_like(given, 1.0 / given.size)
+                first_named = False
+                for side, noun in ((0, query.first), (1, query.second)):
+                    if noun is None or p < self.prune or (map_mode and not active):
+                        continue
+                    k = nouns.index(noun)
+                    if side == 0:
+                        cond = given.sum(axis=1)
+                    else:
+                        row = given[nouns.index(query.first)] if first_named else given.sum(axis=0)
+                        cond = row / row.sum() if row.sum() > 0 else np.full_like(row, 1.0 / row.size)
+                    p *= float(cond[k])
+                    active = active and int(np.argmax(cond)) == k
+                    first_named = first_named or side == 0
+                if p >= self.prune:
+                    scores[(i, j)] = (p, active)
+        return self._collect(sg, query, scores, 0)
+
+    def _collect(
+        self, sg: SceneGraph, query: WebQuery, scores: Mapping[tuple[int, int], tuple[float, bool]], reruns: int
+    ) -> QueryAnswer:
+        map_mode = self.decision == "map"
         best: dict[int, float] = {}
         matches = []
         for (i, j), (p, active) in scores.items():
@@ -194,3 +263,52 @@ class QueryEngine:
         found = tuple(sorted({m.first if query.asked == "first" else m.second for m in matches}))
         matches.sort(key=lambda m: (-m.belief, m.first, m.second))
         return QueryAnswer(query, found, MappingProxyType(best), tuple(matches), reruns)
+
+
+def _factor_tables(res: BPResult, factors: npt.NDArray[np.intp]) -> FloatArray:
+    """The normalised belief tables of ``factors`` (all of one shape), axes in the order they were added."""
+    graph = res.graph
+    out = None
+    by_group: dict[int, FloatArray] = {}
+    for row, f in enumerate(factors):
+        g, r = graph.factor_location[int(f)]
+        if g not in by_group:
+            by_group[g] = np.exp(res.group_log_beliefs(g))
+        table = np.transpose(by_group[g][r], np.argsort(graph.groups[g].perms[r]))
+        if out is None:
+            out = np.empty((len(factors), *table.shape))
+        out[row] = table
+    return out if out is not None else np.zeros((0,))
+
+
+def _pair_joints(sg: SceneGraph, res: BPResult, axis: str) -> FloatArray:
+    """Per pair i < j (``triu_indices`` order) the local belief ``b(N_i, R_ij, N_j)`` of one axis,
+    ``P(R) P(N_i | R) P(N_j | R)`` from the pair cliques (or the triple clique's belief), (pairs, 6, 3, 6)."""
+    n = sg.n_objects
+    iu = np.triu_indices(n, 1)
+    beliefs = np.exp(res.log_beliefs)
+    d_noun = int(res.graph.cardinality[sg.noun_var[0]]) if n else 0
+    p_i = beliefs[sg.noun_var[iu[0]], :d_noun]  # (pairs, 6)
+    p_j = beliefs[sg.noun_var[iu[1]], :d_noun]
+    p_r = beliefs[sg.relation_var[axis][iu], :3]  # (pairs, 3)
+    factors = sg.relation_factors.get(axis)
+    m = len(iu[0])
+    if factors is not None and factors.shape[1] == 1:  # the triple clique
+        have = factors[:, 0] >= 0
+        joint = p_i[:, :, None, None] * p_r[:, None, :, None] * p_j[:, None, None, :]
+        if have.any():
+            joint[have] = _factor_tables(res, factors[have, 0])
+        return np.asarray(joint)
+    first = p_i[:, :, None] * p_r[:, None, :]  # b(N_i, R) if no clique joins them
+    second = p_r[:, :, None] * p_j[:, None, :]  # b(R, N_j)
+    for col, table in ((0, first), (1, second)):
+        have = factors[:, col] >= 0 if factors is not None else np.zeros(m, dtype=bool)
+        if have.any():
+            assert factors is not None
+            table[have] = _factor_tables(res, factors[have, col])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cond_i = first / first.sum(axis=1, keepdims=True)  # P(N_i | R)
+        cond_j = second / second.sum(axis=2, keepdims=True)  # P(N_j | R)
+    cond_i = np.nan_to_num(cond_i, nan=1.0 / max(d_noun, 1))
+    cond_j = np.nan_to_num(cond_j, nan=1.0 / max(d_noun, 1))
+    return np.asarray(p_r[:, None, :, None] * cond_i[:, :, :, None] * cond_j[:, None, :, :])

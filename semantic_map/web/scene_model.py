@@ -25,7 +25,7 @@ seen to be, and a noun is never renamed to fit a relation. See :class:`HybridMRF
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 
 import numpy as np
@@ -52,7 +52,10 @@ class SceneGraph:
     """A scene's compiled factor graph and where each concept variable lives in it.
 
     ``relation_var[axis][i, j]`` (i < j, scene positions) is the variable of that axis; -1 elsewhere.
-    ``verb_var[i]`` is -1 for an object without a behaviour.
+    ``verb_var[i]`` is -1 for an object without a behaviour. ``relation_factors[axis]`` holds, per pair
+    i < j of ``iu = triu_indices(n, 1)`` order, the factor ids of that axis' noun-relation cliques: columns
+    (N_i, R_ij) and (R_ij, N_j) for pair cliques, one (N_i, R_ij, N_j) column for the triple; -1 where the
+    clique is not a factor of the graph (dropped as flat, folded into the unaries, or no web).
     """
 
     object_ids: tuple[int, ...]
@@ -62,6 +65,7 @@ class SceneGraph:
     verb_var: IntArray
     relation_var: Mapping[str, IntArray]
     use_web: bool
+    relation_factors: Mapping[str, IntArray] = field(default_factory=dict)
 
     @property
     def n_objects(self) -> int:
@@ -169,10 +173,20 @@ class HybridMRF:
             names = [f"R{i},{j}.{axis}" for i, j in zip(*iu, strict=True)]
             rv[iu] = g.add_variables(names, 3, relation[axis][iu], axis_states(axis))
             relation_var[axis] = rv
+        relation_factors = {axis: np.full((len(iu[0]), 2), -1, dtype=np.intp) for axis in AXES}
         if use_web:
             assert web is not None
-            self._add_web(g, web, noun_var, adjective_var, verb_var, relation_var)
-        return SceneGraph(unaries.object_ids, g.compile(), noun_var, adjective_var, verb_var, relation_var, use_web)
+            relation_factors = self._add_web(g, web, noun_var, adjective_var, verb_var, relation_var)
+        return SceneGraph(
+            unaries.object_ids,
+            g.compile(),
+            noun_var,
+            adjective_var,
+            verb_var,
+            relation_var,
+            use_web,
+            relation_factors,
+        )
 
     def fold_relation_cliques(self, unaries: SceneUnaries, web: ConceptWeb) -> dict[str, FloatArray]:
         """The relation unaries (axis -> (n, n, 3), read "i STATE j") with the noun-relation cliques folded in
@@ -205,14 +219,16 @@ class HybridMRF:
         adjective_var: IntArray,
         verb_var: IntArray,
         relation_var: Mapping[str, IntArray],
-    ) -> None:
+    ) -> dict[str, IntArray]:
+        """Adds the web factors; returns the noun-relation clique factor ids (``SceneGraph.relation_factors``)."""
         n = len(noun_var)
         tables = web.clique_tables()
 
-        def add(variables: IntArray, table: FloatArray, name: str) -> None:
+        def add(variables: IntArray, table: FloatArray, name: str) -> IntArray:
             if self.drop_flat_cliques and np.ptp(table) == 0.0:
-                return  # a constant clique sends uniform messages: leaving it out changes no belief
-            g.add_factors(variables, table, name)
+                # a constant clique sends uniform messages: leaving it out changes no belief
+                return np.full(len(variables), -1, dtype=np.intp)
+            return g.add_factors(variables, table, name)
 
         for k in range(adjective_var.shape[1]):
             table = self.web_weight * tables.noun_adjective[k]
@@ -222,15 +238,16 @@ class HybridMRF:
             have = np.flatnonzero(verb_var >= 0)
             add(np.stack([noun_var[have], verb_var[have]], axis=1), nv, "N-V")
         iu = np.triu_indices(n, 1)
+        factors = {axis: np.full((len(iu[0]), 2), -1, dtype=np.intp) for axis in AXES}
         for axis, rv in relation_var.items() if self.nouns_from_relations else ():
             r, ni, nj = rv[iu], noun_var[iu[0]], noun_var[iu[1]]
             if self.relation_clique is RelationClique.TRIPLE:
                 triple = self.relation_weight * tables.relation_triple[axis]
-                add(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")
+                factors[axis] = add(np.stack([ni, r, nj], axis=1), triple, f"N-R.{axis}-N")[:, None]
             else:
                 first, second = tables.relation_pair[axis]
-                add(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
-                add(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
+                factors[axis][:, 0] = add(np.stack([ni, r], axis=1), self.relation_weight * first, f"N-R.{axis}")
+                factors[axis][:, 1] = add(np.stack([r, nj], axis=1), self.relation_weight * second, f"R.{axis}-N")
         trio_table = np.zeros((3, 3, 3))
         if self.relation_presence:
             trio_table = trio_table + tables.relation_presence
@@ -239,6 +256,7 @@ class HybridMRF:
         if n > 1 and (self.relation_presence or self.relation_exclusion):
             trio = np.stack([relation_var[axis][iu] for axis in AXES], axis=1)
             add(trio, self.relation_weight * trio_table, "R.vertical-R.lateral-R.depth")
+        return factors
 
     def run(
         self,
