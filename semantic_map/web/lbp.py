@@ -252,8 +252,8 @@ class LoopyBP:
         """
         n_edges = graph.n_edges
         f2v = stack[:, :n_edges]
+        f2v[pad] = np.log(TINY)  # padding: finite here (the unaries keep those states impossible)
         prob = np.exp(np.maximum(f2v, np.log(TINY)))
-        prob[pad] = TINY
         sqrt_prob = np.sqrt(prob)
         ev = graph.edge_var
         cavity = np.empty_like(prob)
@@ -263,9 +263,6 @@ class LoopyBP:
             for s, slot in enumerate(plan.slots):
                 ops = tuple(cavity[: o.rows, o.cols] for t, o in enumerate(plan.slots) if t != s)
                 calls.append((plan.specs[s], plan.potentials, ops, new_p[: slot.rows, slot.cols]))
-        # pairwise contractions cannot overflow (cavity entries <= 1 / TINY, column max >= 1); a wider
-        # factor multiplies several cavities, so they are scaled to a column max of 1 first
-        rescale = any(len(plan.slots) > 2 for plan in _plans(graph))
         lam = self.damping
         half = lam == 0.5
         delta, iterations = np.inf, 0
@@ -276,8 +273,7 @@ class LoopyBP:
             np.exp(belief, out=belief)
             np.take(belief, ev, axis=1, out=cavity)
             cavity /= prob
-            if rescale:
-                cavity /= cavity.max(axis=0)
+            cavity /= cavity.max(axis=0)  # largest entry 1, as the TINY floor below presumes
             for spec, potentials, ops, out in calls:
                 np.einsum(spec, potentials, *ops, out=out)
             np.maximum(new_p, TINY, out=new_p)

@@ -199,3 +199,78 @@ def test_bad_graph_input_named() -> None:
         g.set_unary("a", [0.0, np.nan])
     with pytest.raises(InputError, match="out of range"):
         g.compile().clamped_unary({0: 5})
+
+
+# -- the fast engine against the plain reference engine (the engine before the state-major rewrite) ------
+
+
+def random_mixed(seed: int, n: int, n_factors: int, scale: float, hard: bool = False) -> FactorGraph:
+    """A small loopy graph of mixed cardinalities (2..6) with pairwise and ternary factors; ``hard`` puts
+    impossible entries (-inf) into some tables."""
+    rng = np.random.default_rng(seed)
+    g = FactorGraph()
+    cards = rng.integers(2, 7, size=n)
+    for i, c in enumerate(cards):
+        g.add_variable(f"x{i}", int(c), rng.normal(size=int(c)))
+    for _ in range(n_factors):
+        k = 2 if rng.random() < 0.7 else 3
+        vs = rng.choice(n, size=k, replace=False)
+        table = scale * rng.normal(size=tuple(int(cards[v]) for v in vs))
+        if hard:
+            table[rng.random(table.shape) < 0.2] = -np.inf
+            table.flat[0] = 0.0  # keep one configuration possible
+        g.add_factor([int(v) for v in vs], table)
+    # a block of many factors of one shape, as the scene graphs have
+    pairs = [(a, b) for a in range(n) for b in range(n) if a < b and cards[a] == 6 and cards[b] == 3]
+    if pairs:
+        g.add_factors(np.array(pairs[:4]), scale * rng.normal(size=(6, 3)))
+    return g
+
+
+@pytest.mark.parametrize("method", [Method.SUM_PRODUCT, Method.MIN_SUM])
+@pytest.mark.parametrize("damping", [0.0, 0.5, 0.3])
+@pytest.mark.parametrize("seed", range(6))
+def test_engine_matches_the_reference_engine(seed: int, damping: float, method: Method) -> None:
+    from lbp_reference import ReferenceLoopyBP
+
+    g = random_mixed(seed, 7, 9, scale=1.5, hard=seed % 2 == 1)
+    cg = g.compile()
+    rng = np.random.default_rng(seed)
+    clamps = {int(rng.integers(0, 7)): 0} if seed % 3 == 0 else None
+    for max_iter in (3, 200):  # mid-run (not converged) and to convergence
+        new = LoopyBP(method, damping=damping, tol=1e-10, max_iter=max_iter).run(cg, clamps=clamps)
+        old = ReferenceLoopyBP(method, damping=damping, tol=1e-10, max_iter=max_iter).run(cg, clamps=clamps)
+        if max_iter > 3 and not old.converged:
+            continue  # an oscillating run amplifies rounding differences: nothing to compare at its end
+        assert new.iterations == old.iterations and new.converged == old.converged
+        for v in range(cg.n_variables):
+            np.testing.assert_allclose(new.marginal(v), old.marginal(v), atol=1e-9, rtol=0)
+        for f in range(g.n_factors):
+            np.testing.assert_allclose(new.factor_belief(f), old.factor_belief(f), atol=1e-9, rtol=0)
+        again = LoopyBP(method, damping=damping, tol=1e-10, max_iter=5).run(cg, clamps=clamps, init=new.messages)
+        ref_again = ReferenceLoopyBP(method, damping=damping, tol=1e-10, max_iter=5).run(
+            cg, clamps=clamps, init=old.messages
+        )
+        np.testing.assert_allclose(np.exp(again.log_beliefs), np.exp(ref_again.log_beliefs), atol=1e-9, rtol=0)
+
+
+def test_engines_agree_with_enumeration_on_a_scene_shaped_graph() -> None:
+    """Nouns (6 states) with binary adjectives and ternary relations between them, both directed cliques:
+    the scene graph's shape; on a tree (two objects) both engines are exact."""
+    from lbp_reference import ReferenceLoopyBP
+
+    rng = np.random.default_rng(3)
+    g = FactorGraph()
+    nv = g.add_variables(["N0", "N1"], 6, np.log(rng.dirichlet(np.ones(6), size=2)))
+    av = g.add_variables(["A0", "A1"], 2, np.log(rng.dirichlet(np.ones(2), size=2)))
+    r = g.add_variable("R", 3, np.log(rng.dirichlet(np.ones(3))))
+    g.add_factors(np.stack([nv, av], axis=1), rng.normal(size=(6, 2)))
+    g.add_factor([int(nv[0]), r], rng.normal(size=(6, 3)))
+    g.add_factor([r, int(nv[1])], rng.normal(size=(3, 6)))
+    cg = g.compile()
+    marg, _, _ = g.brute_force()
+    new = LoopyBP(tol=1e-12, max_iter=500).run(cg)
+    old = ReferenceLoopyBP(tol=1e-12, max_iter=500).run(cg)
+    for v in range(cg.n_variables):
+        np.testing.assert_allclose(new.marginal(v), marg[v], atol=1e-9)
+        np.testing.assert_allclose(old.marginal(v), marg[v], atol=1e-9)

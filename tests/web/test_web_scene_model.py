@@ -261,10 +261,38 @@ def test_query_clamping_uses_the_web() -> None:
     sg = mrf.build(u, synthetic_web())
     interp = read_interpretation(sg, mrf.run(sg))
     assert interp.object(101).noun == "box"
-    ans = QueryEngine().answer(interp, WebQuery("cup", "on", "box"), mrf)
-    assert ans.objects == (100,) and ans.reruns >= 1
-    none = QueryEngine().answer(interp, WebQuery("cup", "on", "ball"), mrf)
-    assert none.no_such_object
+    for conditioning in ("cliques", "rerun"):
+        engine = QueryEngine(conditioning=conditioning)
+        ans = engine.answer(interp, WebQuery("cup", "on", "box"), mrf)
+        assert ans.objects == (100,)
+        assert ans.reruns == 0 if conditioning == "cliques" else ans.reruns >= 1
+        assert engine.answer(interp, WebQuery("cup", "on", "ball"), mrf).no_such_object
+
+
+@pytest.mark.parametrize("first", [None, "cup", "box", "ball"])
+@pytest.mark.parametrize("second", [None, "box", "plate"])
+@pytest.mark.parametrize("relation", ["on", "below", "left", "behind"])
+def test_clique_reading_agrees_with_the_clamped_reruns(first: str | None, second: str | None, relation: str) -> None:
+    """The clique beliefs of the one scene run give the answers the clamped reruns give, without a rerun; the
+    beliefs agree closely (exactly on a tree; this scene's three axes make loops through the two nouns)."""
+    u = unaries(["cup", "box"])
+    u.noun[1] = 0.0
+    u.noun[1, NOUNS.index("ball")] = 1.5
+    u.noun[1, NOUNS.index("box")] = 1.0
+    set_rel(u, 0, 1, "vertical", (0.7, 0.1, 0.2))
+    set_rel(u, 0, 1, "lateral", (0.3, 0.3, 0.4))
+    mrf = HybridMRF(tol=1e-12, max_iter=500, relation_exclusion=False)
+    sg = mrf.build(u, synthetic_web())
+    interp = read_interpretation(sg, mrf.run(sg))
+    for asked in ("first", "second"):
+        q = WebQuery(first, relation, second, asked)
+        for decision in ("map", "probability"):
+            fast = QueryEngine(decision=decision, threshold=0.3).answer(interp, q, mrf)
+            slow = QueryEngine(decision=decision, threshold=0.3, conditioning="rerun").answer(interp, q, mrf)
+            assert fast.reruns == 0
+            assert fast.objects == slow.objects
+            for k in fast.beliefs.keys() | slow.beliefs.keys():  # a belief below ``prune`` is not reported
+                assert fast.beliefs.get(k, 0.0) == pytest.approx(slow.beliefs.get(k, 0.0), abs=0.02)
 
 
 def test_bad_inputs_named() -> None:
@@ -285,6 +313,8 @@ def test_probability_decision_needs_a_confident_clique() -> None:
     assert QueryEngine(decision="probability", threshold=0.999).answer(interp, q, mrf).no_such_object  # type: ignore[arg-type]
     with pytest.raises(InputError, match="decision"):
         QueryEngine(decision="vote")
+    with pytest.raises(InputError, match="conditioning must be 'cliques' or 'rerun', got 'guess'"):
+        QueryEngine(conditioning="guess")
 
 
 def test_a_designed_label_alone_says_nothing_about_the_other_horizontal_axis() -> None:
