@@ -332,12 +332,15 @@ class CompiledGraph:
                 )
             )
         edge_var = np.concatenate(edge_vars) if edge_vars else np.zeros(0, dtype=np.intp)
-        incidence = sparse.csr_matrix(
-            (np.ones(n_edges), (edge_var, np.arange(n_edges))), shape=(len(variables), n_edges)
-        )
-        belief = sparse.hstack([incidence, sparse.identity(len(variables), format="csr")], format="csr")
-        columns = np.concatenate([edge_var, np.arange(len(variables), dtype=np.intp)])
+        n_vars = len(variables)
+        edge_order = np.argsort(edge_var, kind="stable")
+        edge_ptr = np.concatenate([[0], np.cumsum(np.bincount(edge_var, minlength=n_vars))])
+        incidence = sparse.csr_matrix((np.ones(n_edges), edge_order, edge_ptr), shape=(n_vars, n_edges))
+        columns = np.concatenate([edge_var, np.arange(n_vars, dtype=np.intp)])
         order = np.argsort(columns, kind="stable")
+        starts = edge_ptr[:-1] + np.arange(n_vars)  # each variable's edges, then its unary column
+        belief_ptr = np.append(starts, n_edges + n_vars)
+        belief = sparse.csr_matrix((np.ones(n_edges + n_vars), order, belief_ptr), shape=(n_vars, n_edges + n_vars))
         small = len(columns) <= SEGMENT_SUM_MAX
         return cls(
             variables=variables,
@@ -349,7 +352,7 @@ class CompiledGraph:
             incidence=incidence,
             belief_sparse=belief,
             belief_order=order if small else None,
-            belief_starts=np.searchsorted(columns[order], np.arange(len(variables))) if small else None,
+            belief_starts=starts if small else None,
             factor_location=tuple((int(g), int(r)) for g, r in location),
             names={v.name: i for i, v in enumerate(variables)},
         )
