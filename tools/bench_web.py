@@ -103,7 +103,9 @@ def lbp_graph(n: int, rng: np.random.Generator) -> CompiledGraph:
     for k in range(5):
         g.add_factors(np.stack([nouns, adjectives[:, k]], axis=1), rng.normal(size=(6, 2)))
     for axis in AXES:
-        rel = g.add_variables([f"R{i},{j}.{axis}" for i, j in zip(*iu, strict=True)], 3, np.log(rng.dirichlet(np.ones(3), size=m)))
+        rel = g.add_variables(
+            [f"R{i},{j}.{axis}" for i, j in zip(*iu, strict=True)], 3, np.log(rng.dirichlet(np.ones(3), size=m))
+        )
         g.add_factors(np.stack([nouns[iu[0]], rel], axis=1), rng.normal(size=(6, 3)))
         g.add_factors(np.stack([rel, nouns[iu[1]]], axis=1), rng.normal(size=(3, 6)))
     return g.compile()
@@ -128,7 +130,8 @@ def bench_lbp(repeats: int, rng: np.random.Generator, reference: bool) -> None:
     if reference and old is None:
         print("(no tests/web/lbp_reference.py: the reference engine is not timed)")
     print(f"\nloopy BP alone, 50 sweeps, median of {repeats} runs (process CPU time and wall time)")
-    head = f"{'objects':>7} {'vars':>6} {'edges':>6} {'cpu ms':>8} {'wall ms':>8} {'target':>7} {'/target':>8} {'/PGMax':>7}"
+    head = f"{'objects':>7} {'vars':>6} {'edges':>6} {'cpu ms':>8} {'wall ms':>8} {'target':>7} {'/target':>8}"
+    head += f" {'/PGMax':>7}"
     print(head + (f" {'old cpu ms':>10} {'old/new':>8}" if old is not None else ""))
     for n, (target, pgmax) in LBP_TARGETS.items():
         graph = lbp_graph(n, rng)
@@ -160,8 +163,12 @@ def bench_queries(repeats: int, ds: Any, model: TabletopWebModel | None, rng: np
         return
     voc = load_tabletop_vocabulary()
     queries = [
-        WebQuery(str(rng.choice(voc.nouns)) if k % 3 else None, str(rng.choice(voc.spatial_relations)),
-                 str(rng.choice(voc.nouns)) if k % 2 else None, "first" if k % 4 else "second")
+        WebQuery(
+            str(rng.choice(voc.nouns)) if k % 3 else None,
+            str(rng.choice(voc.spatial_relations)),
+            str(rng.choice(voc.nouns)) if k % 2 else None,
+            "first" if k % 4 else "second",
+        )
         for k in range(10)
     ]
     engine = QueryEngine()

@@ -338,8 +338,8 @@ class CompiledGraph:
         incidence = sparse.csr_matrix((np.ones(n_edges), edge_order, edge_ptr), shape=(n_vars, n_edges))
         columns = np.concatenate([edge_var, np.arange(n_vars, dtype=np.intp)])
         order = np.argsort(columns, kind="stable")
-        starts = edge_ptr[:-1] + np.arange(n_vars)  # each variable's edges, then its unary column
-        belief_ptr = np.append(starts, n_edges + n_vars)
+        var_starts = edge_ptr[:-1] + np.arange(n_vars)  # each variable's edges, then its unary column
+        belief_ptr = np.append(var_starts, n_edges + n_vars)
         belief = sparse.csr_matrix((np.ones(n_edges + n_vars), order, belief_ptr), shape=(n_vars, n_edges + n_vars))
         small = len(columns) <= SEGMENT_SUM_MAX
         return cls(
@@ -352,7 +352,7 @@ class CompiledGraph:
             incidence=incidence,
             belief_sparse=belief,
             belief_order=order if small else None,
-            belief_starts=starts if small else None,
+            belief_starts=var_starts.astype(np.intp) if small else None,
             factor_location=tuple((int(g), int(r)) for g, r in location),
             names={v.name: i for i, v in enumerate(variables)},
         )

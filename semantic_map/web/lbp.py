@@ -243,7 +243,9 @@ class LoopyBP:
             message_updates=2 * n_edges * iterations,
         )
 
-    def _sum_product(self, graph: CompiledGraph, stack: FloatArray, pad: npt.NDArray[np.bool_], warm: bool) -> tuple[int, float]:
+    def _sum_product(
+        self, graph: CompiledGraph, stack: FloatArray, pad: npt.NDArray[np.bool_], warm: bool
+    ) -> tuple[int, float]:
         """Sum-product sweeps in place on ``stack``; returns (sweeps, last largest message change).
 
         Messages travel in probability space between the log-space belief sums: the cavity

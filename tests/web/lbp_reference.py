@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from semantic_map.errors import InputError
-from semantic_map.web.lbp import Method
 from semantic_map.web.factor_graph import LOG_ZERO, CompiledGraph, FactorGroup, FloatArray, IntArray
+from semantic_map.web.lbp import Method
 
 __all__ = ["ReferenceLoopyBP"]
 
