@@ -24,7 +24,7 @@ from scipy import sparse
 
 from ..errors import InputError
 
-__all__ = ["LOG_ZERO", "CompiledGraph", "FactorGraph", "FactorGroup", "Variable"]
+__all__ = ["LOG_ZERO", "CompiledGraph", "FactorCluster", "FactorGraph", "FactorGroup", "Variable"]
 
 #: Stand-in for log(0): finite so that sums and differences of messages never produce NaN, small enough
 #: that exp() of it (and of any realistic sum with it) is exactly 0.
@@ -265,6 +265,44 @@ class FactorGroup:
 
 
 @dataclass(frozen=True)
+class FactorCluster:
+    """Factor groups of one arity merged into one zero-padded contraction (sum-product only).
+
+    ``potentials_t`` is ``(d1, ..., dk, F)`` with ``d_a`` the largest member cardinality of slot ``a`` and
+    zeros in the padding; slot ``a``'s edges of every member are the contiguous columns
+    ``edge_start[a] : edge_start[a] + n_factors``. A padded state carries potential 0, so it neither adds to
+    a message nor receives one that matters (its row is padding of a narrower variable).
+    """
+
+    shape: tuple[int, ...]
+    potentials_t: FloatArray
+    edge_start: tuple[int, ...]
+    n_factors: int
+
+
+#: A group joins a cluster when the padding at most doubles its table volume.
+CLUSTER_PADDING_MAX = 2.0
+
+
+def _clusters(shapes: Sequence[tuple[int, ...]]) -> list[list[int]]:
+    """Group indices (in order) merged greedily: same arity, padded volume <= CLUSTER_PADDING_MAX x own."""
+    out: list[list[int]] = []
+    for g, shape in enumerate(shapes):
+        for members in out:
+            first = shapes[members[0]]
+            if len(first) != len(shape):
+                continue
+            padded = [max(shapes[m][a] for m in [*members, g]) for a in range(len(shape))]
+            volume = float(np.prod(padded))
+            if all(volume <= CLUSTER_PADDING_MAX * float(np.prod(shapes[m])) for m in [*members, g]):
+                members.append(g)
+                break
+        else:
+            out.append([g])
+    return out
+
+
+@dataclass(frozen=True)
 class CompiledGraph:
     """The batched, immutable form of a :class:`FactorGraph` that :mod:`lbp` runs on."""
 
@@ -273,6 +311,7 @@ class CompiledGraph:
     d_max: int
     unary: FloatArray  # (V, d_max) log-potentials, LOG_ZERO in the padding
     groups: tuple[FactorGroup, ...]
+    clusters: tuple[FactorCluster, ...]  # the groups again, merged for the sum-product contractions
     edge_var: IntArray  # (E,) variable of each edge
     incidence: sparse.csr_matrix  # (V, E) 0/1: sums factor-to-variable messages into beliefs
     #: ``[incidence | identity]`` (V, E + V): beliefs = unaries plus incoming messages in one product with the
@@ -300,37 +339,55 @@ class CompiledGraph:
             ids = np.arange(start, start + len(vars_), dtype=np.intp)
             canon = np.transpose(tables, (0, *(a + 1 for a in perm)))
             by_shape.setdefault(tuple(shape[a] for a in perm), []).append((ids, vars_[:, perm], canon, perm))
-        groups: list[FactorGroup] = []
-        edge_vars: list[IntArray] = []
-        location = np.zeros((graph.n_factors, 2), dtype=np.intp)
-        n_edges = 0
+        content = []
         for shape, members in sorted(by_shape.items()):
             fids = np.concatenate([m[0] for m in members])
             gvars = np.concatenate([m[1] for m in members])
             tables = np.ascontiguousarray(np.concatenate([m[2] for m in members]))
             perms = np.concatenate([np.tile(np.array(m[3], dtype=np.intp), (len(m[0]), 1)) for m in members])
-            starts = []
-            for a in range(len(shape)):
-                starts.append(n_edges)
-                edge_vars.append(gvars[:, a])
-                n_edges += len(fids)
-            location[fids, 0] = len(groups)
-            location[fids, 1] = np.arange(len(fids))
-            peak = tables.reshape(len(fids), -1).max(axis=1).reshape((-1,) + (1,) * len(shape))
-            potentials = np.exp(tables - peak)
-            groups.append(
-                FactorGroup(
-                    shape,
-                    tables,
-                    gvars,
-                    fids,
-                    perms,
-                    tuple(starts),
-                    potentials,
-                    np.ascontiguousarray(np.moveaxis(tables, 0, -1)),
-                    np.ascontiguousarray(np.moveaxis(potentials, 0, -1)),
+            content.append((shape, fids, gvars, tables, perms))
+        groups: list[FactorGroup] = []
+        clusters: list[FactorCluster] = []
+        edge_vars: list[IntArray] = []
+        location = np.zeros((graph.n_factors, 2), dtype=np.intp)
+        n_edges = 0
+        for members_idx in _clusters([c[0] for c in content]):
+            k = len(content[members_idx[0]][0])
+            cshape = tuple(max(content[g][0][a] for g in members_idx) for a in range(k))
+            starts: dict[int, list[int]] = {g: [] for g in members_idx}
+            cluster_starts = []
+            for a in range(k):
+                cluster_starts.append(n_edges)
+                for g in members_idx:
+                    starts[g].append(n_edges)
+                    edge_vars.append(content[g][2][:, a])
+                    n_edges += len(content[g][1])
+            padded = []
+            for g in members_idx:
+                shape, fids, gvars, tables, perms = content[g]
+                location[fids, 0] = len(groups)
+                location[fids, 1] = np.arange(len(fids))
+                peak = tables.reshape(len(fids), -1).max(axis=1).reshape((-1,) + (1,) * len(shape))
+                potentials = np.exp(tables - peak)
+                potentials_t = np.ascontiguousarray(np.moveaxis(potentials, 0, -1))
+                groups.append(
+                    FactorGroup(
+                        shape,
+                        tables,
+                        gvars,
+                        fids,
+                        perms,
+                        tuple(starts[g]),
+                        potentials,
+                        np.ascontiguousarray(np.moveaxis(tables, 0, -1)),
+                        potentials_t,
+                    )
                 )
-            )
+                block = np.zeros((*cshape, len(fids)))
+                block[tuple(slice(0, d) for d in shape)] = potentials_t
+                padded.append(block)
+            n_cluster = sum(len(content[g][1]) for g in members_idx)
+            clusters.append(FactorCluster(cshape, np.concatenate(padded, axis=-1), tuple(cluster_starts), n_cluster))
         edge_var = np.concatenate(edge_vars) if edge_vars else np.zeros(0, dtype=np.intp)
         n_vars = len(variables)
         edge_order = np.argsort(edge_var, kind="stable")
@@ -348,6 +405,7 @@ class CompiledGraph:
             d_max=d_max,
             unary=unary,
             groups=tuple(groups),
+            clusters=tuple(clusters),
             edge_var=edge_var,
             incidence=incidence,
             belief_sparse=belief,

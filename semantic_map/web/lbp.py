@@ -261,10 +261,13 @@ class LoopyBP:
         cavity = np.empty_like(prob)
         new_p = np.zeros_like(prob)  # padding rows are never written: they stay 0, then TINY
         calls = []
-        for plan in _plans(graph):
-            for s, slot in enumerate(plan.slots):
-                ops = tuple(cavity[: o.rows, o.cols] for t, o in enumerate(plan.slots) if t != s)
-                calls.append((plan.specs[s], plan.potentials, ops, new_p[: slot.rows, slot.cols]))
+        for cluster in graph.clusters:
+            k, n = len(cluster.shape), cluster.n_factors
+            slots = [slice(cluster.edge_start[a], cluster.edge_start[a] + n) for a in range(k)]
+            for s in range(k):
+                ops = tuple(cavity[: cluster.shape[t], slots[t]] for t in range(k) if t != s)
+                out = new_p[: cluster.shape[s], slots[s]]
+                calls.append((_einsum_spec(k, s), cluster.potentials_t, ops, out))
         lam = self.damping
         half = lam == 0.5
         delta, iterations = np.inf, 0
