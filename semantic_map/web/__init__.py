@@ -46,8 +46,9 @@ committed dataset and development seeds < 1000):
   nouns (a ball seen on a ball is dismissed) but no relation renames a noun (joined, a ball dropped into a
   cup, seen as stacked, can be renamed a tool, as "a ball carries nothing").
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
-  marginals. Queries clamp and rerun from reset messages; a pair matches when the commanded concepts stay
-  the decided ones (``QueryEngine(decision="map")``).
+  marginals. Queries condition on the named concepts through the scene run's noun-relation clique beliefs
+  (no BP rerun; ``QueryEngine(conditioning="rerun")`` clamps and reruns from reset messages instead); a pair
+  matches when the commanded concepts stay the decided ones (``QueryEngine(decision="map")``).
 """
 
 from .calibration import ConceptDetector, LogisticCalibrator
