@@ -35,6 +35,16 @@ def add_replay_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tf-wait", type=bounded_float(0.0, MAX_DURATION_S, low_open=True, unit="seconds"), default=0.5,
                    metavar="SECONDS",
                    help="how long a detection may wait for its transform (bag time; default 0.5)")
+    p.add_argument("--detections2d", metavar="TOPIC",
+                   help="read this vision_msgs/Detection2DArray topic with a depth image (default: found by type "
+                        "when the bag has no Detection3DArray)")  # fmt: skip
+    p.add_argument("--depth", metavar="TOPIC", help="the depth image topic of 2D detections (Image 16UC1/32FC1 or "
+                   "CompressedImage compressedDepth; default: found by type and name)")  # fmt: skip
+    p.add_argument("--camera-info", metavar="TOPIC", help="the depth camera's CameraInfo topic (default: found by "
+                   "type, nearest the depth topic's name)")  # fmt: skip
+    p.add_argument("--depth-tolerance", type=bounded_float(0.0, MAX_DURATION_S, unit="seconds"), default=0.05,
+                   metavar="SECONDS",
+                   help="a 2D detection takes the depth image nearest its stamp, at most this far (default 0.05)")
     p.add_argument("--models", metavar="NAME|FILE",
                    help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
 
@@ -44,7 +54,8 @@ def replay_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return {
         "models": args.models, "detections_topic": args.detections, "label_map": args.label_map,
         "min_score": args.min_score, "map_frame": args.map_frame, "base_frame": args.base_frame,
-        "tf_wait_s": args.tf_wait,
+        "tf_wait_s": args.tf_wait, "detections2d_topic": args.detections2d, "depth_topic": args.depth,
+        "camera_info_topic": args.camera_info, "depth_tolerance_s": args.depth_tolerance,
     }  # fmt: skip
 
 

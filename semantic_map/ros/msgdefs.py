@@ -17,7 +17,11 @@ from typing import Any, Literal
 from ..errors import BagError
 
 __all__ = [
+    "CAMERA_INFO",
+    "COMPRESSED_IMAGE",
+    "DETECTION2D_ARRAY",
     "DETECTION3D_ARRAY",
+    "IMAGE",
     "MARKER_ARRAY",
     "POINTCLOUD2",
     "TF_MESSAGE",
@@ -32,6 +36,10 @@ __all__ = [
 RosVersion = Literal[1, 2]
 
 DETECTION3D_ARRAY = "vision_msgs/msg/Detection3DArray"
+DETECTION2D_ARRAY = "vision_msgs/msg/Detection2DArray"
+IMAGE = "sensor_msgs/msg/Image"
+COMPRESSED_IMAGE = "sensor_msgs/msg/CompressedImage"
+CAMERA_INFO = "sensor_msgs/msg/CameraInfo"
 TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 TF_MESSAGE_ROS1_OLD = "tf/msg/tfMessage"  # the ROS 1 tf (not tf2) type, same layout
 MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"

@@ -38,12 +38,14 @@ from typing import Any
 from ..errors import BagError, InputError
 from ..progress import Progress
 from ..records import Box3D, Detection
+from .depth_match import DepthMatcher
 from .detections import PositionSource, SensorBox, SensorDetection, detections_from_array
 from .label_map import LabelMap, likely_label_map, load_label_map, shipped_map_of_vision_info
 from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, VISION_INFO
 from .reader import BagReader
 from .summary import DropReason, ReplayStats
 from .tf_buffer import TfBuffer, TfStatus, Transform, normalise_frame, transforms_of
+from .topics2d import Inputs2D, find_inputs_2d
 
 __all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_options"]
 
@@ -69,6 +71,11 @@ class ReplayOptions:
     tf_cache_s: dynamic TF history kept per edge (tf2's default is 10 s).
     pose_period_s: the trajectory is sampled every this many seconds of stamp time.
     position_source: where a detection's position is read (box centre or hypothesis pose).
+    detections2d_topic: a ``vision_msgs/Detection2DArray`` topic to read instead of 3D detections; None:
+      found by type when the bag has no Detection3DArray topic.
+    depth_topic, camera_info_topic: the depth image (``sensor_msgs/Image`` or ``CompressedImage``) and
+      ``CameraInfo`` topics of 2D detections; None: found by type (see :mod:`semantic_map.ros.topics2d`).
+    depth_tolerance_s: a 2D detection takes the depth image nearest its stamp, at most this far.
     """
 
     detections_topic: str | None = None
@@ -80,8 +87,17 @@ class ReplayOptions:
     tf_cache_s: float = 10.0
     pose_period_s: float = 0.2
     position_source: PositionSource = PositionSource.AUTO
+    detections2d_topic: str | None = None
+    depth_topic: str | None = None
+    camera_info_topic: str | None = None
+    depth_tolerance_s: float = 0.05
 
     def __post_init__(self) -> None:
+        tol = float(self.depth_tolerance_s)
+        if not (math.isfinite(tol) and 0 <= tol <= MAX_DURATION_S):
+            raise InputError(f"depth_tolerance_s must be a number of seconds in [0, {MAX_DURATION_S:g}], "
+                             f"got {self.depth_tolerance_s!r}")  # fmt: skip
+        object.__setattr__(self, "depth_tolerance_s", tol)
         for name in ("tf_wait_s", "tf_cache_s", "pose_period_s"):
             v = float(getattr(self, name))
             if not (math.isfinite(v) and 0 < v <= MAX_DURATION_S):
@@ -238,7 +254,11 @@ class _Stream:
         stats.label_map = self.labels.source
         self._label_cache: dict[str, str | None] = {}
         self._class_counts: Counter[str] = Counter()  # detections per class id that reached the label map
-        self.det_topic = _find_detection_topic(bag, opts.detections_topic)
+        self.depth2d: Inputs2D | None = find_inputs_2d(bag, opts)
+        if self.depth2d is None:
+            self.det_topic = _find_detection_topic(bag, opts.detections_topic)
+        else:
+            self.det_topic = self.depth2d.detections
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
         frames = _tf_frames(bag, self.tf_topics, normalise_frame(opts.map_frame))
@@ -408,8 +428,32 @@ class _Stream:
         )  # fmt: skip
 
     # ------------------------------------------------------------------ the loop
+    def _handle_2d(self, matcher: DepthMatcher, conn: Any, raw: bytes, log_ns: int) -> None:
+        """A 2D detection, depth image or CameraInfo message: what it makes ready goes into the queue."""
+        inputs = self.depth2d
+        assert inputs is not None
+        msg = self.bag.deserialize(conn, raw)
+        if msg is None:
+            matcher.expire(log_ns)
+            return
+        if conn.topic == inputs.detections:
+            ready = matcher.on_detections(msg, log_ns)
+        elif conn.topic == inputs.depth:
+            ready = matcher.on_depth(msg, log_ns)
+        else:
+            ready = matcher.on_camera_info(msg, log_ns)
+        for decoded in ready:
+            self._queue(decoded, log_ns)
+
     def events(self, progress: bool) -> Iterator[Detection | Pose]:
         topics = {self.det_topic, *self.tf_topics, *self.info_topics}  # VisionInfo: read (counted), not used
+        matcher: DepthMatcher | None = None
+        topics_2d: set[str] = set()
+        if self.depth2d is not None:
+            topics_2d = {self.depth2d.detections, self.depth2d.depth, self.depth2d.camera_info}
+            topics |= topics_2d
+            matcher = DepthMatcher(self.stats, self.depth2d.depth_msgtype, self.opts.depth_tolerance_s,
+                                   self.opts.tf_wait_s)  # fmt: skip
         total = self.bag.count(topics)
         out: list[tuple[int, int, Any]] = []
         with Progress(total, "replay", unit="msg", enabled=progress) as bar:
@@ -417,6 +461,17 @@ class _Stream:
             det_topic, static_topics, tf_set = self.det_topic, self.static_topics, set(self.tf_topics)
             for conn, log_ns, raw in self.bag.raw_messages(topics):
                 self.stats.messages_read += 1
+                if matcher is not None and conn.topic in topics_2d:
+                    self._handle_2d(matcher, conn, raw, log_ns)
+                    self._drain(log_ns, out, tf_changed=False)
+                    if out:
+                        out.sort(key=lambda e: (e[0], e[1]))
+                        yield from (item[2] for item in out)
+                        out.clear()
+                    pending_updates += 1
+                    continue
+                if matcher is not None:
+                    matcher.expire(log_ns)
                 is_det = conn.topic == det_topic
                 decoded = self._decode(conn, raw, is_det) if is_det or conn.topic in tf_set else None
                 if decoded is not None:
@@ -436,6 +491,8 @@ class _Stream:
                     bar.update(pending_updates)
                     pending_updates = 0
             bar.update(pending_updates)
+            if matcher is not None:
+                matcher.finish()
             self._drain(None, out)
             out.sort(key=lambda e: (e[0], e[1]))
             for item in out:

@@ -23,6 +23,11 @@ class DropReason(StrEnum):
     END_OF_BAG = "end_of_bag"  # still waiting for its transform when the bag ended
     UNKNOWN_FRAME = "unknown_frame"  # its frame never appeared in the bag's TF (timed out or left at the end)
     UNKNOWN_LABEL = "unknown_label"  # the map rejected the label (not in its vocabulary)
+    NO_DEPTH = "no_depth"  # a 2D detection with no depth image within depth_tolerance_s of its stamp
+    NO_CAMERA_INFO = "no_camera_info"  # a 2D detection before any usable CameraInfo
+    NO_VALID_DEPTH = "no_valid_depth"  # a 2D box without a valid depth pixel in its central region
+    BAD_DEPTH_IMAGE = "bad_depth_image"  # its depth image does not decode (unknown encoding, corrupt data)
+    DEPTH_SIZE_MISMATCH = "depth_size_mismatch"  # its depth image is not of CameraInfo's size
 
 
 @dataclass

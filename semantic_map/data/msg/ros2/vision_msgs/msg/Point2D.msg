@@ -1,0 +1,3 @@
+# A 2D point in pixel coordinates.
+float64 x
+float64 y

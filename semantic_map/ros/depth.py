@@ -1,0 +1,309 @@
+"""Depth images and camera intrinsics -> metres; a 2D box + depth image -> a 3D point and box (pure numpy).
+
+Depth images (:func:`depth_of_image`, :func:`depth_of_compressed`) come out as float32 metres, NaN where
+there is no return:
+- ``sensor_msgs/Image`` ``16UC1`` (or ``mono16``) in millimetres, 0 = no return;
+- ``sensor_msgs/Image`` ``32FC1`` in metres, 0, NaN or inf = no return;
+- ``sensor_msgs/CompressedImage`` in the ``compressedDepth`` form of ROS image transport: a 12-byte header
+  (int32 compression format, float32 depth-quantisation parameters a, b) followed by a PNG holding a
+  16-bit grayscale image: for a ``16UC1`` source the millimetres themselves, for a ``32FC1`` source the
+  quantised inverse depth ``q = a / z + b`` (z = a / (q - b); q = 0 is no return). The format string
+  (``"16UC1; compressedDepth png"``, older ``"16UC1; compressedDepth"``) names the source encoding.
+The PNG is decoded here (zlib + the five standard scanline filters), so no image library is needed.
+
+The box's depth (:func:`box_points`) is the **median of the valid depths in the box's central region**
+(the middle ``central_fraction`` of its width and height): the centre of a detector's box lies on the
+object far more often than its margins, where the background and neighbours show; the median ignores
+up to half the region being background seen through gaps or a foreground occluder, where a mean would
+be pulled off the object, and (unlike a low percentile) does not lock onto a thin occluder in front.
+That depth is the visible surface; the object's centre lies half its depth extent behind it. The depth
+extent is the inter-quartile range of the central region's depths, clipped to
+``[min_extent_m, max(width, height)]`` (an object is rarely deeper than it is wide). Width and height are
+the box's pixel size × depth / focal length. Pixel (u, v) looks along ``((u - cx)/fx, (v - cy)/fy, 1)``
+(the ROS convention: integer coordinates are pixel centres), so a point lands in the camera's optical
+frame (x right, y down, z forward). An in-image rotation ``theta`` of the 2D box becomes a rotation of
+the 3D box about the optical axis; the pixels used are those of the axis-aligned box.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import BagError
+
+__all__ = [
+    "CameraIntrinsics",
+    "DepthBoxes",
+    "box_points",
+    "decode_png16",
+    "decode_png16_numpy",
+    "depth_of_compressed",
+    "depth_of_image",
+    "encode_png16",
+]
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+COMPRESSED_DEPTH_HEADER = struct.Struct("<iff")
+
+
+@dataclass(frozen=True, slots=True)
+class CameraIntrinsics:
+    """``sensor_msgs/CameraInfo``'s image size and K (pixels)."""
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+
+    @classmethod
+    def from_msg(cls, msg: Any) -> CameraIntrinsics:
+        """From a CameraInfo message of either layout (``k`` in ROS 2, ``K`` in ROS 1)."""
+        k = getattr(msg, "k", None)
+        if k is None:
+            k = msg.K
+        k = [float(v) for v in k]
+        return cls(int(msg.width), int(msg.height), k[0], k[4], k[2], k[5])
+
+    @property
+    def valid(self) -> bool:
+        vals = (self.fx, self.fy, self.cx, self.cy)
+        return self.width > 0 and self.height > 0 and all(np.isfinite(vals)) and self.fx > 0 and self.fy > 0
+
+
+def _image_array(data: Any, height: int, width: int, step: int, dtype: str, big_endian: bool) -> np.ndarray:
+    buf = np.frombuffer(memoryview(data), dtype=np.uint8)
+    itemsize = np.dtype(dtype).itemsize
+    if step < width * itemsize or buf.size < step * height:
+        raise BagError(
+            f"depth image data of {buf.size} bytes does not hold {height} rows of step {step} "
+            f"({width} pixels of {itemsize} bytes)"
+        )
+    rows = buf[: step * height].reshape(height, step)[:, : width * itemsize]
+    return rows.copy().view(np.dtype(dtype).newbyteorder(">" if big_endian else "<")).reshape(height, width)
+
+
+def depth_of_image(msg: Any) -> np.ndarray:
+    """A ``sensor_msgs/Image`` (16UC1 / mono16 mm, or 32FC1 m) as (H, W) float32 metres, NaN = no return."""
+    enc = str(getattr(msg, "encoding", "")).strip()
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    big = bool(getattr(msg, "is_bigendian", 0))
+    data = msg.data
+    if enc.upper() in ("16UC1", "MONO16"):
+        mm = _image_array(data, h, w, step, "u2", big)
+        z = mm.astype(np.float32) * np.float32(0.001)
+        z[mm == 0] = np.nan
+        return z
+    if enc.upper() == "32FC1":
+        z = _image_array(data, h, w, step, "f4", big).astype(np.float32)
+        z[~np.isfinite(z) | (z <= 0)] = np.nan
+        return z
+    raise BagError(f"depth image encoding {enc!r} is not supported; expected 16UC1 (mm) or 32FC1 (m)")
+
+
+def depth_of_compressed(msg: Any) -> np.ndarray:
+    """A ``sensor_msgs/CompressedImage`` in ``compressedDepth`` form as (H, W) float32 metres, NaN = no return."""
+    fmt = str(getattr(msg, "format", ""))
+    if "compresseddepth" not in fmt.lower().replace(" ", ""):
+        raise BagError(f"compressed image format {fmt!r} is not a depth image; expected '... compressedDepth'")
+    data = bytes(memoryview(msg.data))
+    if len(data) < COMPRESSED_DEPTH_HEADER.size:
+        raise BagError(f"compressedDepth data of {len(data)} bytes is shorter than its 12-byte header")
+    _kind, qa, qb = COMPRESSED_DEPTH_HEADER.unpack_from(data, 0)
+    q = decode_png16(data[COMPRESSED_DEPTH_HEADER.size :])
+    source = fmt.split(";")[0].strip().upper()
+    if source == "32FC1":
+        qf = q.astype(np.float32)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.float32(qa) / (qf - np.float32(qb))
+        z[(q == 0) | ~np.isfinite(z) | (z <= 0)] = np.nan
+        return z.astype(np.float32)
+    if source in ("16UC1", "MONO16", ""):
+        z = q.astype(np.float32) * np.float32(0.001)
+        z[q == 0] = np.nan
+        return z
+    raise BagError(f"compressedDepth source encoding {source!r} is not supported; expected 16UC1 or 32FC1")
+
+
+# --------------------------------------------------------------------------------------------- PNG
+def _chunks(png: bytes) -> list[tuple[bytes, bytes]]:
+    if not png.startswith(_PNG_SIGNATURE):
+        raise BagError("compressedDepth payload is not a PNG (bad signature)")
+    out: list[tuple[bytes, bytes]] = []
+    pos = len(_PNG_SIGNATURE)
+    while pos + 8 <= len(png):
+        (n,) = struct.unpack_from(">I", png, pos)
+        kind = png[pos + 4 : pos + 8]
+        out.append((kind, png[pos + 8 : pos + 8 + n]))
+        pos += 12 + n
+        if kind == b"IEND":
+            break
+    return out
+
+
+def _unfilter(raw: np.ndarray, height: int, stride: int, bpp: int) -> np.ndarray:
+    """Undo the PNG scanline filters (None, Sub, Up, Average, Paeth) row by row."""
+    rows = raw.reshape(height, stride + 1)
+    out = np.zeros((height, stride), dtype=np.uint8)
+    prev = np.zeros(stride, dtype=np.int32)
+    for r in range(height):
+        kind = int(rows[r, 0])
+        line = rows[r, 1:].astype(np.int32)
+        if kind == 0:
+            cur = line
+        elif kind == 2:
+            cur = (line + prev) & 0xFF
+        elif kind in (1, 3, 4):
+            cur = line.copy()
+            if kind == 1 and bpp == 1:
+                cur = np.cumsum(line) & 0xFF
+            elif kind == 1:  # Sub: a running sum per byte lane
+                lanes = cur[: (stride // bpp) * bpp].reshape(-1, bpp)
+                cur[: lanes.size] = (np.cumsum(lanes, axis=0) & 0xFF).reshape(-1)
+            else:
+                for i in range(stride):  # Average and Paeth depend on the left neighbour: sequential
+                    a = int(cur[i - bpp]) if i >= bpp else 0
+                    b = int(prev[i])
+                    if kind == 3:
+                        cur[i] = (line[i] + ((a + b) >> 1)) & 0xFF
+                    else:
+                        c = int(prev[i - bpp]) if i >= bpp else 0
+                        p = a + b - c
+                        pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                        pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                        cur[i] = (line[i] + pred) & 0xFF
+        else:
+            raise BagError(f"PNG row {r} has filter type {kind}; expected 0..4")
+        out[r] = cur
+        prev = cur.astype(np.int32)
+    return out
+
+
+def decode_png16(png: bytes) -> np.ndarray:
+    """A 16-bit (or 8-bit) grayscale PNG as an (H, W) uint16 array: through Pillow (a dependency of
+    matplotlib, fast for every filter) when it imports, else :func:`decode_png16_numpy`."""
+    try:
+        import io
+
+        from PIL import Image
+    except ImportError:  # pragma: no cover - matplotlib brings Pillow
+        return decode_png16_numpy(png)
+    if not png.startswith(_PNG_SIGNATURE):
+        raise BagError("compressedDepth payload is not a PNG (bad signature)")
+    try:
+        with Image.open(io.BytesIO(png)) as im:
+            if im.mode not in ("I;16", "I;16B", "I;16L", "L", "I"):
+                raise BagError(f"PNG of mode {im.mode!r}; expected 8- or 16-bit grayscale")
+            arr = np.asarray(im)
+    except BagError:
+        raise
+    except Exception as exc:  # Pillow raises many kinds on corrupt data
+        raise BagError(f"PNG does not decode: {exc}") from None
+    if arr.ndim != 2:
+        raise BagError(f"PNG of shape {arr.shape}; expected one channel")
+    return arr.astype(np.uint16)
+
+
+def decode_png16_numpy(png: bytes) -> np.ndarray:
+    """A 16-bit (or 8-bit) grayscale, non-interlaced PNG as an (H, W) uint16 array, with numpy and zlib only
+    (Average and Paeth rows are undone pixel by pixel: slow on big images)."""
+    chunks = _chunks(png)
+    if not chunks or chunks[0][0] != b"IHDR" or len(chunks[0][1]) != 13:
+        raise BagError("PNG without a valid IHDR chunk")
+    w, h, depth, colour, _comp, _filt, interlace = struct.unpack(">IIBBBBB", chunks[0][1])
+    if colour != 0 or depth not in (8, 16) or interlace != 0:
+        raise BagError(
+            f"PNG of colour type {colour}, bit depth {depth}, interlace {interlace}; expected non-interlaced "
+            "8- or 16-bit grayscale (colour type 0)"
+        )
+    try:
+        raw = zlib.decompress(b"".join(d for k, d in chunks if k == b"IDAT"))
+    except zlib.error as exc:
+        raise BagError(f"PNG image data does not decompress: {exc}") from None
+    bpp = depth // 8
+    stride = w * bpp
+    if len(raw) != h * (stride + 1):
+        raise BagError(f"PNG image data holds {len(raw)} bytes; a {w}x{h} image needs {h * (stride + 1)}")
+    pix = _unfilter(np.frombuffer(raw, dtype=np.uint8), h, stride, bpp)
+    if bpp == 1:
+        return pix.astype(np.uint16)
+    return pix.view(">u2").reshape(h, w).astype(np.uint16)
+
+
+def encode_png16(img: np.ndarray) -> bytes:
+    """An (H, W) uint16 array as a 16-bit grayscale PNG (filter None): the writer side of compressedDepth."""
+    a = np.ascontiguousarray(img, dtype=">u2")
+    h, w = a.shape
+    rows = np.concatenate([np.zeros((h, 1), dtype=np.uint8), a.view(np.uint8).reshape(h, 2 * w)], axis=1)
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0)
+    idat = chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
+    return _PNG_SIGNATURE + chunk(b"IHDR", ihdr) + idat + chunk(b"IEND", b"")
+
+
+# --------------------------------------------------------------------------------------------- boxes
+@dataclass(frozen=True)
+class DepthBoxes:
+    """Per 2D box: ``ok`` (it had valid depth pixels), centre (N, 3) and size (N, 3) in the optical frame."""
+
+    ok: np.ndarray
+    centre_m: np.ndarray
+    size_m: np.ndarray
+
+
+def box_points(
+    depth_m: np.ndarray,
+    cam: CameraIntrinsics,
+    boxes_px: np.ndarray,
+    *,
+    central_fraction: float = 0.5,
+    min_extent_m: float = 0.05,
+) -> DepthBoxes:
+    """3D points and boxes of 2D boxes ``(N, 4)`` = (centre u, centre v, width, height) in pixels.
+
+    See the module doc for the statistic. A box with no valid depth in its central region is not ``ok``.
+    """
+    n = len(boxes_px)
+    ok = np.zeros(n, dtype=bool)
+    centre = np.full((n, 3), np.nan)
+    size = np.full((n, 3), np.nan)
+    if n == 0:
+        return DepthBoxes(ok, centre, size)
+    H, W = depth_m.shape
+    b = np.asarray(boxes_px, dtype=float)
+    half_w = 0.5 * central_fraction * np.maximum(b[:, 2], 1.0)
+    half_h = 0.5 * central_fraction * np.maximum(b[:, 3], 1.0)
+    u0 = np.clip(np.ceil(b[:, 0] - half_w), 0, W - 1)
+    u1 = np.clip(np.floor(b[:, 0] + half_w), 0, W - 1)
+    v0 = np.clip(np.ceil(b[:, 1] - half_h), 0, H - 1)
+    v1 = np.clip(np.floor(b[:, 1] + half_h), 0, H - 1)
+    u0 = np.minimum(u0, u1)
+    v0 = np.minimum(v0, v1)
+    inside = np.isfinite(b).all(axis=1) & (b[:, 0] + half_w >= 0) & (b[:, 0] - half_w <= W - 1)
+    inside &= (b[:, 1] + half_h >= 0) & (b[:, 1] - half_h <= H - 1)
+    stats = np.full((n, 3), np.nan)  # q25, median, q75
+    for i in np.flatnonzero(inside):  # one slice per box; the statistics are vectorised over its pixels
+        patch = depth_m[int(v0[i]) : int(v1[i]) + 1, int(u0[i]) : int(u1[i]) + 1]
+        z = patch[np.isfinite(patch)]
+        if z.size:
+            stats[i] = np.percentile(z, (25.0, 50.0, 75.0))
+    ok = np.isfinite(stats[:, 1]) & (stats[:, 1] > 0)
+    z = stats[:, 1]
+    w_m = b[:, 2] * z / cam.fx
+    h_m = b[:, 3] * z / cam.fy
+    d_m = np.clip(stats[:, 2] - stats[:, 0], min_extent_m, np.maximum(np.maximum(w_m, h_m), min_extent_m))
+    zc = z + d_m / 2  # the centre: on the ray through the box centre, half the depth extent behind the surface
+    centre = np.stack([(b[:, 0] - cam.cx) * zc / cam.fx, (b[:, 1] - cam.cy) * zc / cam.fy, zc], axis=1)
+    size = np.stack([w_m, h_m, d_m], axis=1)
+    centre[~ok] = np.nan
+    size[~ok] = np.nan
+    return DepthBoxes(ok, centre, size)
