@@ -79,6 +79,11 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p.add_argument("--small", action="store_true", help="two small offices and two small kitchens (quick runs)")
     p.add_argument("--pointcloud", action="store_true", help="also record sensor_msgs/PointCloud2 of the depth")
     p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
+    p.add_argument("--detections", choices=("3d", "2d"), default="3d",
+                   help="3d: vision_msgs/Detection3DArray (default); 2d: Detection2DArray boxes with the depth "
+                        "image (16UC1) and CameraInfo, as a 2D detector with an RGB-D camera gives them")  # fmt: skip
+    p.add_argument("--depth-scale", type=int, default=2, metavar="K",
+                   help="with --detections 2d: the depth image is the render downsampled by K (1..8, default 2)")
     add_rerun_option(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run_simulate_apartment)
@@ -96,9 +101,10 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
     settings = SimulationSettings()
     if args.small:
         settings = replace(settings, apartment=small_apartment())
-    if args.pointcloud or args.drift:
+    if args.pointcloud or args.drift or args.detections != "3d" or args.depth_scale != 2:
         settings = replace(settings, record=replace(settings.record, pointcloud=args.pointcloud,
-                                                    odometry_drift=args.drift))  # fmt: skip
+                                                    odometry_drift=args.drift, detections=args.detections,
+                                                    depth_scale=args.depth_scale))  # fmt: skip
     live = live_logger(args, "'simulate apartment --rerun'")  # a missing extra fails before the simulation
     run = simulate_apartment(args.seed, args.out, truth=args.truth, frames=args.frames, settings=settings,
                              progress=not args.quiet)  # fmt: skip

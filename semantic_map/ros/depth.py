@@ -11,13 +11,14 @@ there is no return:
   (``"16UC1; compressedDepth png"``, older ``"16UC1; compressedDepth"``) names the source encoding.
 The PNG is decoded here (zlib + the five standard scanline filters), so no image library is needed.
 
-The box's depth (:func:`box_points`) is the **median of the valid depths in the box's central region**
-(the middle ``central_fraction`` of its width and height): the centre of a detector's box lies on the
-object far more often than its margins, where the background and neighbours show; the median ignores
-up to half the region being background seen through gaps or a foreground occluder, where a mean would
-be pulled off the object, and (unlike a low percentile) does not lock onto a thin occluder in front.
-That depth is the visible surface; the object's centre lies half its depth extent behind it. The depth
-extent is the inter-quartile range of the central region's depths, clipped to
+The box's depth (:func:`box_points`) is the **20th percentile of the valid depths in the box**: a low
+percentile prefers the foreground, since the object is the nearest large surface in its own box while the
+background shows behind it (through the gaps under desks, tables and chairs, around lamps and plants,
+where a median of the box, or of its centre, lands on the wall behind); a percentile rather than the
+minimum, so noise, specks and thin occluders covering under a fifth of the box do not capture it. (On a
+simulated apartment, the median of the box's central half split 21 % more objects than the 3D recording;
+this statistic 7.5 %.) That depth is the visible surface; the object's centre lies half its depth extent
+behind it. The depth extent is the inter-quartile range of the box's valid depths, clipped to
 ``[min_extent_m, max(width, height)]`` (an object is rarely deeper than it is wide). Width and height are
 the box's pixel size × depth / focal length. Pixel (u, v) looks along ``((u - cx)/fx, (v - cy)/fy, 1)``
 (the ROS convention: integer coordinates are pixel centres), so a point lands in the camera's optical
@@ -265,12 +266,14 @@ def box_points(
     cam: CameraIntrinsics,
     boxes_px: np.ndarray,
     *,
-    central_fraction: float = 0.5,
+    central_fraction: float = 1.0,
+    percentile: float = 20.0,
     min_extent_m: float = 0.05,
 ) -> DepthBoxes:
     """3D points and boxes of 2D boxes ``(N, 4)`` = (centre u, centre v, width, height) in pixels.
 
-    See the module doc for the statistic. A box with no valid depth in its central region is not ``ok``.
+    See the module doc for the statistic: the ``percentile`` of the valid depths in the middle
+    ``central_fraction`` of the box's width and height. A box with no valid depth there is not ``ok``.
     """
     n = len(boxes_px)
     ok = np.zeros(n, dtype=bool)
@@ -290,12 +293,12 @@ def box_points(
     v0 = np.minimum(v0, v1)
     inside = np.isfinite(b).all(axis=1) & (b[:, 0] + half_w >= 0) & (b[:, 0] - half_w <= W - 1)
     inside &= (b[:, 1] + half_h >= 0) & (b[:, 1] - half_h <= H - 1)
-    stats = np.full((n, 3), np.nan)  # q25, median, q75
+    stats = np.full((n, 3), np.nan)  # q25, the depth percentile, q75
     for i in np.flatnonzero(inside):  # one slice per box; the statistics are vectorised over its pixels
         patch = depth_m[int(v0[i]) : int(v1[i]) + 1, int(u0[i]) : int(u1[i]) + 1]
         z = patch[np.isfinite(patch)]
         if z.size:
-            stats[i] = np.percentile(z, (25.0, 50.0, 75.0))
+            stats[i] = np.percentile(z, (25.0, percentile, 75.0))
     ok = np.isfinite(stats[:, 1]) & (stats[:, 1] > 0)
     z = stats[:, 1]
     w_m = b[:, 2] * z / cam.fx

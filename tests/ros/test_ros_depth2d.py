@@ -34,7 +34,7 @@ def scene_depth(object_m: float = 2.0) -> np.ndarray:
 
 
 def expected_optical(z: float = 2.0, extent: float = 0.05) -> tuple[float, float, float]:
-    """By hand: the surface at z (the median of the box's centre), the centre extent / 2 behind it."""
+    """By hand: the surface at z (the box's 20th depth percentile), the centre extent / 2 behind it."""
     zc = z + extent / 2
     return ((BOX[0] - CAM.cx) * zc / CAM.fx, (BOX[1] - CAM.cy) * zc / CAM.fy, zc)
 
@@ -91,8 +91,8 @@ def test_every_encoding_places_the_box_where_the_hand_computation_does(tmp_path,
 
 def test_back_projection_against_a_hand_computed_point():
     z = scene_depth()
-    z[15:25, 25:35][::2] = np.nan  # holes in the centre: the median of the rest is still the object
-    z[12, 22] = 0.5  # a foreground speck outside the central region is ignored
+    z[15:25, 25:35][::2] = np.nan  # holes: the percentile of the rest is still the object
+    z[12, 22:24] = 0.5  # a foreground speck (2 of the box's 350 valid pixels) is ignored
     res = box_points(z, CAM, np.array([BOX, (5.0, 5.0, 4.0, 4.0)]))
     assert res.ok.tolist() == [True, True]
     x, y, zc = res.centre_m[0]
@@ -102,13 +102,22 @@ def test_back_projection_against_a_hand_computed_point():
     assert res.centre_m[1][2] == pytest.approx(4.0 + 0.025)  # the background box
 
 
-def test_depth_extent_is_the_interquartile_range_clipped_to_the_box_size():
-    z = np.tile(np.linspace(2.0, 2.4, W), (H, 1))  # a slanted surface: IQR over the central columns
+def test_depth_extent_is_the_interquartile_range_and_the_surface_a_low_percentile():
+    z = np.tile(np.linspace(2.0, 2.4, W), (H, 1))  # a slanted surface
     res = box_points(z, CAM, np.array([(31.5, 23.5, 40.0, 40.0)]))
-    cols = z[0, 21:42]  # central half: u in [21.5, 41.5] -> columns 22..41
-    cols = z[0, 22:42]
+    cols = z[0, 12:52]  # u in [11.5, 51.5] -> columns 12..51
     iqr = np.percentile(cols, 75) - np.percentile(cols, 25)
     assert res.size_m[0][2] == pytest.approx(iqr, rel=1e-9)
+    assert res.centre_m[0][2] == pytest.approx(np.percentile(cols, 20) + iqr / 2, rel=1e-9)
+
+
+def test_the_background_behind_an_object_does_not_pull_its_depth():
+    z = np.full((H, W), 4.0)  # a desk: top rows and two legs at 2 m, the wall behind seen between them
+    z[10:14, 20:40] = 2.0
+    z[14:30, 20:23] = 2.0
+    z[14:30, 37:40] = 2.0
+    res = box_points(z, CAM, np.array([BOX]))
+    assert res.centre_m[0][2] < 2.5  # the median (4 m: the wall) would put the desk on the wall
 
 
 def test_png_decoders_undo_every_filter_pillow_uses():

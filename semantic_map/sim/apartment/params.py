@@ -237,6 +237,10 @@ class RecordParams:
       exact and ``map -> odom`` is the identity.
     pointcloud: also write ``sensor_msgs/PointCloud2`` (xyz of every ``pointcloud_stride``-th pixel).
     start_s: the bag's first stamp (Unix seconds).
+    detections: ``3d`` writes ``Detection3DArray``; ``2d`` writes what a 2D detector and an RGB-D camera give:
+      ``Detection2DArray`` (boxes from the segmentation render), the depth image (16UC1, mm) and CameraInfo.
+    depth_scale: with ``2d``, the depth image (and its CameraInfo) is the render downsampled by this
+      integer factor (every ``depth_scale``-th pixel): 2 turns 640x480 into 320x240, a quarter of the bytes.
     """
 
     camera_hz: float = 4.0
@@ -251,9 +255,15 @@ class RecordParams:
     pointcloud: bool = False
     pointcloud_stride: int = 8
     start_s: float = 1_700_000_000.0
+    detections: str = "3d"
+    depth_scale: int = 2
 
     def __post_init__(self) -> None:
         _check_positive(self, ("camera_hz", "tf_hz", "map_odom_hz", "pointcloud_stride", "start_s"))
+        if self.detections not in ("3d", "2d"):
+            raise InputError(f"RecordParams.detections must be '3d' or '2d', got {self.detections!r}")
+        if isinstance(self.depth_scale, bool) or not isinstance(self.depth_scale, int) or not 1 <= self.depth_scale <= 8:
+            raise InputError(f"RecordParams.depth_scale must be an integer in 1..8, got {self.depth_scale!r}")
         for name in ("detection_latency_s", "drift_per_m", "drift_rad_per_m", "residual_m", "residual_rad"):
             if getattr(self, name) < 0:
                 raise InputError(f"RecordParams.{name} must be >= 0, got {getattr(self, name)!r}")

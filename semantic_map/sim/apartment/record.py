@@ -12,6 +12,9 @@ Topics (frames follow REP-103/REP-105):
   after the image;
 - ``/camera/depth/points`` (optional): ``sensor_msgs/PointCloud2`` (x, y, z float32) of the depth image.
 
+With ``RecordParams.detections = "2d"``, ``/detections`` is a ``vision_msgs/Detection2DArray`` instead,
+with the depth image and its CameraInfo beside it (see :mod:`.record2d`).
+
 The bag's form follows the path (``.mcap`` default, ``.db3``, ``.bag``, or a ROS 2 folder). TF runs half a
 second past the last image so every detection can be transformed. Each frame: the robot is put at its
 true pose, doors within ``door_open_radius_m`` opened, MuJoCo's kinematics and contacts updated (robot
@@ -213,7 +216,13 @@ def record_run(
         ros1 = w.ros_version == 1
         c_static = w.add_topic("/tf_static", TF_MESSAGE, latched=True)
         c_tf = w.add_topic("/tf", TF_MESSAGE)
-        c_det = w.add_topic(DETECTIONS_TOPIC, DETECTION3D_ARRAY)
+        rec2d = None
+        if rp.detections == "2d":
+            from .record2d import Recorder2D
+
+            rec2d = Recorder2D(w, FRAMES["optical"], cam_p.width, cam_p.height, rgbd.fx, rp.depth_scale, ids,
+                               UNKNOWN_CLASS_ID, apartment.seed, cam_p.depth_noise_at_1m_m)  # fmt: skip
+        c_det = None if rec2d is not None else w.add_topic(DETECTIONS_TOPIC, DETECTION3D_ARRAY)
         c_pc = w.add_topic(POINTS_TOPIC, POINTCLOUD2) if rp.pointcloud else None
         static = [_transform(st, FRAMES["base"], FRAMES["camera"], start_ns, T_base_link),
                   _transform(st, FRAMES["camera"], FRAMES["optical"], start_ns, T_link_opt)]  # fmt: skip
@@ -239,10 +248,13 @@ def record_run(
                 near_door = any(math.hypot(d.position[0] - x, d.position[1] - y) < S.doorway_suppression_m
                                 for d in apartment.doors)  # fmt: skip
                 dets = detector.detect(frame, suppress_objects=near_door)
-                msgs = [_detection_msg(st, ros1, ids, stamp, d) for d in dets]
-                arr = make_message(st, DETECTION3D_ARRAY, header=make_header(st, stamp, FRAMES["optical"]),
-                                   detections=msgs)  # fmt: skip
-                w.write(c_det, log_ns, arr)
+                if rec2d is not None:
+                    res.messages += rec2d.write(log_ns, stamp, frame, dets) - 1
+                else:
+                    msgs = [_detection_msg(st, ros1, ids, stamp, d) for d in dets]
+                    arr = make_message(st, DETECTION3D_ARRAY, header=make_header(st, stamp, FRAMES["optical"]),
+                                       detections=msgs)  # fmt: skip
+                    w.write(c_det, log_ns, arr)
                 if c_pc is not None:
                     w.write(c_pc, log_ns + 1000, _pointcloud_msg(st, stamp, frame, rp.pointcloud_stride))
                     res.messages += 1
