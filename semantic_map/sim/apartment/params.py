@@ -262,7 +262,8 @@ class RecordParams:
         _check_positive(self, ("camera_hz", "tf_hz", "map_odom_hz", "pointcloud_stride", "start_s"))
         if self.detections not in ("3d", "2d"):
             raise InputError(f"RecordParams.detections must be '3d' or '2d', got {self.detections!r}")
-        if isinstance(self.depth_scale, bool) or not isinstance(self.depth_scale, int) or not 1 <= self.depth_scale <= 8:
+        scale = self.depth_scale
+        if isinstance(scale, bool) or not isinstance(scale, int) or not 1 <= scale <= 8:
             raise InputError(f"RecordParams.depth_scale must be an integer in 1..8, got {self.depth_scale!r}")
         for name in ("detection_latency_s", "drift_per_m", "drift_rad_per_m", "residual_m", "residual_rad"):
             if getattr(self, name) < 0:
