@@ -15,11 +15,12 @@ The box's depth (:func:`box_points`) is the **20th percentile of the valid depth
 percentile prefers the foreground, since the object is the nearest large surface in its own box while the
 background shows behind it (through the gaps under desks, tables and chairs, around lamps and plants,
 where a median of the box, or of its centre, lands on the wall behind); a percentile rather than the
-minimum, so noise, specks and thin occluders covering under a fifth of the box do not capture it. (On a
-simulated apartment, the median of the box's central half split 21 % more objects than the 3D recording;
-this statistic 7.5 %.) That depth is the visible surface; the object's centre lies half its depth extent
-behind it. The depth extent is the inter-quartile range of the box's valid depths, clipped to
-``[min_extent_m, max(width, height)]`` (an object is rarely deeper than it is wide). Width and height are
+minimum, so noise, specks and thin occluders covering under a fifth of the box do not capture it. (On the
+simulated small apartment of seed 3, the median of the box's central half gave 21 % more fused objects
+than the 3D recording of the same run, this statistic 7.5 %; on seed 5, 13 %.)
+That depth is the visible surface; the object's centre lies half its depth extent behind it. The depth
+extent is the inter-quartile range of the box's valid depths, clipped to ``[min_extent_m, max(width,
+height)]`` (an object is rarely deeper than it is wide). Width and height are
 the box's pixel size × depth / focal length. Pixel (u, v) looks along ``((u - cx)/fx, (v - cy)/fy, 1)``
 (the ROS convention: integer coordinates are pixel centres), so a point lands in the camera's optical
 frame (x right, y down, z forward). An in-image rotation ``theta`` of the 2D box becomes a rotation of
