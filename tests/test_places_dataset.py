@@ -213,17 +213,25 @@ def committed() -> list[LabelledPlace]:
     return load_places(DATA)
 
 
+def _kitchen_cupboard(place: LabelledPlace, obj: object) -> bool:
+    """A kitchen's base or wall cabinet: a cupboard of a storage-space in a kitchen."""
+    return (place.place_type == "kitchen" and getattr(obj, "label", None) == "cupboard"
+            and getattr(obj, "concept", None) == "storage-space")
+
+
 def test_committed_dataset_matches_the_protocol(committed: list[LabelledPlace]) -> None:
     types = Counter(p.place_type for p in committed)
     assert types == {"office": 11, "kitchen": 8}
-    assert sum(len(p.objects) for p in committed) == 991
+    # the paper's 991 objects, and the kitchens' base and wall cabinets on top (cupboards, storage-space)
+    assert sum(1 for p in committed for o in p.objects if not _kitchen_cupboard(p, o)) == 991
+    assert all(sum(_kitchen_cupboard(p, o) for o in p.objects) >= 1 for p in committed if p.place_type == "kitchen")
     assert {o.label for p in committed for o in p.objects} == set(VOCAB.object_types)
     assert {o.concept for p in committed for o in p.objects} - {None} == set(VOCAB.concepts)
     tests = Counter(p.place_type for p in committed if p.split == "test")
     assert tests == {"office": 2, "kitchen": 2}
     for p in committed:
-        assert {o.concept for o in p.objects} - {None} <= {c for c in VOCAB.concepts
-                                                             if VOCAB.concept_place[c] == p.place_type}
+        assert {o.concept for o in p.objects if not _kitchen_cupboard(p, o)} - {None} <= {
+            c for c in VOCAB.concepts if VOCAB.concept_place[c] == p.place_type}
     train_concepts = Counter(c for p in committed if p.split == "train" for c in {o.concept for o in p.objects})
     assert all(train_concepts[c] >= 2 for c in VOCAB.concepts)  # every concept model has positive exemplars
 
@@ -249,7 +257,7 @@ def test_committed_dataset_regenerates_exactly(tmp_path: Path, committed: list[L
 
 def test_another_seed_gives_another_dataset(committed: list[LabelledPlace]) -> None:
     other = [r.place for r in generate_dataset(DEFAULT_SEED + 1)]
-    assert sum(len(p.objects) for p in other) == 991
+    assert sum(1 for p in other for o in p.objects if not _kitchen_cupboard(p, o)) == 991
     assert [place_to_json(p) for p in other] != [place_to_json(p) for p in committed]
     same = copy.deepcopy(committed[0])
     assert place_to_json(same) == (DATA / f"{same.place_id}.json").read_text(encoding="utf-8")

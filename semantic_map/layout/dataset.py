@@ -1,4 +1,4 @@
-"""generate_dataset: the 11 offices / 8 kitchens / 991 objects place dataset (a reconstruction).
+"""generate_dataset: the 11 offices / 8 kitchens place dataset (a reconstruction): 991 objects and the kitchens' cupboards.
 
 1. Plans: each room's kind, size and groups are drawn from ``np.random.default_rng(seed)``; the test rooms
    (two offices, two kitchens) are drawn next; then every concept is added to train rooms that lack it
@@ -6,7 +6,8 @@
    model has positive exemplars.
 2. Rooms: each is furnished from its own seed (drawn from the same generator) with all candidates placed.
 3. Selection: every mandatory object, then optional ones in increasing inclusion key over all rooms,
-   exactly ``total_objects`` in all. Keys below 1 are the independent draws of the model, so the threshold
+   exactly ``total_objects`` in all besides the kitchens' cupboards (the paper's 991 objects, and the base
+   and wall cabinets real kitchens hold on top). Keys below 1 are the independent draws of the model, so the threshold
    only adds (or drops) the most marginal objects.
 4. Coverage: an object type no room could place (a crowded counter) has a room rebuilt with a later
    attempt that places it; a type that ended up unselected is swapped in for the most marginal selected
@@ -122,11 +123,18 @@ def _repair_coverage(drafts: list[RoomDraft], selected: list[list[bool]]) -> Non
         counts[drafts[r2].candidates[i2].label] -= 1
 
 
+def kitchen_cupboards(drafts: list[RoomDraft]) -> int:
+    """The kitchens' base and wall cabinets (all mandatory): on top of ``total_objects``."""
+    return sum(1 for d in drafts if d.plan.place_type == "kitchen" for c in d.candidates
+               if c.label == "cupboard" and c.mandatory)
+
+
 def generate_dataset(seed: int = DEFAULT_SEED, *, params: LayoutParams = LayoutParams(), n_offices: int = 11,
                      n_kitchens: int = 8, n_test_offices: int = 2, n_test_kitchens: int = 2,
                      total_objects: int | None = 991, min_train_places: int = 2,
                      on_room: Callable[[str], None] | None = None) -> list[RoomLayout]:
-    """All rooms of the dataset, offices then kitchens, with exactly ``total_objects`` objects in all.
+    """All rooms of the dataset, offices then kitchens, with exactly ``total_objects`` objects in all besides
+    the kitchens' cupboards (their base and wall cabinets, always kept, whose number is the layout's own).
 
     ``total_objects=None`` keeps each room's own draw. ``on_room(place_id)`` is called as each room is built
     (for a progress bar).
@@ -142,7 +150,7 @@ def generate_dataset(seed: int = DEFAULT_SEED, *, params: LayoutParams = LayoutP
     if total_objects is None:
         selected = [d.natural_selection() for d in drafts]
     else:
-        selected = select_count([d.candidates for d in drafts], total_objects)
+        selected = select_count([d.candidates for d in drafts], total_objects + kitchen_cupboards(drafts))
     _repair_coverage(drafts, selected)
     return [d.finalize(sel, place_id, split, (0.0, 0.0), room_seed)
             for d, sel, (place_id, split, _, room_seed) in zip(drafts, selected, plan, strict=True)]

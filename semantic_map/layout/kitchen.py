@@ -2,7 +2,10 @@
 
 A counter run stands against a wall: base cabinets and a counter top (0.9 m) with the sink basin and the
 hob set in, the oven under the hob, the dishwasher beside the sink, wall cabinets above (1.45-2.15 m)
-except over the hob (range hood) and the spice rack, and the fridge at one end. A run longer than
+except over the hob (range hood) and the spice rack, and the fridge at one end. The base and wall
+cabinets are ``cupboard`` objects, one per module of about ``CABINET_MODULE_M``: the run's storage-space,
+the kitchen's storage (``cupboard`` is a storage-space type in the vocabulary, and where a concept occurs
+is the dataset's choice). They are all kept (mandatory), as a kitchen's cabinets are always there. A run longer than
 ``split_cooking_length_m`` (or the two runs of a galley kitchen) forms two cooking-spaces, the sink side
 and the hob side. The bins stand in a row along a wall near the sink.
 """
@@ -15,7 +18,7 @@ from dataclasses import dataclass
 
 from .draft import MANDATORY, RoomDraft
 from .furnish import CEILING_M, PlacementError, add_free_standing, find_spot, place_doors, wall_box, wall_options
-from .geometry import WALL_YAW, Box, IntervalSet, Surface, keep_out
+from .geometry import WALL_YAW, Box, IntervalSet, Surface, box_at, keep_out
 from .groups import place_group_concept
 from .records import RoomKind
 from .tables import place_table, seat_item
@@ -27,6 +30,8 @@ HEADROOM_M = 0.55  # free height above the counter (up to the wall cabinets)
 FRONT_LANE_M = 0.15  # the counter's front lane; the back lane (0.45 m) takes the appliances
 WALKWAY_M = 0.8
 DINING_END_M = 2.0
+CABINET_MODULE_M = 0.6  # a cabinet's width; a free stretch of the run is cut into modules of about this
+MIN_CABINET_M = 0.3  # narrower stretches under the counter stay filler panels (fixtures)
 COUNTER_ITEMS = ("microwave", "kettle", "toaster", "coffee_maker", "chopping_board", "knife_block")
 
 
@@ -197,7 +202,8 @@ def _build_run(draft: RoomDraft, k: int, uc: float, length: float, fw: float, fr
 
 def _fixtures(draft: RoomDraft, k: int, cu: float, length: float, below: IntervalSet,
               fillers: list[tuple[float, float, int | None, float]], tops: list[Surface]) -> None:
-    """Counter top, base cabinets (filling appliance slots left empty), wall cabinets with their tops."""
+    """Counter top, base and wall cabinets (cupboards; filler panels in appliance slots left empty) with
+    the wall cabinets' tops."""
     P, geo = draft.params, draft.geo
     depth, H = P.counter_depth_m, P.counter_height_m
     yaw = WALL_YAW[k]
@@ -208,8 +214,22 @@ def _fixtures(draft: RoomDraft, k: int, cu: float, length: float, below: Interva
     for a, b in counter_free.gaps():
         draft.add_fixture("counter_top", geo.wall_point(k, cu + (a + b) / 2, depth / 2), H - COUNTER_TOP_M,
                           (b - a, depth, COUNTER_TOP_M), yaw, occupy=False)
+    storage: list[int] = []  # the run's storage-space (created with its first cupboard)
+
+    def cupboards(a: float, b: float, dist: float, z0: float, size_vh: tuple[float, float]) -> None:
+        n = max(1, round((b - a) / CABINET_MODULE_M))
+        w = (b - a) / n
+        for i in range(n):
+            u = a + (i + 0.5) * w
+            if not storage:
+                storage.append(draft.new_group("storage-space"))
+            draft.add("cupboard", storage[0], geo.wall_point(k, cu + u, dist), z0, (w - 0.01, *size_vh), yaw,
+                      MANDATORY)
+
     for a, b in below.gaps():
-        if b - a > 0.05:
+        if b - a >= MIN_CABINET_M:
+            cupboards(a, b, (depth - 0.02) / 2, 0.0, (depth - 0.02, H - COUNTER_TOP_M))
+        elif b - a > 0.05:
             draft.add_fixture("base_cabinet", geo.wall_point(k, cu + (a + b) / 2, (depth - 0.02) / 2), 0.0,
                               (b - a, depth - 0.02, H - COUNTER_TOP_M), yaw, occupy=False)
     for u0, u1, unless, h in fillers:
@@ -226,7 +246,8 @@ def _fixtures(draft: RoomDraft, k: int, cu: float, length: float, below: Interva
     for a, b in wall_free.gaps():
         if b - a >= 0.4:
             xy = geo.wall_point(k, cu + (a + b) / 2, 0.35 / 2)
-            draft.add_fixture("wall_cabinet", xy, z0, (b - a, 0.35, z1 - z0), yaw)
+            geo.occupy(box_at(xy[0], xy[1], z0, b - a, 0.35, z1 - z0, yaw))
+            cupboards(a, b, 0.35 / 2, z0, (0.35, z1 - z0))
             tops.append(Surface(xy, yaw, b - a, 0.35, z1, headroom_m=CEILING_M - z1 - 0.05))
 
 

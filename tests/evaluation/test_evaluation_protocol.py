@@ -12,25 +12,35 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def report():
-    return evaluate_places(load_places(ROOT / "datasets" / "places"), load_model_set())
+def places():
+    return load_places(ROOT / "datasets" / "places")
 
 
-def test_every_object_counts_once(report):
-    assert report.clustering["total"] == 991
-    assert sum(report.clustering[k] for k in ("singleton", "fused_or_broken", "correct")) == 991
+@pytest.fixture(scope="module")
+def n_objects(places):
+    return sum(len(p.objects) for p in places)
+
+
+@pytest.fixture(scope="module")
+def report(places):
+    return evaluate_places(places, load_model_set())
+
+
+def test_every_object_counts_once(report, n_objects):
+    assert report.clustering["total"] == n_objects
+    assert sum(report.clustering[k] for k in ("singleton", "fused_or_broken", "correct")) == n_objects
     for table in report.conceptualization.values():
-        assert sum(table.values()) == 991
+        assert sum(table.values()) == n_objects
 
 
-def test_clustering_floor(report):
-    assert report.clustering["correct"] / 991 >= 0.705
+def test_clustering_floor(report, n_objects):
+    assert report.clustering["correct"] / n_objects >= 0.705
 
 
-def test_constrained_conceptualization_floor(report):
+def test_constrained_conceptualization_floor(report, n_objects):
     t = report.conceptualization["constrained"]
     assert t["correct"] / (t["correct"] + t["incorrect"]) >= 0.915
-    assert t["correct"] / 991 >= 0.551
+    assert t["correct"] / n_objects >= 0.551
 
 
 def test_places_all_typed_with_the_constrained_model(report):

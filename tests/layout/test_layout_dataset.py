@@ -26,7 +26,9 @@ def rooms() -> list[RoomLayout]:
 def test_protocol_shape(rooms: list[RoomLayout]) -> None:
     assert [r.place.place_id for r in rooms] == [f"office_{i:02d}" for i in range(1, 12)] + \
         [f"kitchen_{i:02d}" for i in range(1, 9)]
-    assert sum(len(r.objects) for r in rooms) == 991
+    cupboards = [sum(o.label == "cupboard" for o in r.objects) for r in rooms if r.place.place_type == "kitchen"]
+    assert sum(len(r.objects) for r in rooms) == 991 + sum(cupboards)  # the kitchens' cabinets come on top
+    assert min(cupboards) >= 1  # every kitchen has its cabinets
     assert {o.label for r in rooms for o in r.objects} == set(VOCAB.object_types)
     assert {o.concept for r in rooms for o in r.objects} - {None} == set(VOCAB.concepts)
     assert Counter((r.place.place_type, r.place.split) for r in rooms) == {

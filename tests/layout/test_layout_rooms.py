@@ -41,7 +41,10 @@ def _check_room(room: RoomLayout) -> None:
         if o.concept is None:
             assert o.group is None and o.label in VOCAB.free_standing
         else:
-            assert VOCAB.concept_place[o.concept] == place.place_type
+            # a kitchen's base and wall cabinets are its storage-space: cupboards, nothing else
+            kitchen_storage = place.place_type == "kitchen" and o.concept == "storage-space"
+            assert VOCAB.concept_place[o.concept] == place.place_type or kitchen_storage
+            assert not kitchen_storage or o.label == "cupboard"
             assert o.label in VOCAB.core[o.concept] + VOCAB.optional[o.concept]
     groups = _groups(room)
     first_seen = [o.group for o in place.objects if o.group is not None]
