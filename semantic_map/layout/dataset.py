@@ -1,4 +1,4 @@
-"""generate_dataset: the 11 offices / 8 kitchens place dataset (a reconstruction): 991 objects and the kitchens' cupboards.
+"""generate_dataset: the 11 offices / 8 kitchens place dataset (a reconstruction), 991 objects + cupboards.
 
 1. Plans: each room's kind, size and groups are drawn from ``np.random.default_rng(seed)``; the test rooms
    (two offices, two kitchens) are drawn next; then every concept is added to train rooms that lack it

@@ -69,6 +69,7 @@ def render_readme(places: Sequence[LabelledPlace], seed: int, params: LayoutPara
     offices = [p for p in places if p.place_type == "office"]
     kitchens = [p for p in places if p.place_type == "kitchen"]
     tests = ", ".join(p.place_id for p in places if p.split == "test")
+    cupboards = sum(1 for p in kitchens for o in p.objects if o.label == "cupboard" and o.concept == "storage-space")
     out = [
         "# datasets/places — 11 offices and 8 kitchens (a reconstruction)",
         "",
@@ -90,8 +91,11 @@ def render_readme(places: Sequence[LabelledPlace], seed: int, params: LayoutPara
         "  filing cabinet, wall shelf) against a wall with binders, books and boxes on the shelves; a meeting",
         "  table with chairs, whiteboard and projection screen on the nearest walls.",
         "- **kitchens**: a counter run (or two, in a galley kitchen) with sink, hob, oven below and range hood",
-        "  above, appliances on the counter, wall cabinets, the fridge at the run's end and the dishwasher",
-        "  beside the sink; bins in a row near the sink; a dining table with place settings; group concepts",
+        "  above, appliances on the counter, the fridge at the run's end and the dishwasher beside the sink;",
+        "  the base cabinets under the counter and the wall cabinets above it are `cupboard`s, one per module",
+        "  of about 0.6 m, each run's cabinets a storage-space (the kitchen's storage; `cupboard` is a",
+        "  storage-space type of the vocabulary), always kept; bins in a row near the sink; a dining table with",
+        "  place settings; group concepts",
         f"  ({params.group_size[0]}-{params.group_size[1]} objects of one type, centres "
         f"{params.group_spacing_m[0]}-{params.group_spacing_m[1]} m apart) on counters,",
         "  cabinet tops, wall shelves, sideboards, the floor or the wall.",
@@ -102,8 +106,11 @@ def render_readme(places: Sequence[LabelledPlace], seed: int, params: LayoutPara
         f"- **Recorded order**: the order a robot walking a loop {params.walk_margin_m} m inside the walls from",
         f"  the main door sees the objects (with {params.walk_jitter_m} m of jitter), so groups interleave as a",
         "  walk meets them.",
-        f"- **Exactly {n.objects} objects**: every mandatory object, then optional ones in increasing inclusion",
-        "  key over all rooms (keys below 1 are the model's own independent draws); every object type is used.",
+        f"- **Exactly {n.objects - cupboards} objects and the kitchens' {cupboards} cupboards** ({n.objects} in all):",
+        "  every mandatory object, then optional ones in increasing inclusion key over all rooms (keys below 1",
+        "  are the model's own independent draws) up to the paper's count, the kitchens' cabinets on top (real",
+        "  kitchens hold several: the BEHAVIOR-1K kitchens 3.3 wall and 2.7 base cabinets on average, the",
+        "  paper's data none); every object type is used.",
         *([f"  The model's own draw gave {natural_objects} objects, so the selection "
            f"{'added' if n.objects >= natural_objects else 'dropped'} the {abs(n.objects - natural_objects)} "
            "most marginal optional ones."] if natural_objects is not None else []),

@@ -55,7 +55,10 @@ def test_group_ids_unique_and_free_standing_share_exists(rooms: list[RoomLayout]
 
 def test_other_totals_and_determinism(rooms: list[RoomLayout]) -> None:
     smaller = generate_dataset(SEED, total_objects=900)
-    assert sum(len(r.objects) for r in smaller) == 900
+    cupboards = sum(o.label == "cupboard" for r in smaller if r.place.place_type == "kitchen" for o in r.objects)
+    assert sum(len(r.objects) for r in smaller) == 900 + cupboards  # the kitchens' cabinets are always kept
+    assert cupboards == sum(o.label == "cupboard" for r in rooms if r.place.place_type == "kitchen"
+                            for o in r.objects)
     assert {o.label for r in smaller for o in r.objects} == set(VOCAB.object_types)
     natural = generate_dataset(SEED, total_objects=None)
     assert [r.plan for r in natural] == [r.plan for r in rooms]  # same plans, only the selection differs

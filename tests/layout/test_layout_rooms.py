@@ -175,9 +175,10 @@ def test_same_seed_same_room_and_origin_shift() -> None:
     c = generate_room("kitchen", 6)
     assert [o.position for o in c.objects] != [o.position for o in a.objects]
     shifted = generate_room("kitchen", 5, origin_xy=(10.0, -3.0))
+    step = 10.0 ** -LayoutParams().position_decimals + 1e-9  # positions are rounded after the shift
     for o, s in zip(a.objects, shifted.objects, strict=True):
-        assert s.position[0] == pytest.approx(o.position[0] + 10.0, abs=1e-9)
-        assert s.position[1] == pytest.approx(o.position[1] - 3.0, abs=1e-9)
+        assert s.position[0] == pytest.approx(o.position[0] + 10.0, abs=step)
+        assert s.position[1] == pytest.approx(o.position[1] - 3.0, abs=step)
         assert s.position[2] == o.position[2] and s.size_m == o.size_m
     assert problems(shifted) == []
     assert shifted.place.polygon_xy[0] == (10.0, -3.0)  # type: ignore[index]
