@@ -52,9 +52,9 @@ def test_the_constrained_model_classifies_more_objects(report):
     c = report.conceptualization
     classified = {v: c[v]["correct"] + c[v]["incorrect"] for v in c}
     assert classified["constrained"] > classified["distinctiveness"]
-    # (not "fewer not classified" too: with the kitchens' cupboards the constraint turns 20 "multiple" answers
-    # into single ones but 12 wrong ones — broken-off dining chairs taken for a meeting-space — into "not
-    # classified", 232 against 228; the README's tables give the per-seed counts)
+    # (not "fewer not classified" too: with the kitchens' cupboards the constraint turns 8 unanswered objects
+    # into right answers but 12 wrong ones — broken-off dining chairs taken for a meeting-space — into "not
+    # classified", 232 against 228; the README gives the counts)
 
 
 def test_tables_print_ours_beside_the_paper(report):
