@@ -3,7 +3,7 @@
 ``generate_room(place_type, seed)`` furnishes one room: work-spaces in desk rows and islands, storage runs,
 meeting and dining tables, counter runs, bins, groups of one object type and free-standing objects, each
 object with its box (size, yaw) and ground-truth group and concept, in the order a robot walking the room
-sees them. ``generate_dataset(seed)`` makes the 11 offices / 8 kitchens / 991 objects dataset.
+sees them. ``generate_dataset(seed)`` makes the 11 offices / 8 kitchens dataset: 991 objects and the kitchens' cupboards.
 Every quantity of the model is a field of :class:`LayoutParams`.
 """
 
