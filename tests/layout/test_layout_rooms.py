@@ -41,7 +41,10 @@ def _check_room(room: RoomLayout) -> None:
         if o.concept is None:
             assert o.group is None and o.label in VOCAB.free_standing
         else:
-            assert VOCAB.concept_place[o.concept] == place.place_type
+            # a kitchen's base and wall cabinets are its storage-space: cupboards, nothing else
+            kitchen_storage = place.place_type == "kitchen" and o.concept == "storage-space"
+            assert VOCAB.concept_place[o.concept] == place.place_type or kitchen_storage
+            assert not kitchen_storage or o.label == "cupboard"
             assert o.label in VOCAB.core[o.concept] + VOCAB.optional[o.concept]
     groups = _groups(room)
     first_seen = [o.group for o in place.objects if o.group is not None]
@@ -172,9 +175,10 @@ def test_same_seed_same_room_and_origin_shift() -> None:
     c = generate_room("kitchen", 6)
     assert [o.position for o in c.objects] != [o.position for o in a.objects]
     shifted = generate_room("kitchen", 5, origin_xy=(10.0, -3.0))
+    step = 10.0 ** -LayoutParams().position_decimals + 1e-9  # positions are rounded after the shift
     for o, s in zip(a.objects, shifted.objects, strict=True):
-        assert s.position[0] == pytest.approx(o.position[0] + 10.0, abs=1e-9)
-        assert s.position[1] == pytest.approx(o.position[1] - 3.0, abs=1e-9)
+        assert s.position[0] == pytest.approx(o.position[0] + 10.0, abs=step)
+        assert s.position[1] == pytest.approx(o.position[1] - 3.0, abs=step)
         assert s.position[2] == o.position[2] and s.size_m == o.size_m
     assert problems(shifted) == []
     assert shifted.place.polygon_xy[0] == (10.0, -3.0)  # type: ignore[index]
