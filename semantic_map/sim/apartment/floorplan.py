@@ -12,7 +12,9 @@ Pure numpy (no MuJoCo). World frame = the map frame (REP-105), z up, metres:
 - walls: every space (rooms and corridor) gets walls of half thickness outside its floor rectangle, so two
   neighbours' halves make one full wall; door openings are cut through both halves, a lintel above.
 
-Room names are ``office_0, office_1, ..., kitchen_0, ...``; an object's key is ``<room>/<id>`` with the id
+An apartment of kind ``home`` has bedrooms and one room of each of ``ApartmentParams.home_rooms``,
+furnished by the home layout model (:mod:`.home_rooms`); the corridor is its hall. Room names are
+``office_0, office_1, ..., kitchen_0, ...`` (a home's: ``bedroom_0, ..., living_room_0, ...``); an object's key is ``<room>/<id>`` with the id
 of its room's :class:`~semantic_map.records.LabelledPlace` (the layout's recorded order).
 """
 
@@ -26,7 +28,8 @@ import numpy as np
 from ...errors import InputError
 from ...layout import RoomLayout, RoomPlan, generate_room, plan_room
 from ...records import LabelledObject, LabelledPlace, Vec3
-from .params import ApartmentParams
+from .home_rooms import HomeRoomLayout, home_room_layout
+from .params import ApartmentKind, ApartmentParams
 
 __all__ = [
     "CORRIDOR",
@@ -96,7 +99,7 @@ class SimRoom:
     side: int  # +1: north of the corridor, -1: south
     quarter_turns: int  # how the layout's room was turned (counter-clockwise)
     layout_seed: int
-    plan: RoomPlan
+    plan: RoomPlan | None  # None: a home room (the home layout model draws no plan)
 
     @property
     def place_type(self) -> str:
@@ -179,7 +182,7 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def _place_room(layout: RoomLayout, n: int, origin: tuple[float, float], name: str
+def _place_room(layout: RoomLayout | HomeRoomLayout, n: int, origin: tuple[float, float], name: str
                 ) -> tuple[LabelledPlace, list[SimObject], list[SimFixture], tuple[float, float]]:
     W, L = layout.width_m, layout.length_m
     ox, oy = origin
@@ -209,7 +212,7 @@ def _place_room(layout: RoomLayout, n: int, origin: tuple[float, float], name: s
     return place, objects, fixtures, to_world(*door.position_xy)
 
 
-def _extent(layout: RoomLayout, n: int) -> tuple[float, float]:
+def _extent(layout: RoomLayout | HomeRoomLayout, n: int) -> tuple[float, float]:
     return (layout.length_m, layout.width_m) if n % 2 else (layout.width_m, layout.length_m)
 
 
@@ -238,10 +241,22 @@ def _wall_boxes(x0: float, y0: float, x1: float, y1: float, half_t: float, heigh
 
 
 # ------------------------------------------------------------------------------------------- the plan
-def _room_layout(place_type: str, name: str, seed: int, params: ApartmentParams) -> RoomLayout:
+def _room_layout(place_type: str, name: str, seed: int, params: ApartmentParams) -> RoomLayout | HomeRoomLayout:
+    if params.kind is ApartmentKind.HOME:
+        return home_room_layout(place_type, seed, name)
     plan = plan_room(place_type, np.random.default_rng([seed, 17]), params.layout)
     one_door = RoomPlan(plan.kind, plan.width_m, plan.length_m, plan.concepts, 1)
     return generate_room(place_type, seed, place_id=name, params=params.layout, plan=one_door)
+
+
+def _room_types(P: ApartmentParams, rng: np.random.Generator) -> list[str]:
+    """The place type of every room, in naming order: offices then kitchens; or bedrooms then the home's rooms."""
+    if P.kind is ApartmentKind.HOME:
+        n_bed = int(rng.integers(P.bedrooms[0], P.bedrooms[1] + 1))
+        return ["bedroom"] * n_bed + list(P.home_rooms)
+    n_off = int(rng.integers(P.offices[0], P.offices[1] + 1))
+    n_kit = int(rng.integers(P.kitchens[0], P.kitchens[1] + 1))
+    return ["office"] * n_off + ["kitchen"] * n_kit
 
 
 def generate_apartment(seed: int, params: ApartmentParams | None = None) -> Apartment:
@@ -249,10 +264,8 @@ def generate_apartment(seed: int, params: ApartmentParams | None = None) -> Apar
     seed = check_seed(seed)
     P = params if params is not None else ApartmentParams()
     rng = np.random.default_rng([seed, 0x5A9])
-    n_off = int(rng.integers(P.offices[0], P.offices[1] + 1))
-    n_kit = int(rng.integers(P.kitchens[0], P.kitchens[1] + 1))
-    kinds = ["office"] * n_off + ["kitchen"] * n_kit
-    names = [f"office_{i}" for i in range(n_off)] + [f"kitchen_{i}" for i in range(n_kit)]
+    kinds = _room_types(P, rng)
+    names = [f"{t}_{kinds[:i].count(t)}" for i, t in enumerate(kinds)]
     order = [int(i) for i in rng.permutation(len(kinds))]
     room_seeds = [int(s) for s in rng.integers(0, 2**31 - 1, size=len(kinds))]
     t, Wc = P.wall_thickness_m, P.corridor_width_m
@@ -285,7 +298,8 @@ def generate_apartment(seed: int, params: ApartmentParams | None = None) -> Apar
         door = SimDoor(len(doors), name, (door_xy[0], round(door_y, 4), P.door_height_m / 2),
                        (0.0, float(side)), width, P.door_height_m)
         doors.append(door)
-        rooms.append(SimRoom(name, place, door.id, side, n, layout.seed, layout.plan))
+        plan = layout.plan if isinstance(layout, RoomLayout) else None
+        rooms.append(SimRoom(name, place, door.id, side, n, layout.seed, plan))
         objects.extend(objs)
         fixtures.extend(fixs)
         (rx0, ry0), (rx1, ry1) = place.polygon_xy[0], place.polygon_xy[2]  # type: ignore[index]

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from enum import StrEnum
 
 from ...errors import InputError
 from ...layout import LayoutParams
 
-__all__ = ["ApartmentParams", "CameraParams", "DriveParams", "RecordParams", "SensorParams", "small_apartment"]
+__all__ = ["HOME_ROOMS", "ApartmentKind", "ApartmentParams", "CameraParams", "DriveParams", "RecordParams",
+           "SensorParams", "small_apartment"]
 
 IntRange = tuple[int, int]
 
@@ -34,6 +36,22 @@ def _check_probability(obj: object, names: tuple[str, ...]) -> None:
             raise InputError(f"{type(obj).__name__}.{name} must be a probability in [0, 1], got {v!r}")
 
 
+class ApartmentKind(StrEnum):
+    """What the apartment is: offices and kitchens (the paper's study), or a home."""
+
+    OFFICE = "office"
+    HOME = "home"
+
+    @property
+    def vocabulary(self) -> str:
+        """The name of the shipped vocabulary its rooms and objects are typed in."""
+        return "places" if self is ApartmentKind.OFFICE else "home"
+
+
+# A home's rooms besides its bedrooms: a living room, a bathroom, a kitchen and a study (an office).
+HOME_ROOMS: tuple[str, ...] = ("living_room", "bathroom", "kitchen", "office")
+
+
 @dataclass(frozen=True)
 class ApartmentParams:
     """The world: a straight corridor along x with rooms on both sides, each with one door to it.
@@ -47,6 +65,9 @@ class ApartmentParams:
       robot starts there and sees the first door from far enough to recognise it whole).
     layout: the room-layout model that furnishes each room (``semantic_map.layout``); every room gets one
       door, turned to face the corridor.
+    kind: ``office`` (offices and kitchens, the fields above) or ``home``: ``bedrooms`` (low, high)
+      bedrooms and one room of each type of ``home_rooms``, furnished by the home layout model
+      (:func:`semantic_map.layout.generate_home_room`); the corridor is the home's hall.
     """
 
     offices: IntRange = (2, 3)
@@ -57,13 +78,26 @@ class ApartmentParams:
     door_height_m: float = 2.1
     corridor_margin_m: float = 3.0
     layout: LayoutParams = field(default_factory=LayoutParams)
+    kind: ApartmentKind = ApartmentKind.OFFICE
+    bedrooms: IntRange = (1, 2)
+    home_rooms: tuple[str, ...] = HOME_ROOMS
 
     def __post_init__(self) -> None:
-        for name in ("offices", "kitchens"):
+        try:
+            object.__setattr__(self, "kind", ApartmentKind(self.kind))
+        except ValueError:
+            raise InputError(f"ApartmentParams.kind must be one of {', '.join(k.value for k in ApartmentKind)}, "
+                             f"got {self.kind!r}") from None
+        for name in ("offices", "kitchens", "bedrooms"):
             lo, hi = getattr(self, name)
             if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi <= 8):
                 raise InputError(f"ApartmentParams.{name} must be a range (low, high) with 1 <= low <= high <= 8, "
                                  f"got {getattr(self, name)!r}")
+        if self.kind is ApartmentKind.HOME:
+            from ...vocabulary import load_home_vocabulary
+
+            for t in self.home_rooms:
+                load_home_vocabulary().check_place_type(t)
         _check_positive(self, ("corridor_width_m", "wall_thickness_m", "wall_height_m", "door_height_m",
                                "corridor_margin_m"))
         if self.door_height_m >= self.wall_height_m:
@@ -74,8 +108,11 @@ class ApartmentParams:
                              f"the doors, got {self.corridor_width_m}")
 
 
-def small_apartment() -> ApartmentParams:
-    """Two small single offices and two small kitchens (for tests and quick runs)."""
+def small_apartment(kind: ApartmentKind | str = ApartmentKind.OFFICE) -> ApartmentParams:
+    """Two small single offices and two small kitchens (for tests and quick runs); of ``kind`` home: a
+    bedroom and a bathroom."""
+    if ApartmentKind(kind) is ApartmentKind.HOME:
+        return ApartmentParams(kind=ApartmentKind.HOME, bedrooms=(1, 1), home_rooms=("bathroom",))
     layout = LayoutParams(
         open_plan_probability=0.0, single_office_size_m=((3.0, 3.4), (3.6, 4.2)),
         single_office_work_spaces=(1, 2), single_office_meeting_probability=0.0,
