@@ -11,14 +11,50 @@ from ..errors import InputError
 from .export import add_rerun_option, live_logger
 from .paths import check_outputs
 
-__all__ = ["parse_seeds", "register", "run_evaluate_apartment", "run_simulate_apartment"]
+__all__ = ["add_kind_option", "apartment_settings", "parse_seeds", "register", "run_evaluate_apartment",
+           "run_simulate_apartment"]
 
 _DESCRIPTION = """\
 Generate the apartment of --seed (a corridor with doors to offices and kitchens furnished by the layout
-model), drive a robot with an RGB-D camera (640x480, 60 deg) through every room, detect objects and doors
+model; --kind home: to bedrooms, a living room, a bathroom, a kitchen and a study furnished by the home
+layout model), drive a robot with an RGB-D camera (640x480, 60 deg) through every room, detect objects and doors
 in depth + segmentation renders, and record Detection3DArray (camera optical frame) and TF
 (map -> odom -> base_link -> camera) into --out (.mcap default; .db3: ROS 2 sqlite3; .bag: ROS 1).
-Replay it with: semantic-map replay run.mcap --label-map vocabulary --min-score 0.6"""
+Replay it with: semantic-map replay run.mcap --label-map vocabulary --min-score 0.6
+(a home: semantic-map replay run.mcap --models home --min-score 0.6; its bag names its label map)"""
+
+
+def _kind(text: str) -> Any:
+    from ..sim.apartment.params import ApartmentKind
+
+    try:
+        return ApartmentKind(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid kind {text!r}: expected "
+                                         f"{' or '.join(k.value for k in ApartmentKind)}") from None
+
+
+def add_kind_option(p: Any) -> None:
+    """``--kind office|home`` (the apartment's kind)."""
+    p.add_argument("--kind", type=_kind, default="office", metavar="office|home",
+                   help="offices and kitchens (default), or a home: bedrooms, a living room, a bathroom, a kitchen "
+                   "and a study; a home is typed with the home model unless --models says otherwise")
+
+
+def apartment_settings(small: bool, kind: Any) -> Any:
+    """The SimulationSettings of ``--small`` and ``--kind``."""
+    from dataclasses import replace
+
+    from ..sim.apartment.params import ApartmentKind, ApartmentParams, small_apartment
+    from ..sim.apartment.simulate import SimulationSettings
+
+    kind = ApartmentKind(kind)
+    settings = SimulationSettings()
+    if small:
+        return replace(settings, apartment=small_apartment(kind))
+    if kind is ApartmentKind.HOME:
+        return replace(settings, apartment=ApartmentParams(kind=kind))
+    return settings
 
 
 def _seed(text: str) -> int:
@@ -62,6 +98,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--seeds", type=parse_seeds, required=True, help="seeds, e.g. 0-9 or 3,5,11")
     e.add_argument("--frames", type=int, metavar="K", help="frames per apartment (default: 4 per second of driving)")
     e.add_argument("--small", action="store_true", help="small apartments")
+    add_kind_option(e)
     e.add_argument("--models", metavar="NAME|FILE",
                    help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
@@ -76,7 +113,9 @@ def register(top: Any, groups: dict[str, Any]) -> None:
                    help="also write the true rooms as place files: a .json list file, or a folder")
     p.add_argument("--frames", type=int, metavar="K", help="render K frames spread over the whole path "
                    "(default: 4 per second of driving)")  # fmt: skip
-    p.add_argument("--small", action="store_true", help="two small offices and two small kitchens (quick runs)")
+    p.add_argument("--small", action="store_true", help="two small offices and two small kitchens (quick runs); "
+                   "a home: a bedroom and a bathroom")
+    add_kind_option(p)
     p.add_argument("--pointcloud", action="store_true", help="also record sensor_msgs/PointCloud2 of the depth")
     p.add_argument("--drift", action="store_true", help="odometry drift corrected by an imperfect map -> odom")
     add_rerun_option(p)
@@ -90,12 +129,9 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
     check_outputs([], [("--out", args.out), ("--truth", args.truth)])
     from dataclasses import replace
 
-    from ..sim.apartment.params import small_apartment
-    from ..sim.apartment.simulate import SimulationSettings, simulate_apartment
+    from ..sim.apartment.simulate import simulate_apartment
 
-    settings = SimulationSettings()
-    if args.small:
-        settings = replace(settings, apartment=small_apartment())
+    settings = apartment_settings(args.small, args.kind)
     if args.pointcloud or args.drift:
         settings = replace(settings, record=replace(settings.record, pointcloud=args.pointcloud,
                                                     odometry_drift=args.drift))  # fmt: skip
@@ -107,7 +143,8 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
         from ..sim.apartment.evaluate import replay_run
 
         try:
-            smap = replay_run(args.out, observer=live)
+            models = "home" if settings.apartment.kind.value == "home" else None
+            smap = replay_run(args.out, models=models, observer=live)
         except BaseException:
             live.abort()
             raise
@@ -127,16 +164,15 @@ def run_simulate_apartment(args: argparse.Namespace) -> int:
 
 def run_evaluate_apartment(args: argparse.Namespace) -> int:
     import json
-    from dataclasses import replace
 
     from ..atomic import atomic_write_text
     from ..progress import Progress
     from ..sim.apartment.evaluate import evaluate_apartment, fleet_totals, format_fleet
-    from ..sim.apartment.params import small_apartment
-    from ..sim.apartment.simulate import SimulationSettings
 
     if args.frames is not None and args.frames <= 0:
         raise InputError(f"--frames must be a positive number of frames, got {args.frames}")
+    if args.models is None and args.kind.value == "home":
+        args.models = "home"
     if args.models is not None:
         from ..concepts.bundle import SHIPPED_MODELS, resolve_model_path
 
@@ -145,9 +181,7 @@ def run_evaluate_apartment(args: argparse.Namespace) -> int:
                              f"or a shipped model's name ({', '.join(SHIPPED_MODELS)})")
         args.models = resolve_model_path(args.models)
     check_outputs([("--models", args.models)], [("--json", args.json)])
-    settings = SimulationSettings()
-    if args.small:
-        settings = replace(settings, apartment=small_apartment())
+    settings = apartment_settings(args.small, args.kind)
     scores = []
     with Progress(len(args.seeds), "evaluate apartments", unit="apartment", enabled=not args.quiet) as bar:
         for seed in args.seeds:

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .apartment_sim import parse_seeds
+from .apartment_sim import add_kind_option, apartment_settings, parse_seeds
 from .export import FORMATS
 from .paths import check_outputs
 from .replay import add_replay_options, replay_inputs, replay_kwargs
@@ -94,6 +94,7 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--frames", type=_positive_int, metavar="K",
                    help="frames per apartment (default: 4 per second of driving)")
     e.add_argument("--small", action="store_true", help="small apartments")
+    add_kind_option(e)
     e.add_argument("--models", metavar="NAME|FILE",
                    help="a shipped model's name (office_kitchen, home) or a model file (default: office_kitchen)")
     e.add_argument("--json", type=Path, metavar="OUT", help="write every score as JSON here")
@@ -140,17 +141,12 @@ def run_replay_batch(args: argparse.Namespace) -> int:
 
 
 def run_evaluate_apartments(args: argparse.Namespace) -> int:
-    from dataclasses import replace
-
     from ..fleet import evaluate_many
 
     check_outputs([("--models", args.models)], [("--json", args.json)])
-    settings = None
-    if args.small:
-        from ..sim.apartment.params import small_apartment
-        from ..sim.apartment.simulate import SimulationSettings
-
-        settings = replace(SimulationSettings(), apartment=small_apartment())
+    settings = apartment_settings(args.small, args.kind)
+    if args.models is None and args.kind.value == "home":
+        args.models = "home"
     batch = evaluate_many(args.seeds, workers=args.workers, scheduler=args.scheduler, settings=settings,
                           frames=args.frames, models=args.models, retries=args.retries,
                           progress=not args.quiet)  # fmt: skip

@@ -37,9 +37,11 @@ CLUTTER_CLASS = ("person", 999)
 VISION_INFO_TOPIC = "/detections/vision_info"
 
 
-def vocabulary_ids() -> dict[str, int]:
-    """Label -> integer id of the shipped ``vocabulary`` label map (``door`` included)."""
-    doc = json.loads(resources.files("semantic_map").joinpath("data", "label_maps", "vocabulary.json").read_text())
+def vocabulary_ids(vocabulary: str = "places") -> dict[str, int]:
+    """Label -> integer id of the shipped ``vocabulary`` label map (``door`` included) of ``vocabulary``
+    (``places`` or ``home``)."""
+    fname = "vocabulary.json" if vocabulary == "places" else f"{vocabulary}_vocabulary.json"
+    doc = json.loads(resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text())
     return {c["type"]: int(c["id"]) for c in doc["classes"]}
 
 

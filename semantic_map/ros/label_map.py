@@ -61,6 +61,7 @@ SHIPPED_LABEL_MAP_FILES = {
     ("places", "vocabulary"): ("vocabulary.json", "id"),
     ("home", "coco80"): ("coco80_home.json", "id"), ("home", "coco80-index"): ("coco80_home.json", "index"),
     ("home", "lvis"): ("lvis.json", "id"), ("home", "behavior"): ("behavior.json", "id"),
+    ("home", "vocabulary"): ("home_vocabulary.json", "id"),
 }  # fmt: skip
 _SENSE_RE = re.compile(r"_\([^)]*\)$")
 

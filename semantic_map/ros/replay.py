@@ -90,9 +90,10 @@ def replay(
 
 def _label_map_for(stream: Any, opts: ReplayOptions, smap: SemanticMap) -> None:
     """A named or file label map is the one for the models' vocabulary (``coco80`` for ``home`` models is
-    the COCO map to the home types)."""
+    the COCO map to the home types); without one, the shipped map the bag named (its VisionInfo), for the
+    models' vocabulary."""
     from ..vocabulary import vocabulary_for_digest
-    from .label_map import LabelMap, load_label_map
+    from .label_map import SHIPPED_LABEL_MAPS, LabelMap, load_label_map
 
     vocab = vocabulary_for_digest(smap.models.vocabulary_digest)
     if vocab is None:
@@ -100,7 +101,10 @@ def _label_map_for(stream: Any, opts: ReplayOptions, smap: SemanticMap) -> None:
     if isinstance(opts.label_map, LabelMap):
         load_label_map(opts.label_map, vocabulary=vocab.name)  # raises when it maps to another vocabulary
     elif vocab.name != "places":
-        stream.labels = load_label_map(opts.label_map, vocabulary=vocab.name)
+        spec = opts.label_map
+        if spec is None and stream.labels.source in SHIPPED_LABEL_MAPS:
+            spec = stream.labels.source  # the name _choose_label_map took from the bag (or its default)
+        stream.labels = load_label_map(spec, vocabulary=vocab.name)
 
 
 def map_document(smap: SemanticMap, stats: ReplayStats | None = None) -> dict[str, Any]:

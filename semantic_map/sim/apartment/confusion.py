@@ -6,6 +6,7 @@ drinking glass, a desk and a dining table, a bookcase and a cupboard ...). Confu
 ``SensorParams.confusable_probability``, and then always with the same look-alike (drawn uniformly among
 the other members of its type's sets); a type in no set is never confused. A confused detection scores
 lower: its score is multiplied by ``CONFUSED_SCORE_FACTOR`` (detectors are less sure of the wrong class).
+``SIMILAR_HOME`` is the same table for the home vocabulary (a home apartment's objects).
 """
 
 from __future__ import annotations
@@ -16,9 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from ...vocabulary import load_places_vocabulary
+from ...vocabulary import load_vocabulary
 
-__all__ = ["CONFUSED_SCORE_FACTOR", "SIMILAR", "confuse", "confusion_assignment", "similar_types"]
+__all__ = ["CONFUSED_SCORE_FACTOR", "SIMILAR", "SIMILAR_HOME", "confuse", "confusion_assignment", "similar_types"]
 
 CONFUSED_SCORE_FACTOR = 0.85
 
@@ -33,12 +34,25 @@ SIMILAR: tuple[frozenset[str], ...] = tuple(frozenset(s) for s in (
     {"pen_holder", "knife_block"}, {"clock", "fire_extinguisher"},
 ))  # fmt: skip
 
+SIMILAR_HOME: tuple[frozenset[str], ...] = tuple(frozenset(s) for s in (
+    {"mug", "cup", "drinking_glass"}, {"bottle", "vase"}, {"monitor", "laptop", "tv"},
+    {"book", "magazine", "notebook"}, {"chair", "office_chair", "stool"}, {"desk", "dining_table", "table"},
+    {"cabinet", "bookcase", "shelf"}, {"wardrobe", "cabinet"}, {"sofa", "armchair"},
+    {"coffee_table", "side_table", "nightstand"}, {"lamp", "floor_lamp"}, {"microwave", "oven"},
+    {"kettle", "coffee_maker"}, {"bowl", "plate"}, {"towel", "blanket"}, {"picture", "mirror"},
+    {"trash_can", "laundry_basket", "basket"}, {"dishwasher", "washing_machine"}, {"remote", "cell_phone"},
+    {"fork", "spoon", "knife"}, {"clock", "alarm_clock"}, {"backpack", "handbag"},
+    {"saucepan", "pot", "frying_pan"}, {"pillow", "blanket"},
+))  # fmt: skip
+_TABLES = {"places": SIMILAR, "home": SIMILAR_HOME}
 
-def similar_types() -> Mapping[str, tuple[str, ...]]:
-    """Object type -> the types it may be confused with (sorted), from ``SIMILAR``."""
-    known = set(load_places_vocabulary().object_types)
+
+def similar_types(vocabulary: str = "places") -> Mapping[str, tuple[str, ...]]:
+    """Object type -> the types it may be confused with (sorted), from ``SIMILAR`` (``SIMILAR_HOME`` for the
+    ``home`` vocabulary)."""
+    known = set(load_vocabulary(vocabulary).object_types)
     out: dict[str, set[str]] = {}
-    for group in SIMILAR:
+    for group in _TABLES[vocabulary]:
         for t in group:
             if t not in known:  # pragma: no cover - guards the table against vocabulary changes
                 raise ValueError(f"confusion table names {t!r}, which is no object type of the vocabulary")
@@ -49,30 +63,31 @@ def similar_types() -> Mapping[str, tuple[str, ...]]:
 _SIMILAR_CACHE: dict[str, Mapping[str, tuple[str, ...]]] = {}
 
 
-def confuse(label: str, rng: np.random.Generator) -> str:
+def confuse(label: str, rng: np.random.Generator, vocabulary: str = "places") -> str:
     """A label similar to ``label`` (``label`` itself when it has none), drawn with ``rng``."""
-    table = _SIMILAR_CACHE.get("t")
+    table = _SIMILAR_CACHE.get(vocabulary)
     if table is None:
-        table = _SIMILAR_CACHE["t"] = similar_types()
+        table = _SIMILAR_CACHE[vocabulary] = similar_types(vocabulary)
     options = table.get(label)
     if not options:
         return label
     return options[int(rng.integers(len(options)))]
 
 
-def confusion_assignment(targets: Sequence[Any], confusable_probability: float, seed: int) -> dict[int, str]:
+def confusion_assignment(targets: Sequence[Any], confusable_probability: float, seed: int,
+                         vocabulary: str = "places") -> dict[int, str]:
     """Target index -> the look-alike label its detections may carry, for the confusable objects.
 
     ``targets`` need ``index``, ``label`` and ``is_door``; one uniform draw per object target (in order) from
     ``np.random.default_rng([seed, 0xC0F])`` decides, a second one picks the look-alike.
     """
     rng = np.random.default_rng([seed, 0xC0F])
-    table = similar_types()
+    table = similar_types(vocabulary)
     out: dict[int, str] = {}
     for t in targets:
         if t.is_door:
             continue
         u = float(rng.random())
         if u < confusable_probability and table.get(t.label):
-            out[int(t.index)] = confuse(t.label, rng)
+            out[int(t.index)] = confuse(t.label, rng, vocabulary)
     return out

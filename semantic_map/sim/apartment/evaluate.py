@@ -248,7 +248,8 @@ def evaluate_apartment(
     """Simulate the apartment of ``seed``, replay its bag through ``semantic_map.ros.replay`` and score it.
 
     ``settings``: a :class:`~semantic_map.sim.apartment.simulate.SimulationSettings`; ``models``: the map's
-    model bundle or file (None: the shipped one); ``work_dir``: keep the bag there (else a temporary folder).
+    model bundle, file or shipped name (None: the shipped one of the apartment's kind, ``office_kitchen`` or
+    ``home``); ``work_dir``: keep the bag there (else a temporary folder).
     """
     from .simulate import simulate_apartment
 
@@ -256,6 +257,8 @@ def evaluate_apartment(
         folder = Path(work_dir) if work_dir is not None else Path(tmp)
         bag = folder / f"apartment_{seed}.mcap"
         run = simulate_apartment(seed, bag, frames=frames, settings=settings, progress=progress)
+        if models is None and run.apartment.params.kind.value == "home":
+            models = "home"
         smap = replay_run(bag, models=models, map_params=map_params)
         sizes: dict[TrueKey, tuple[float, float, float]] = {(o.room, o.id): o.size_m for o in run.apartment.objects}
         truth = [r.place for r in run.apartment.rooms]

@@ -10,6 +10,9 @@ Topics (frames follow REP-103/REP-105):
   (empty when nothing is detected): box centre and size, one hypothesis (class = vocabulary name in ROS 2
   bags, the shipped ``vocabulary`` label map's integer id in ROS 1 bags), logged ``detection_latency_s``
   after the image;
+- ``/detections/vision_info`` (``vision_msgs/VisionInfo``, latched, once; homes only): its
+  ``database_location`` names the shipped ``vocabulary`` label map, so a replay with home models maps the
+  class names through the home vocabulary's identity map without a ``--label-map``;
 - ``/camera/depth/points`` (optional): ``sensor_msgs/PointCloud2`` (x, y, z float32) of the depth image.
 
 The bag's form follows the path (``.mcap`` default, ``.db3``, ``.bag``, or a ROS 2 folder). TF runs half a
@@ -30,13 +33,14 @@ from typing import Any
 import numpy as np
 
 from ...errors import InputError
-from ...ros.example_bag import vocabulary_ids
-from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE
+from ...ros.example_bag import VISION_INFO_TOPIC, vocabulary_ids
+from ...ros.label_map import VISION_INFO_PREFIX
+from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
 from ...ros.tf_buffer import RigidTransform
 from ...ros.writer import BagWriter, make_header, make_message
 from .camera import Frame, RgbdCamera
 from .floorplan import Apartment
-from .params import CameraParams, DriveParams, RecordParams, SensorParams
+from .params import ApartmentKind, CameraParams, DriveParams, RecordParams, SensorParams
 from .path import Route, Trajectory
 from .sensing import Detector, SimDetection
 from .world import ApartmentWorld
@@ -188,7 +192,9 @@ def record_run(
     times = frame_times(traj, rp, frames)
     world = ApartmentWorld(apartment, cam_p, drv)
     doors = {world.n_objects + d.id: d for d in apartment.doors}
-    detector = Detector(world.targets, sensor, cam_p, seed=apartment.seed, doors=doors)
+    apartment_kind = apartment.params.kind
+    detector = Detector(world.targets, sensor, cam_p, seed=apartment.seed, doors=doors,
+                        vocabulary=apartment_kind.vocabulary)
     S = detector.sensor
     odo = _Odometry(traj, rp, apartment.seed)
     start_ns = round(rp.start_s * 1e9)
@@ -204,7 +210,7 @@ def record_run(
         events.append((stamp + latency_ns + 2000, 2, stamp, k))
     events.sort()
     res = RecordResult(duration_s=traj.duration_s)
-    ids = vocabulary_ids()
+    ids = vocabulary_ids(apartment_kind.vocabulary)
     T_base_link = RigidTransform(cam_p.mount_xyz_m, (0.0, math.sin(cam_p.pitch_rad / 2), 0.0,
                                                      math.cos(cam_p.pitch_rad / 2)))  # fmt: skip
     T_link_opt = RigidTransform((0.0, 0.0, 0.0), OPTICAL_FROM_LINK_XYZW)
@@ -219,6 +225,13 @@ def record_run(
                   _transform(st, FRAMES["camera"], FRAMES["optical"], start_ns, T_link_opt)]  # fmt: skip
         w.write(c_static, start_ns - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
         res.messages += 1
+        if apartment_kind is ApartmentKind.HOME:
+            c_info = w.add_topic(VISION_INFO_TOPIC, VISION_INFO, latched=True)
+            info = make_message(st, VISION_INFO, header=make_header(st, start_ns, FRAMES["optical"]),
+                                method="semantic_map.sim.apartment home", database_location=VISION_INFO_PREFIX
+                                + "vocabulary", database_version=1)  # fmt: skip
+            w.write(c_info, start_ns - 500_000, info)
+            res.messages += 1
         for log_ns, kind, stamp, _k in events:
             t = (stamp - start_ns) / 1e9
             if kind == 0:

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...vocabulary import load_places_vocabulary
+from ...vocabulary import load_vocabulary
 from .camera import Frame
 from .confusion import CONFUSED_SCORE_FACTOR, confusion_assignment
 from .floorplan import SimDoor
@@ -67,15 +67,16 @@ class Detector:
 
     def __init__(self, targets: tuple[Target, ...], sensor: SensorParams | None = None,
                  camera: CameraParams | None = None, seed: int = 0,
-                 doors: dict[int, SimDoor] | None = None) -> None:  # fmt: skip
-        """``doors``: target index -> door geometry (for the full-view rule; without it doors need none)."""
+                 doors: dict[int, SimDoor] | None = None, vocabulary: str = "places") -> None:  # fmt: skip
+        """``doors``: target index -> door geometry (for the full-view rule; without it doors need none);
+        ``vocabulary``: the shipped vocabulary the objects are typed in (false positives, confusions)."""
         self.targets = targets
         self.doors = doors or {}
         self.sensor = sensor or SensorParams()
         self.camera = camera or CameraParams()
         self.rng = np.random.default_rng([seed, 0xDE7EC7])
-        self.object_types = load_places_vocabulary().object_types
-        self.confused_label = confusion_assignment(targets, self.sensor.confusable_probability, seed)
+        self.object_types = load_vocabulary(vocabulary).object_types
+        self.confused_label = confusion_assignment(targets, self.sensor.confusable_probability, seed, vocabulary)
 
     def _score(self, pixels: int) -> float:
         S = self.sensor

@@ -1,11 +1,12 @@
 """The ground truth of an apartment as place files (``semantic_map.place/1``, docs/formats.md).
 
-One place per room (offices and kitchens; the corridor is no place type of the vocabulary and holds no
+One place per room (offices and kitchens, or a home's rooms, in the vocabulary of the apartment's kind; the corridor is no place type of the vocabulary and holds no
 objects), in map-frame coordinates, with the room's floor polygon (counter-clockwise) and split ``test``.
 Objects keep their layout ids and recorded order; groups are numbered per room.
 
 ``write_truth(apartment, path)``: a path ending in ``.json`` gets one file holding the list of places;
-any other path is a folder that gets one ``<place_id>.json`` per room. ``read_truth`` reads either back.
+any other path is a folder that gets one ``<place_id>.json`` per room. ``read_truth`` reads either back
+(in the office/kitchen vocabulary, or the home one when the places need it).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from ...atomic import atomic_write_text
 from ...errors import DataFormatError, InputError
 from ...places_dataset import load_places, place_from_dict, place_to_dict
 from ...records import LabelledPlace
+from ...vocabulary import PlacesVocabulary, load_vocabulary
 from .floorplan import Apartment
 
 __all__ = ["read_truth", "truth_places", "write_truth"]
@@ -32,10 +34,11 @@ def write_truth(apartment: Apartment, path: str | os.PathLike[str]) -> list[Path
     """Write the truth (see the module docstring); returns the files written."""
     p = Path(path)
     places = truth_places(apartment)
+    vocab = load_vocabulary(apartment.params.kind.vocabulary)
     if p.suffix.lower() == ".json":
         if p.is_dir():
             raise InputError(f"--truth {str(p)!r} is a folder; give a .json file or a folder without the suffix")
-        text = json.dumps([place_to_dict(pl) for pl in places], indent=1) + "\n"
+        text = json.dumps([place_to_dict(pl, vocab) for pl in places], indent=1) + "\n"
         atomic_write_text(p, text)
         return [p]
     if p.exists() and not p.is_dir():
@@ -44,16 +47,26 @@ def write_truth(apartment: Apartment, path: str | os.PathLike[str]) -> list[Path
     out = []
     for pl in places:
         f = p / f"{pl.place_id}.json"
-        atomic_write_text(f, json.dumps(place_to_dict(pl), indent=1) + "\n")
+        atomic_write_text(f, json.dumps(place_to_dict(pl, vocab), indent=1) + "\n")
         out.append(f)
     return out
 
 
 def read_truth(path: str | os.PathLike[str]) -> list[LabelledPlace]:
     """The places of a truth file (a JSON list) or folder written by :func:`write_truth`."""
-    p = Path(path)
+    try:
+        return _read_truth(Path(path), load_vocabulary("places"))
+    except DataFormatError:
+        try:
+            return _read_truth(Path(path), load_vocabulary("home"))
+        except DataFormatError:
+            pass
+        raise
+
+
+def _read_truth(p: Path, vocab: PlacesVocabulary) -> list[LabelledPlace]:
     if p.is_dir():
-        return load_places(p)
+        return load_places(p, vocab)
     text = p.read_text(encoding="utf-8")
     try:
         doc = json.loads(text)
@@ -61,4 +74,4 @@ def read_truth(path: str | os.PathLike[str]) -> list[LabelledPlace]:
         raise DataFormatError(str(p), "<document>", f"not valid JSON: {exc}") from None
     if not isinstance(doc, list):
         raise DataFormatError(str(p), "<document>", "expected a list of place documents")
-    return [place_from_dict(d, f"{p}[{i}]") for i, d in enumerate(doc)]
+    return [place_from_dict(d, f"{p}[{i}]", vocab) for i, d in enumerate(doc)]
