@@ -132,6 +132,10 @@ def test_fleet_table() -> None:
     assert (t["rooms"], t["rooms_correct"], t["concept_correct"], t["concept_total"]) == (3, 2, 2, 2)
     text = format_fleet([s1, s2])
     assert "rooms typed right 2/3" in text and "group concepts correct 2/2" in text
+    # per type: both offices typed right, the kitchen (no matched object) wrong
+    assert t["by_type"] == {"kitchen": {"rooms": 1, "rooms_correct": 0, "room_rate": 0.0},
+                            "office": {"rooms": 2, "rooms_correct": 2, "room_rate": 1.0}}
+    assert "rooms typed right per type: kitchen 0/1 (0.0 %), office 2/2 (100.0 %)" in text
     json.dumps(s1.as_dict())
 
 

@@ -45,6 +45,7 @@ __all__ = [
     "format_fleet",
     "match_objects",
     "replay_run",
+    "rooms_by_type",
     "score_map",
 ]
 
@@ -266,8 +267,20 @@ def evaluate_apartment(
 
 
 # ------------------------------------------------------------------------------------------- fleets
+def rooms_by_type(scores: Sequence[ApartmentScores]) -> dict[str, dict[str, Any]]:
+    """True room type -> rooms, rooms typed right and the rate, over all apartments (types sorted)."""
+    n: Counter[str] = Counter()
+    ok: Counter[str] = Counter()
+    for s in scores:
+        for r in s.rooms:
+            n[r.true_type] += 1
+            ok[r.true_type] += r.correct
+    return {t: {"rooms": n[t], "rooms_correct": ok[t], "room_rate": ok[t] / n[t]} for t in sorted(n)}
+
+
 def fleet_totals(scores: Sequence[ApartmentScores]) -> dict[str, Any]:
-    """Rooms typed right, fused apartments and group-concept correctness summed over apartments."""
+    """Rooms typed right (in all, and per true type), fused apartments and group-concept correctness summed
+    over apartments."""
     rooms = sum(len(s.rooms) for s in scores)
     right = sum(s.rooms_correct for s in scores)
     c_ok = sum(s.concept_correct for s in scores)
@@ -277,6 +290,7 @@ def fleet_totals(scores: Sequence[ApartmentScores]) -> dict[str, Any]:
         "room_rate": right / rooms if rooms else math.nan,
         "fused_apartments": sum(s.fused for s in scores), "fused_pairs": sum(len(s.fused_pairs) for s in scores),
         "concept_correct": c_ok, "concept_total": c_n, "concept_rate": c_ok / c_n if c_n else math.nan,
+        "by_type": rooms_by_type(scores),
     }  # fmt: skip
 
 
@@ -296,4 +310,7 @@ def format_fleet(scores: Sequence[ApartmentScores]) -> str:
     lines.append(f"rooms typed right {t['rooms_correct']}/{t['rooms']}{room_pct}; apartments with fused rooms "
                  f"{t['fused_apartments']}/{t['apartments']}; group concepts correct "
                  f"{t['concept_correct']}/{t['concept_total']}{concept_pct}")  # fmt: skip
+    if t["by_type"]:
+        lines.append("rooms typed right per type: " + ", ".join(
+            f"{k} {v['rooms_correct']}/{v['rooms']} ({100 * v['room_rate']:.1f} %)" for k, v in t["by_type"].items()))
     return "\n".join(lines)
