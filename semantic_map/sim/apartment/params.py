@@ -96,8 +96,11 @@ class ApartmentParams:
         if self.kind is ApartmentKind.HOME:
             from ...vocabulary import load_home_vocabulary
 
+            types = load_home_vocabulary().place_types
             for t in self.home_rooms:
-                load_home_vocabulary().check_place_type(t)
+                if t not in types:
+                    raise InputError(f"ApartmentParams.home_rooms names {t!r}, which is no place type of the home "
+                                     f"vocabulary; use some of {', '.join(types)}")
         _check_positive(self, ("corridor_width_m", "wall_thickness_m", "wall_height_m", "door_height_m",
                                "corridor_margin_m"))
         if self.door_height_m >= self.wall_height_m:
