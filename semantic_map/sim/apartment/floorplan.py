@@ -14,8 +14,9 @@ Pure numpy (no MuJoCo). World frame = the map frame (REP-105), z up, metres:
 
 An apartment of kind ``home`` has bedrooms and one room of each of ``ApartmentParams.home_rooms``,
 furnished by the home layout model (:mod:`.home_rooms`); the corridor is its hall. Room names are
-``office_0, office_1, ..., kitchen_0, ...`` (a home's: ``bedroom_0, ..., living_room_0, ...``); an object's key is ``<room>/<id>`` with the id
-of its room's :class:`~semantic_map.records.LabelledPlace` (the layout's recorded order).
+``office_0, office_1, ..., kitchen_0, ...`` (a home's: ``bedroom_0, ..., living_room_0, ...``);
+an object's key is ``<room>/<id>`` with the id of its room's :class:`~semantic_map.records.LabelledPlace`
+(the layout's recorded order).
 """
 
 from __future__ import annotations

@@ -25,8 +25,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from ...layout.home import generate_home_room
 from ...layout.catalog import SIZE_M
+from ...layout.home import generate_home_room
 from ...layout.home_catalog import BIG, HEIGHT_M
 from ...layout.records import Door, Fixture, PlacedObject
 from ...records import LabelledPlace

@@ -1,7 +1,8 @@
 """The ground truth of an apartment as place files (``semantic_map.place/1``, docs/formats.md).
 
-One place per room (offices and kitchens, or a home's rooms, in the vocabulary of the apartment's kind; the corridor is no place type of the vocabulary and holds no
-objects), in map-frame coordinates, with the room's floor polygon (counter-clockwise) and split ``test``.
+One place per room (offices and kitchens, or a home's rooms, in the vocabulary of the apartment's kind; the
+corridor holds no objects and is no place), in map-frame coordinates, with the room's floor polygon
+(counter-clockwise) and split ``test``.
 Objects keep their layout ids and recorded order; groups are numbered per room.
 
 ``write_truth(apartment, path)``: a path ending in ``.json`` gets one file holding the list of places;
