@@ -205,8 +205,9 @@ def _build(place_type: str, seed: int | tuple[int, int], name: str) -> HomeRoomL
         w, d, h = home_size_m(o.label)
         x, y = _inside(o.position[0], w / 2, W), _inside(o.position[1], d / 2, L)
         z = _centre_z(o.label, o.position[2], h)
-        objects.append(PlacedObject(o.id, o.label, (round(x, 4), round(y, 4), round(z, 4)), (w, d, h), 0.0,
-                                    o.group, o.concept))
+        group = None if o.group is None else int(o.group)  # the home layout model numbers ids and groups
+        objects.append(PlacedObject(int(o.id), o.label, (round(x, 4), round(y, 4), round(z, 4)), (w, d, h), 0.0,
+                                    group, o.concept))
     door = _door(objects, W, L)
     objects = [_clear_of_door(o, door, W, L) for o in objects]
     return HomeRoomLayout(room, tuple(objects), (door,), (), W, L, 0)
