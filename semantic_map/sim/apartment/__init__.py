@@ -1,4 +1,5 @@
-"""The MuJoCo apartment (seed 001's mapping scenario): a robot explores offices and kitchens and records a bag.
+"""The MuJoCo apartment (seed 001's mapping scenario): a robot explores offices and kitchens (or a home:
+``ApartmentParams(kind=ApartmentKind.HOME)``) and records a bag.
 
 ```python
 from semantic_map.sim.apartment import simulate_apartment, evaluate_apartment, run_apartment_demo
@@ -21,7 +22,16 @@ from typing import TYPE_CHECKING, Any
 
 from .evaluate import ApartmentScores, MatchParams, RoomScore, evaluate_apartment, match_objects, replay_run, score_map
 from .floorplan import CORRIDOR, Apartment, SimDoor, SimFixture, SimObject, SimRoom, generate_apartment
-from .params import ApartmentParams, CameraParams, DriveParams, RecordParams, SensorParams, small_apartment
+from .params import (
+    HOME_ROOMS,
+    ApartmentKind,
+    ApartmentParams,
+    CameraParams,
+    DriveParams,
+    RecordParams,
+    SensorParams,
+    small_apartment,
+)
 from .truth import read_truth, truth_places, write_truth
 
 if TYPE_CHECKING:
@@ -31,7 +41,9 @@ if TYPE_CHECKING:
 __all__ = [
     "CORRIDOR",
     "DEMO_SEED",
+    "HOME_ROOMS",
     "Apartment",
+    "ApartmentKind",
     "ApartmentParams",
     "ApartmentScores",
     "CameraParams",
