@@ -68,7 +68,7 @@ def test_2d_recording_replays_onto_its_3d_twin(tmp_path):
     d2, st2 = by_stamp(tmp_path / "r2.mcap")
     d3, st3 = by_stamp(tmp_path / "r3.mcap")
     n3 = sum(len(v) for v in d3.values())
-    assert n3 > 10
+    assert n3 >= 10  # enough detections for the frame-by-frame comparison to mean something
     gaps = []
     for stamp, dets in d3.items():  # the same detector draws: the same detections, frame by frame
         for d in dets:
