@@ -2,17 +2,24 @@
 bag, and peak memory for two bag lengths.
 
     .venv/bin/python tools/bench_replay.py [--lengths 60 240] [--repeats 3] [--form mcap] [--keep DIR]
+                                           [--detections 3d|2d]
 
-Each bag: detections at 30 Hz with 20 objects a frame (``vision_msgs/Detection3DArray``), TF at 100 Hz
-(``odom -> base_link``) and 20 Hz (``map -> odom``), a static camera chain, and a
-``sensor_msgs/PointCloud2`` topic (10 Hz, 20 000 points of 16 bytes) beside them. The robot drives back
-and forth along a row of 120 objects and sees the 20 nearest each frame.
+Each bag: detections at 30 Hz with 20 objects a frame, TF at 100 Hz (``odom -> base_link``) and 20 Hz
+(``map -> odom``) and a static camera chain. With ``--detections 3d`` (the default) the detections are
+``vision_msgs/Detection3DArray`` and a ``sensor_msgs/PointCloud2`` topic (10 Hz, 20 000 points of 16 bytes)
+lies beside them; the robot drives back and forth along a row of 120 objects and sees the 20 nearest each
+frame. With ``--detections 2d`` they are ``vision_msgs/Detection2DArray`` with a 640x480 ``16UC1`` depth
+image (about 18 MB of bag a second) and its ``sensor_msgs/CameraInfo``, all three at 30 Hz: four rows of
+objects along the path (beyond both of its ends, so the camera always faces some), and each frame the 20
+nearest whose centres project into the image, painted into the depth image (far to near, over a wall 5 m
+away) as 0.3 m squares at their depth.
 
 Reported per length (medians over ``--repeats`` interleaved runs, each in a fresh process so peak RSS is
 its own; wall time, and CPU time, which a busy machine disturbs less):
 - ``raw``: AnyReader over every message, deserialising each (what any replay must at least pay);
 - ``replay``: ``semantic_map.ros.replay`` of the same bag (TF buffer, wait queue, SemanticMap);
-- ``ratio`` = replay / raw (target <= 1.5), and the peak RSS of each (target: independent of length).
+- ``ratio`` = replay / raw (target <= 1.5 for 3D, <= 2 for 2D + depth), and the peak RSS of each (target:
+  independent of length).
 
 Peak RSS is measured with glibc's mmap threshold fixed at 128 KiB (``--mmap-threshold``): with the sliding
 default, buffers of a few MB (mcap chunks) freed and reallocated fragment the heap, and RSS creeps up with
@@ -43,10 +50,51 @@ LABELS = ("desk", "office_chair", "monitor", "keyboard", "mouse", "bookcase", "c
           "kettle", "dining_table", "chair", "fridge", "plate", "bottle", "mug", "trash_can", "pot_plant")  # fmt: skip
 
 
-def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
-    """Write the benchmark bag; returns its message count."""
+WIDTH, HEIGHT, FX = 640, 480, 320.0  # the 2D bag's depth camera (pixels): 90 degrees across
+WALL_M = 5.0  # depth of the 2D bag's background
+
+
+def _objects_2d(rng: np.random.Generator, span_m: float) -> np.ndarray:
+    """The 2D bag's objects (map frame): four rows along the path, 5 m past both of its ends."""
+    xs = np.arange(-5.0, span_m + 5.0 + 1e-9, 0.5)
+    pts = [np.column_stack([xs, np.full(len(xs), y), rng.uniform(0.3, 1.5, len(xs))]) for y in (-0.9, -0.3, 0.3, 0.9)]
+    return np.concatenate(pts)
+
+
+def _frame_2d(p_opt: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(indices of the boxes' objects, boxes (N, 4) centre u, v, width, height in pixels, depth image m)."""
+    z = p_opt[:, 2]
+    front = z > 0.4
+    u = np.where(front, FX * p_opt[:, 0] / np.maximum(z, 1e-3) + (WIDTH / 2 - 0.5), -1.0)
+    v = np.where(front, FX * p_opt[:, 1] / np.maximum(z, 1e-3) + (HEIGHT / 2 - 0.5), -1.0)
+    seen = np.flatnonzero(front & (u >= 0) & (u <= WIDTH - 1) & (v >= 0) & (v <= HEIGHT - 1))
+    seen = seen[np.argsort(z[seen], kind="stable")][:SEEN]
+    side = FX * 0.3 / z[seen]
+    boxes = np.column_stack([u[seen], v[seen], side, side]) + np.concatenate(
+        [rng.normal(0, 1.0, (len(seen), 2)), np.zeros((len(seen), 2))], axis=1)  # fmt: skip
+    depth = np.full((HEIGHT, WIDTH), WALL_M)
+    for k in range(len(seen) - 1, -1, -1):  # far to near: the nearer object covers the farther
+        uc, vc, w, h = boxes[k]
+        u0, u1 = max(int(uc - w / 2), 0), min(int(uc + w / 2) + 1, WIDTH)
+        v0, v1 = max(int(vc - h / 2), 0), min(int(vc + h / 2) + 1, HEIGHT)
+        depth[v0:v1, u0:u1] = z[seen[k]] - 0.15  # the front face of a 0.3 m object
+    return seen, boxes, depth
+
+
+def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d") -> int:
+    """Write the benchmark bag (``detections``: ``"3d"`` or ``"2d"``, see the module doc); returns its
+    message count."""
+    from semantic_map.ros.depth import CameraIntrinsics
     from semantic_map.ros.example_bag import _pointcloud, _transform_msg, vocabulary_ids
-    from semantic_map.ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE
+    from semantic_map.ros.msgdefs import (
+        CAMERA_INFO,
+        DETECTION2D_ARRAY,
+        DETECTION3D_ARRAY,
+        IMAGE,
+        POINTCLOUD2,
+        TF_MESSAGE,
+    )
+    from semantic_map.ros.msgs2d import DepthEncoding, camera_info_msg, depth_msg, detection2d_array_msg
     from semantic_map.ros.synth import CameraModel, WalkParams, camera_transform, odom_drift
     from semantic_map.ros.tf_buffer import RigidTransform
     from semantic_map.ros.writer import BagWriter, make_header, make_message
@@ -54,26 +102,35 @@ def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
     rng = np.random.default_rng(seed)
     ids = vocabulary_ids()
     objects = np.column_stack([np.arange(ROW) * 0.5, np.full(ROW, 1.5), rng.uniform(0.3, 1.5, ROW)])
-    labels = [LABELS[i % len(LABELS)] for i in range(ROW)]
+    span = (ROW - 1) * 0.5
+    if detections == "2d":
+        objects = _objects_2d(rng, span)
+    labels = [LABELS[i % len(LABELS)] for i in range(len(objects))]
+    cam = CameraIntrinsics(WIDTH, HEIGHT, FX, FX, WIDTH / 2 - 0.5, HEIGHT / 2 - 0.5)
     wp = WalkParams(seed=seed)
     T_base_link, T_link_opt = camera_transform(CameraModel())
     T_base_opt = T_base_link.compose(T_link_opt)
     t0 = 1_700_000_000 * 10**9
     events: list[tuple[int, int, int]] = []
-    for kind, hz, lat in ((0, 100.0, 500_000), (1, 20.0, 2_000_000), (2, 30.0, 40_000_000), (3, 10.0, 30_000_000)):
+    rates = ((0, 100.0, 500_000), (1, 20.0, 2_000_000), (2, 30.0, 40_000_000), (3, 10.0, 30_000_000))
+    for kind, hz, lat in rates if detections == "3d" else rates[:3]:
         for k in range(int(length_s * hz) + 1):
             stamp = t0 + round(k * 1e9 / hz)
             events.append((stamp + lat + kind, kind, stamp))
     events.sort()
     speed = 1.0  # m/s: the whole row is seen in the first minute, so the map stops growing
-    span = (ROW - 1) * 0.5
     n = 0
     with BagWriter(path) as w:
         st = w.store
         c_static = w.add_topic("/tf_static", TF_MESSAGE, latched=True)
         c_tf = w.add_topic("/tf", TF_MESSAGE)
-        c_det = w.add_topic("/detections", DETECTION3D_ARRAY)
-        c_pc = w.add_topic("/camera/depth/points", POINTCLOUD2)
+        if detections == "3d":
+            c_det = w.add_topic("/detections", DETECTION3D_ARRAY)
+            c_pc = w.add_topic("/camera/depth/points", POINTCLOUD2)
+        else:
+            c_det = w.add_topic("/detections", DETECTION2D_ARRAY)
+            c_depth = w.add_topic("/camera/depth/image_raw", IMAGE)
+            c_info = w.add_topic("/camera/depth/camera_info", CAMERA_INFO)
         static = [_transform_msg(st, "base_link", "camera_link", t0, T_base_link),
                   _transform_msg(st, "camera_link", "camera_optical_frame", t0, T_link_opt)]  # fmt: skip
         w.write(c_static, t0 - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
@@ -90,6 +147,17 @@ def make_bag(path: Path, length_s: float, seed: int = 0) -> int:
             elif kind == 1:
                 tr = _transform_msg(st, "map", "odom", stamp, T_map_odom)
                 w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+            elif kind == 2 and detections == "2d":
+                p_all = T_map_base.compose(T_base_opt).inverse().apply(objects)
+                seen, boxes, depth = _frame_2d(p_all, rng)
+                frame = "camera_optical_frame"
+                w.write(c_depth, log_ns - 2000, depth_msg(st, stamp, frame, depth, DepthEncoding.MM16))
+                w.write(c_info, log_ns - 1000, camera_info_msg(st, stamp, frame, cam))
+                rows: list[tuple[str | int, float, float, float, float, float]] = [
+                    (ids[labels[i]] if w.ros_version == 1 else labels[i], 0.9, float(b[0]), float(b[1]), float(b[2]),
+                     float(b[3])) for i, b in zip(seen, boxes, strict=True)]  # fmt: skip
+                w.write(c_det, log_ns, detection2d_array_msg(st, stamp, frame, rows))
+                n += 2
             elif kind == 2:
                 T_map_opt = T_map_base.compose(T_base_opt)
                 near = np.argsort(np.abs(objects[:, 0] - x), kind="stable")[:SEEN]
@@ -181,6 +249,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--lengths", type=float, nargs="+", default=[60.0, 240.0], help="bag lengths (s)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--form", default="mcap", choices=["mcap", "bag", "db3"], help="bag form")
+    ap.add_argument("--detections", default="3d", choices=["3d", "2d"],
+                    help="3d: Detection3DArray + PointCloud2; 2d: Detection2DArray + 640x480 16UC1 depth "
+                         "+ CameraInfo")  # fmt: skip
     ap.add_argument("--keep", help="write the bags into this folder (kept) instead of a temporary one")
     ap.add_argument("--mmap-threshold", type=int, default=131072,
                     help="glibc MALLOC_MMAP_THRESHOLD_ of the measured processes (0: glibc's sliding default, under "
@@ -197,10 +268,10 @@ def main(argv: list[str] | None = None) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     rows = []
     for length in args.lengths:
-        bag = folder / f"bench_{int(length)}s.{args.form}"
+        bag = folder / f"bench_{args.detections}_{int(length)}s.{args.form}"
         if not bag.exists():
             t = time.perf_counter()
-            n = make_bag(bag, length)
+            n = make_bag(bag, length, detections=args.detections)
             size = bag.stat().st_size / 2**20
             print(f"wrote {bag} ({n} messages, {size:.0f} MiB) in {time.perf_counter() - t:.0f} s", flush=True)
         raw, rep = [], []
@@ -218,8 +289,9 @@ def main(argv: list[str] | None = None) -> int:
                "replay_rss_mib": statistics.median(x["rss_mib"] for x in rep),
                "objects": rep[0]["objects"], "used": rep[0]["used"], "dropped": rep[0]["dropped"]}  # fmt: skip
         rows.append(row)
+        target = "1.5" if args.detections == "3d" else "2"
         print(f"{length:6.0f} s bag ({row['size_mib']:.0f} MiB, {row['messages']} msgs): raw read+deserialise "
-              f"{r_s:.2f} s, replay {p_s:.2f} s, ratio {row['ratio']:.2f} (target <= 1.5; CPU time "
+              f"{r_s:.2f} s, replay {p_s:.2f} s, ratio {row['ratio']:.2f} (target <= {target}; CPU time "
               f"{r_cpu:.2f} s vs {p_cpu:.2f} s, ratio {row['cpu_ratio']:.2f}); peak RSS raw "
               f"{row['raw_rss_mib']:.0f} MiB, replay {row['replay_rss_mib']:.0f} MiB; {row['objects']} objects, "
               f"{row['used']} detections used, {row['dropped']} dropped", flush=True)  # fmt: skip
