@@ -268,7 +268,7 @@ def main(argv: list[str] | None = None) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     rows = []
     for length in args.lengths:
-        bag = folder / f"bench_{args.detections}_{int(length)}s.{args.form}"
+        bag = folder / f"bench_{'2d_' if args.detections == '2d' else ''}{int(length)}s.{args.form}"
         if not bag.exists():
             t = time.perf_counter()
             n = make_bag(bag, length, detections=args.detections)
