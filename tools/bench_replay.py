@@ -11,8 +11,9 @@ lies beside them; the robot drives back and forth along a row of 120 objects and
 frame. With ``--detections 2d`` they are ``vision_msgs/Detection2DArray`` with a 640x480 ``16UC1`` depth
 image (about 18 MB of bag a second) and its ``sensor_msgs/CameraInfo``, all three at 30 Hz: four rows of
 objects along the path (beyond both of its ends, so the camera always faces some), and each frame the 20
-nearest whose centres project into the image, painted into the depth image (far to near, over a wall 5 m
-away) as 0.3 m squares at their depth.
+nearest whose centres project into the image and that are at most a third hidden by nearer ones, painted
+into the depth image (over a wall 5 m away) as 0.3 m squares sloping from 0.15 m in front of their centre
+(bottom rows) to 0.15 m behind it (top rows).
 
 Reported per length (medians over ``--repeats`` interleaved runs, each in a fresh process so peak RSS is
 its own; wall time, and CPU time, which a busy machine disturbs less):
@@ -62,23 +63,37 @@ def _objects_2d(rng: np.random.Generator, span_m: float) -> np.ndarray:
 
 
 def _frame_2d(p_opt: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(indices of the boxes' objects, boxes (N, 4) centre u, v, width, height in pixels, depth image m)."""
+    """(indices of the boxes' objects, boxes (N, 4) centre u, v, width, height in pixels, depth image m).
+
+    Nearest first, an object is detected when its centre projects into the image and at most a third of its
+    box is hidden behind the nearer ones already detected (a detector misses what it cannot see)."""
     z = p_opt[:, 2]
     front = z > 0.4
     u = np.where(front, FX * p_opt[:, 0] / np.maximum(z, 1e-3) + (WIDTH / 2 - 0.5), -1.0)
     v = np.where(front, FX * p_opt[:, 1] / np.maximum(z, 1e-3) + (HEIGHT / 2 - 0.5), -1.0)
-    seen = np.flatnonzero(front & (u >= 0) & (u <= WIDTH - 1) & (v >= 0) & (v <= HEIGHT - 1))
-    seen = seen[np.argsort(z[seen], kind="stable")][:SEEN]
-    side = FX * 0.3 / z[seen]
-    boxes = np.column_stack([u[seen], v[seen], side, side]) + np.concatenate(
-        [rng.normal(0, 1.0, (len(seen), 2)), np.zeros((len(seen), 2))], axis=1)  # fmt: skip
+    cand = np.flatnonzero(front & (u >= 0) & (u <= WIDTH - 1) & (v >= 0) & (v <= HEIGHT - 1))
+    cand = cand[np.argsort(z[cand], kind="stable")]
     depth = np.full((HEIGHT, WIDTH), WALL_M)
-    for k in range(len(seen) - 1, -1, -1):  # far to near: the nearer object covers the farther
-        uc, vc, w, h = boxes[k]
-        u0, u1 = max(int(uc - w / 2), 0), min(int(uc + w / 2) + 1, WIDTH)
-        v0, v1 = max(int(vc - h / 2), 0), min(int(vc + h / 2) + 1, HEIGHT)
-        depth[v0:v1, u0:u1] = z[seen[k]] - 0.15  # the front face of a 0.3 m object
-    return seen, boxes, depth
+    taken = np.zeros((HEIGHT, WIDTH), dtype=bool)
+    seen: list[int] = []
+    rows: list[tuple[float, float, float, float]] = []
+    for i in cand:
+        side = FX * 0.3 / z[i]
+        uc, vc = u[i] + rng.normal(0, 1.0), v[i] + rng.normal(0, 1.0)
+        u0, u1 = max(int(uc - side / 2), 0), min(int(uc + side / 2) + 1, WIDTH)
+        v0, v1 = max(int(vc - side / 2), 0), min(int(vc + side / 2) + 1, HEIGHT)
+        region = taken[v0:v1, u0:u1]
+        if region.size == 0 or region.mean() > 1 / 3:
+            continue
+        # a 0.3 m object's visible surface: its front edge (bottom rows) to its back (top rows)
+        surface = z[i] + np.linspace(-0.15, 0.15, v1 - v0)[::-1, None]
+        depth[v0:v1, u0:u1] = np.where(region, depth[v0:v1, u0:u1], surface)
+        region[:] = True
+        seen.append(int(i))
+        rows.append((uc, vc, side, side))
+        if len(seen) == SEEN:
+            break
+    return np.array(seen, dtype=int), np.array(rows).reshape(-1, 4), depth
 
 
 def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d") -> int:
