@@ -10,6 +10,7 @@ RANSAC (open3d's was not repeatable) and the bookkeeping.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,20 @@ class CameraIntrinsics:
     fy: float
     cx: float
     cy: float
+
+    @classmethod
+    def from_msg(cls, msg: Any) -> CameraIntrinsics:
+        """From a ``sensor_msgs/CameraInfo`` of either layout (``k`` in ROS 2, ``K`` in ROS 1)."""
+        k = getattr(msg, "k", None)
+        if k is None:
+            k = msg.K
+        k = [float(v) for v in k]
+        return cls(int(msg.width), int(msg.height), k[0], k[4], k[2], k[5])
+
+    @property
+    def valid(self) -> bool:
+        vals = (self.fx, self.fy, self.cx, self.cy)
+        return self.width > 0 and self.height > 0 and all(np.isfinite(vals)) and self.fx > 0 and self.fy > 0
 
     @property
     def horizontal_fov_rad(self) -> float:

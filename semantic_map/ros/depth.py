@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import BagError
+from ..perception.pointcloud import CameraIntrinsics  # one camera model for ROS input and simulation
 
 __all__ = [
     "CameraIntrinsics",
@@ -51,32 +52,6 @@ __all__ = [
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 COMPRESSED_DEPTH_HEADER = struct.Struct("<iff")
-
-
-@dataclass(frozen=True, slots=True)
-class CameraIntrinsics:
-    """``sensor_msgs/CameraInfo``'s image size and K (pixels)."""
-
-    width: int
-    height: int
-    fx: float
-    fy: float
-    cx: float
-    cy: float
-
-    @classmethod
-    def from_msg(cls, msg: Any) -> CameraIntrinsics:
-        """From a CameraInfo message of either layout (``k`` in ROS 2, ``K`` in ROS 1)."""
-        k = getattr(msg, "k", None)
-        if k is None:
-            k = msg.K
-        k = [float(v) for v in k]
-        return cls(int(msg.width), int(msg.height), k[0], k[4], k[2], k[5])
-
-    @property
-    def valid(self) -> bool:
-        vals = (self.fx, self.fy, self.cx, self.cy)
-        return self.width > 0 and self.height > 0 and all(np.isfinite(vals)) and self.fx > 0 and self.fy > 0
 
 
 def _image_array(data: Any, height: int, width: int, step: int, dtype: str, big_endian: bool) -> np.ndarray:
