@@ -8,7 +8,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ..concepts import ConstraintPositives, OccurrenceMode
+from ..concepts.likelihood import OccurrenceMode
+from ..concepts.selection import ConstraintPositives
 from ..errors import InputError
 from ..vocabulary import VOCABULARY_NAMES
 from .paths import check_outputs

@@ -22,24 +22,10 @@ from sklearn.utils import check_array
 from ..errors import InputError, ModelError, UnknownLabelError
 from ..records import Outcome
 from ..vocabulary import nearest
-from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, likelihood, smoothed_ratio
+from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, OccurrenceMode, likelihood, smoothed_ratio
 from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
 
 __all__ = ["ConceptModel", "Decision", "NotFittedModelError", "OccurrenceMode"]
-
-
-class OccurrenceMode(StrEnum):
-    """How k occurrences of one type enter the likelihood at inference (the paper leaves it open).
-
-    - ``presence``: only presence counts: P(o_i=1|c) if k ≥ 1, else P(o_i=0|c).
-    - ``repeat``: each occurrence is one more sighting of the type: P(o_i=1|c)^k, P(o_i=0|c) for k = 0;
-      so two tables say more than one.
-    - ``poisson``: k ~ Poisson(λx), the count model whose P(k ≥ 1) is f(x); P(k=0) is P(o_i=0|c).
-    """
-
-    PRESENCE = "presence"
-    REPEAT = "repeat"
-    POISSON = "poisson"
 
 
 def _check_choice(name: str, value: str, choices: type[StrEnum]) -> None:
