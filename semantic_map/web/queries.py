@@ -30,11 +30,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
+from ..tabletop_data.queries import RELATION_PHRASE
 from ..vocabulary import load_tabletop_vocabulary
 from .factor_graph import FloatArray
 from .interpret import SceneInterpretation
@@ -44,15 +46,8 @@ from .training_labels import AXES
 
 __all__ = ["RELATION_TEXT", "Match", "QueryAnswer", "QueryEngine", "WebQuery"]
 
-#: How an answer names a relation.
-RELATION_TEXT = {
-    "on": "on",
-    "below": "below",
-    "left": "on the left of",
-    "right": "on the right of",
-    "in_front_of": "in front of",
-    "behind": "behind",
-}
+#: How an answer names a relation (Table V's wording).
+RELATION_TEXT = RELATION_PHRASE
 
 
 @dataclass(frozen=True)
@@ -170,53 +165,28 @@ class QueryEngine:
 
     def answer(self, interpretation: SceneInterpretation, query: WebQuery, mrf: HybridMRF) -> QueryAnswer:
         """Answer ``query``; ``mrf`` must be the model that produced ``interpretation``."""
-        if self.conditioning == "cliques":
-            return self._answer_from_cliques(interpretation, query)
-        sg = interpretation.scene_graph
-        base = interpretation.result
-        voc = load_tabletop_vocabulary()
-        init = None if self.reset_messages else base.messages
-        map_mode = self.decision == "map"
-        n = sg.n_objects
-        scores: dict[tuple[int, int], tuple[float, bool]] = {}
-        reruns = 0
-        for i in range(n):
-            for j in range(n):
-                if i == j:
-                    continue
-                var, state = sg.relation_slot(i, j, query.relation)
-                marg = base.marginal(var)
-                p = float(marg[state])
-                active = int(np.argmax(marg)) == state
-                clamps = {var: state}
-                for pos, noun in ((i, query.first), (j, query.second)):
-                    if noun is None or p < self.prune or (map_mode and not active):
-                        continue
-                    key = tuple(sorted(clamps.items()))
-                    nouns = interpretation.conditioned.get(key)
-                    if nouns is None:
-                        res = mrf.run(sg, clamps=clamps, init=init)
-                        reruns += 1
-                        nouns = np.exp(res.log_beliefs[sg.noun_var, : len(voc.nouns)])
-                        interpretation.conditioned[key] = nouns
-                    k = voc.nouns.index(noun)
-                    p *= float(nouns[pos, k])
-                    active = active and int(np.argmax(nouns[pos])) == k
-                    clamps[int(sg.noun_var[pos])] = k
-                if p >= self.prune:
-                    scores[(i, j)] = (p, active)
-        return self._collect(sg, query, scores, reruns)
+        scores, reruns = self.score_pairs(interpretation, query, mrf)
+        return self._collect(interpretation.scene_graph, query, scores, reruns)
 
-    def _answer_from_cliques(self, interpretation: SceneInterpretation, query: WebQuery) -> QueryAnswer:
+    def score_pairs(
+        self, interpretation: SceneInterpretation, query: WebQuery, mrf: HybridMRF | None = None
+    ) -> tuple[dict[tuple[int, int], tuple[float, bool]], int]:
+        """Per ordered pair of graph positions (i, j) whose belief reaches ``prune``: (the chained belief of
+        "i RELATION j" with the named nouns, whether the commanded concepts stay decided); and the BP reruns made.
+
+        One loop for both conditionings: only where ``P(N_i | R)`` and ``P(N_j | R, N_i)`` come from differs
+        (the scene run's clique beliefs, or clamped reruns of ``mrf``)."""
         sg = interpretation.scene_graph
         base = interpretation.result
         nouns = load_tabletop_vocabulary().nouns
-        axis = next(a for a, pair in AXES.items() if query.relation in pair)
-        joint = _pair_joints(sg, base, axis)  # (pairs, 6, 3, 6): b(N_lo, R, N_hi), normalised per pair
-        n = sg.n_objects
-        pair_index = np.full((n, n), -1, dtype=np.intp)
-        pair_index[np.triu_indices(n, 1)] = np.arange(joint.shape[0])
+        if self.conditioning == "cliques":
+            cond: _Conditionals = _CliqueConditionals(interpretation, query.relation)
+        else:
+            if mrf is None:
+                raise InputError("QueryEngine(conditioning='rerun') needs the model's HybridMRF to rerun BP")
+            cond = _RerunConditionals(interpretation, mrf, None if self.reset_messages else base.messages)
         map_mode = self.decision == "map"
+        n = sg.n_objects
         scores: dict[tuple[int, int], tuple[float, bool]] = {}
         for i in range(n):
             for j in range(n):
@@ -226,27 +196,18 @@ class QueryEngine:
                 marg = base.marginal(var)
                 p = float(marg[state])
                 active = int(np.argmax(marg)) == state
-                # the pair's local table given R = state, axes (N_i, N_j) in query order
-                given = joint[pair_index[min(i, j), max(i, j)], :, state, :]
-                given = given if i < j else given.T
-                total = given.sum()
-                given = given / total if total > 0 else np.full_like(given, 1.0 / given.size)
-                first_named = False
+                first_k: int | None = None
                 for side, noun in ((0, query.first), (1, query.second)):
                     if noun is None or p < self.prune or (map_mode and not active):
                         continue
                     k = nouns.index(noun)
-                    if side == 0:
-                        cond = given.sum(axis=1)
-                    else:
-                        row = given[nouns.index(query.first)] if first_named else given.sum(axis=0)
-                        cond = row / row.sum() if row.sum() > 0 else np.full_like(row, 1.0 / row.size)
-                    p *= float(cond[k])
-                    active = active and int(np.argmax(cond)) == k
-                    first_named = first_named or side == 0
+                    dist = cond.first(i, j, var, state) if side == 0 else cond.second(i, j, var, state, first_k)
+                    p *= float(dist[k])
+                    active = active and int(np.argmax(dist)) == k
+                    first_k = k if side == 0 else first_k
                 if p >= self.prune:
                     scores[(i, j)] = (p, active)
-        return self._collect(sg, query, scores, 0)
+        return scores, cond.reruns
 
     def _collect(
         self, sg: SceneGraph, query: WebQuery, scores: Mapping[tuple[int, int], tuple[float, bool]], reruns: int
@@ -263,6 +224,77 @@ class QueryEngine:
         found = tuple(sorted({m.first if query.asked == "first" else m.second for m in matches}))
         matches.sort(key=lambda m: (-m.belief, m.first, m.second))
         return QueryAnswer(query, found, MappingProxyType(best), tuple(matches), reruns)
+
+
+class _Conditionals:
+    """Where a query's noun conditionals come from: ``first`` = P(N_i | R_ij = state), ``second`` =
+    P(N_j | R_ij = state, N_i = first_k) (first_k None: the first noun is not named)."""
+
+    reruns = 0
+
+    def first(self, i: int, j: int, var: int, state: int) -> FloatArray:
+        raise NotImplementedError
+
+    def second(self, i: int, j: int, var: int, state: int, first_k: int | None) -> FloatArray:
+        raise NotImplementedError
+
+
+class _CliqueConditionals(_Conditionals):
+    """From the scene run's noun-relation clique beliefs, b(N_i, R, N_j) of the relation's axis: no rerun."""
+
+    def __init__(self, interpretation: SceneInterpretation, relation: str) -> None:
+        sg = interpretation.scene_graph
+        axis = next(a for a, pair in AXES.items() if relation in pair)
+        self.joint = _pair_joints(sg, interpretation.result, axis)  # (pairs, 6, 3, 6), triu order
+        n = sg.n_objects
+        self.pair_index = np.full((n, n), -1, dtype=np.intp)
+        self.pair_index[np.triu_indices(n, 1)] = np.arange(self.joint.shape[0])
+
+    def _given(self, i: int, j: int, state: int) -> FloatArray:
+        """The pair's local table given R = state, axes (N_i, N_j) in query order, normalised."""
+        given = self.joint[self.pair_index[min(i, j), max(i, j)], :, state, :]
+        given = given if i < j else given.T
+        total = given.sum()
+        return given / total if total > 0 else np.full_like(given, 1.0 / given.size)
+
+    def first(self, i: int, j: int, var: int, state: int) -> FloatArray:
+        return np.asarray(self._given(i, j, state).sum(axis=1))
+
+    def second(self, i: int, j: int, var: int, state: int, first_k: int | None) -> FloatArray:
+        given = self._given(i, j, state)
+        row = given[first_k] if first_k is not None else given.sum(axis=0)
+        return row / row.sum() if row.sum() > 0 else np.full_like(row, 1.0 / row.size)
+
+
+class _RerunConditionals(_Conditionals):
+    """Clamp the relation (then the first noun) and rerun BP; runs with the same clamps are made once per
+    interpretation (its ``conditioned`` cache)."""
+
+    def __init__(self, interpretation: SceneInterpretation, mrf: HybridMRF, init: Any) -> None:
+        self.interp = interpretation
+        self.mrf = mrf
+        self.init = init
+        self.n_nouns = len(load_tabletop_vocabulary().nouns)
+
+    def _nouns(self, clamps: dict[int, int]) -> FloatArray:
+        key = tuple(sorted(clamps.items()))
+        nouns = self.interp.conditioned.get(key)
+        if nouns is None:
+            sg = self.interp.scene_graph
+            res = self.mrf.run(sg, clamps=clamps, init=self.init)
+            self.reruns += 1
+            nouns = np.exp(res.log_beliefs[sg.noun_var, : self.n_nouns])
+            self.interp.conditioned[key] = nouns
+        return np.asarray(nouns)
+
+    def first(self, i: int, j: int, var: int, state: int) -> FloatArray:
+        return self._nouns({var: state})[i]
+
+    def second(self, i: int, j: int, var: int, state: int, first_k: int | None) -> FloatArray:
+        clamps = {var: state}
+        if first_k is not None:
+            clamps[int(self.interp.scene_graph.noun_var[i])] = first_k
+        return self._nouns(clamps)[j]
 
 
 def _factor_tables(res: BPResult, factors: npt.NDArray[np.intp]) -> FloatArray:
