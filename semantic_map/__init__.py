@@ -59,6 +59,7 @@ from .vocabulary import (
 )
 
 __all__ = [
+    "Answer",
     "BagError",
     "Box3D",
     "ConceptModel",
@@ -83,6 +84,7 @@ __all__ = [
     "PlaceEstimate",
     "PlacesReport",
     "PlacesVocabulary",
+    "Question",
     "SemanticMap",
     "SemanticMapError",
     "SimulationError",
@@ -91,6 +93,7 @@ __all__ = [
     "UnknownLabelError",
     "VocabularyError",
     "__version__",
+    "answer_question",
     "evaluate_places",
     "format_tables",
     "load_home_vocabulary",
@@ -100,6 +103,24 @@ __all__ = [
     "load_places",
     "load_places_vocabulary",
     "load_tabletop_vocabulary",
+    "parse_question",
     "save_place",
     "train_model_set",
 ]
+
+#: The tabletop query grammar and its answers (semantic_map.web), loaded on first use.
+_LAZY = {
+    "Answer": "semantic_map.web.ask",
+    "answer_question": "semantic_map.web.ask",
+    "Question": "semantic_map.web.grammar",
+    "parse_question": "semantic_map.web.grammar",
+}
+
+
+def __getattr__(name: str) -> object:
+    """The tabletop query API, imported on first use so that ``import semantic_map`` stays light."""
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'semantic_map' has no attribute {name!r}")

@@ -1,4 +1,4 @@
-"""``evaluate tabletop`` (the concept-web protocol) and ``query`` (a spatial question about a tabletop scene)."""
+"""``evaluate tabletop`` (the concept-web protocol) and ``query`` (a question about a tabletop scene)."""
 
 from __future__ import annotations
 
@@ -32,11 +32,19 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
 
-    q = top.add_parser("query", help='answer a spatial query on a tabletop scene: "Cup that is on another object?"')
-    q.add_argument("text", help="the query, in a Table V form (e.g. 'Object(s) on the right of the box?')")
+    q = top.add_parser(
+        "query", help='answer a question about a tabletop scene: "Is the ball on the box?", "What is on the box?"'
+    )
+    q.add_argument(
+        "text",
+        help="the question: yes/no ('Is there a cup on the plate?', 'Are there two balls?'), what/which/show "
+        "('What is to the left of the cup?', 'Show me the tall cylinders.', 'Which objects can be knocked down?') "
+        "or a Table V form ('Object(s) on the right of the box?')",
+    )
     q.add_argument("--scene", type=Path, required=True, help="scene JSON: one scene record, or a list as scenes.json")
     q.add_argument("--scene-id", help="the scene to use when --scene holds several")
     q.add_argument("--data", type=Path, help="training dataset folder (default: datasets/tabletop of the source tree)")
+    q.add_argument("--json", type=Path, help="write the parse and the answer to this file")
     q.add_argument("--png", type=Path, help="write a figure of the scene's web (objects, concepts, relations)")
     q.add_argument("--no-web", action="store_true", help="answer from the prototypes alone")
     q.set_defaults(func=_query)
@@ -116,24 +124,33 @@ def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
     raise InputError(f"no scene {scene_id!r} in {path}")
 
 
+def _describe(question: Any) -> str:
+    def side(d: Any) -> str:
+        words = [*d.adjectives, *d.verbs, d.noun or "any"]
+        return " ".join(words)
+
+    out = f"{question.kind.value}: {side(question.subject)}"
+    if question.relation is not None:
+        out += f" {question.relation.value} {side(question.reference)}, asked {question.asked.value}"
+    return out + (f", count {question.count}" if question.count is not None else "")
+
+
 def _query(args: argparse.Namespace) -> int:
-    from ..web import QueryEngine, evidence_from_json, parse_query
+    from ..atomic import atomic_write_text
+    from ..web import answer_question, evidence_from_json, parse_question
     from ..web.scene_json import scene_positions
 
-    query = parse_query(args.text)  # fail fast on a bad sentence, before training
-    check_outputs([("--scene", args.scene), ("--data", args.data)], [("--png", args.png)])
+    question = parse_question(args.text)  # fail fast on a bad sentence, before training
+    check_outputs([("--scene", args.scene), ("--data", args.data)], [("--png", args.png), ("--json", args.json)])
     scene = _read_scene(args.scene, args.scene_id)
     evidence = evidence_from_json(scene, str(args.scene))
     positions = scene_positions(scene, str(args.scene))
     model = _model(_dataset(args.data))
     use_web = not args.no_web
     interp = model.interpret(evidence, use_web=use_web)
-    answer = QueryEngine().answer(interp, query, model.mrf_for(use_web))
+    answer = answer_question(interp, question, model)
     nouns = interp.nouns
-    print(
-        f"query: {args.text}  ->  {query.form}: first={query.first or 'any'} relation={query.relation} "
-        f"second={query.second or 'any'} asked={query.asked}"
-    )
+    print(f"query: {args.text}  ->  {_describe(question)}")
     print(
         "scene:",
         ", ".join(
@@ -142,6 +159,22 @@ def _query(args: argparse.Namespace) -> int:
         ),
     )
     print("answer:", answer.describe(nouns))
+    if args.json is not None:
+        doc = {
+            "format": "semantic_map.tabletop_answer/1",
+            "query": question.to_json_dict(),
+            "answer": answer.to_json_dict(),
+            "scene": {
+                "id": scene.get("id"),
+                "objects": [
+                    {"id": o.id, "noun": o.noun, "belief": o.noun_beliefs[o.noun], "adjectives": list(o.adjectives)}
+                    for o in interp.objects
+                ],
+            },
+            "web": use_web,
+        }
+        atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
+        print(f"wrote {args.json}")
     if args.png is not None:
         from ..viz.web_figure import draw_scene_web
 

@@ -5,12 +5,13 @@ Pure numpy/scipy (networkx only for :meth:`ConceptWeb.to_networkx`).
 
 ```python
 from semantic_map.tabletop_data import load_tabletop_dataset
-from semantic_map.web import TabletopWebModel, QueryEngine, parse_query
+from semantic_map.web import TabletopWebModel, QueryEngine, answer_question, parse_query, parse_question
 
 ds = load_tabletop_dataset()
 model = TabletopWebModel.from_dataset(ds)                # trains on the 45 training objects + formations
 interp = model.interpret(ds.scenes[0])                   # nouns, adjectives, relations with beliefs
-answer = QueryEngine().answer(interp, parse_query("Cup that is on another object?"), model.mrf)
+answer = QueryEngine().answer(interp, parse_query("Cup that is on another object?"), model.mrf)  # Table V
+reply = answer_question(interp, parse_question("Is the soft ball behind the plate?"), model)  # any form
 ```
 
 Reconstruction choices (the paper leaves them open; each is a named parameter, defaults chosen on the
@@ -51,14 +52,16 @@ committed dataset and development seeds < 1000):
   matches when the commanded concepts stay the decided ones (``QueryEngine(decision="map")``).
 """
 
+from .ask import Answer, RelationMatch, answer_question, object_concept_beliefs
 from .calibration import ConceptDetector, LogisticCalibrator
 from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
+from .grammar import AnswerKind, Asked, Description, Question, QuestionRelation, parse_question
 from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation
-from .language import parse_query, query_text
+from .language import parse_query, query_text, table_v_pattern
 from .lbp import BPResult, LoopyBP, Method
 from .prototypes import FeatureScaler, Normalisation, Prototype, PrototypeSet
 from .queries import Match, QueryAnswer, QueryEngine, WebQuery
@@ -70,12 +73,16 @@ __all__ = [
     "AXES",
     "LOG_ZERO",
     "PAPER",
+    "Answer",
+    "AnswerKind",
+    "Asked",
     "AzimuthFeatures",
     "BPResult",
     "CompiledGraph",
     "ConceptDetector",
     "ConceptDetectors",
     "ConceptWeb",
+    "Description",
     "FactorGraph",
     "FeatureScaler",
     "FormationLabels",
@@ -91,8 +98,11 @@ __all__ = [
     "PrototypeSet",
     "QueryAnswer",
     "QueryEngine",
+    "Question",
+    "QuestionRelation",
     "Rates",
     "RelationClique",
+    "RelationMatch",
     "RelationReading",
     "SceneEvidence",
     "SceneGraph",
@@ -104,13 +114,17 @@ __all__ = [
     "TrainingObject",
     "Variable",
     "WebQuery",
+    "answer_question",
     "axis_states",
     "azimuth_spectrum",
     "evaluate_tabletop",
     "evidence_from_json",
     "heading_invariant",
+    "object_concept_beliefs",
     "parse_query",
+    "parse_question",
     "query_text",
     "read_interpretation",
     "reverse_spatial",
+    "table_v_pattern",
 ]

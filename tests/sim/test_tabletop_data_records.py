@@ -143,8 +143,10 @@ def test_query_text_round_trips_every_form() -> None:
 
 
 def test_parse_rejects_unknown_wording_and_nouns() -> None:
-    with pytest.raises(InputError, match="cannot parse"):
+    with pytest.raises(InputError, match="'Where is the cup\\?' is no Table V pattern"):
         parse_query_text("Where is the cup?")
+    with pytest.raises(InputError, match="names no noun"):
+        parse_query_text("Objects on another object?")
     with pytest.raises(InputError, match="not a noun"):
         parse_query_text("Spoon that is on the box?")
 

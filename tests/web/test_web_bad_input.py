@@ -100,6 +100,6 @@ def test_a_long_query_is_echoed_cut_short() -> None:
     with pytest.raises(InputError) as err:
         parse_query(text)
     message = str(err.value)
-    assert len(message) < 400 and "…" in message and "10024 characters" in message
+    assert len(message) < 600 and "…" in message and "10024 characters" in message and "\n" not in message
     err_line = _one_line(_query(text, "--scene", "nowhere.json"))
-    assert len(err_line) < 400
+    assert len(err_line) < 600

@@ -72,11 +72,14 @@ def test_agrees_with_the_dataset_wording(q: WebQuery) -> None:
 @pytest.mark.parametrize(
     ("text", "match"),
     [
-        ("", "empty query"),
-        ("Cup that is near the box?", "no spatial relation"),
+        ("", "empty query; supported: "),
+        ("Cup that is near the box?", "'near' is not a noun, adjective, relation .*expected a relation"),
         ("Dog that is on the box?", "'dog' is not a noun"),
-        ("Is on what?", "needs a named object"),
-        ("Cup on the box and ball", "'and' is not a noun"),
+        ("Is on what?", "'on' cannot stand here; expected an object after 'is'"),
+        ("Cup on the box and ball", "'and' is not a noun.*expected the end of the question"),
+        ("Is the ball on the box?", "no Table V pattern"),
+        ("What is next to the box?", "no Table V pattern"),
+        ("Which soft ball is on the box?", "no Table V pattern"),
     ],
 )
 def test_errors_say_what_is_wrong(text: str, match: str) -> None:
