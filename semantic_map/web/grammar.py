@@ -332,6 +332,9 @@ class _Reader:
         while True:
             start = self.pos
             relative = self.take(*_RELATIVE) is not None
+            if not allow_relation and not relative:  # a bare "can be ..." after the reference is the subject's
+                self.pos = start
+                return Description(noun, tuple(adjectives), tuple(verbs)), clause
             be = self.take(*_BE) is not None
             if self.take("can be"):
                 verbs.append(self.verb())

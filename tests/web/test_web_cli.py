@@ -90,3 +90,55 @@ def test_evaluate_fresh_scenes_names_the_regime(tmp_path: Path) -> None:
     assert doc["scenes"] == 1 and doc["source"]["regime"] == "realistic"
     bad = run("evaluate", "tabletop", "--seed", "150", "--regime", "messy")
     assert bad.returncode == 2 and "realistic" in bad.stderr and "clean" in bad.stderr
+
+
+def test_a_sentence_outside_the_grammar_gets_one_line_and_exit_2(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text("{}")
+    r = run("query", "Is the ball purple?", "--scene", str(scene))
+    assert r.returncode == 2 and r.stdout == ""
+    lines = r.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: cannot read 'Is the ball purple?': 'purple' is not")
+    assert "supported: 'Is the ball on the box?'" in lines[0] and "Which objects can be knocked down?" in lines[0]
+
+
+@pytest.mark.parametrize(
+    ("content", "match"),
+    [("{not json", "not valid JSON"), ('{"objects": [], "pairs": []}', "at least two objects"), ("[]", "non-empty")],
+)
+def test_a_bad_scene_file_gets_one_line_and_exit_2(tmp_path: Path, content: str, match: str) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text(content)
+    r = run("query", "Is the ball on the box?", "--scene", str(scene), "--data", str(DATA))
+    lines = r.stderr.splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and lines[0].startswith("error: ") and match in lines[0]
+
+
+@needs_data
+def test_query_json_holds_the_parse_and_the_answer_the_api_gives(tmp_path: Path) -> None:
+    from semantic_map import answer_question, parse_question
+    from semantic_map.tabletop_data import load_tabletop_dataset
+    from semantic_map.web import TabletopWebModel, evidence_from_json
+
+    scenes = json.loads((DATA / "scenes.json").read_text())
+    one = tmp_path / "one.json"
+    one.write_text(json.dumps(scenes[0]))
+    model = TabletopWebModel.from_dataset(load_tabletop_dataset(DATA))
+    interp = model.interpret(evidence_from_json(scenes[0]))
+    for text, kind in (
+        ("Is the ball on the box?", "yes_no"),
+        ("Which objects next to the box can be knocked down?", "objects"),
+    ):
+        out = tmp_path / "answer.json"
+        r = run("query", text, "--scene", str(one), "--json", str(out))
+        assert r.returncode == 0, r.stderr
+        doc = json.loads(out.read_text())
+        expected = answer_question(interp, parse_question(text), model)
+        assert doc["query"] == parse_question(text).to_json_dict()
+        assert doc["answer"]["kind"] == kind
+        assert doc["answer"] == json.loads(json.dumps(expected.to_json_dict()))
+        if kind == "yes_no":
+            assert isinstance(doc["answer"]["value"], bool) and 0.0 <= doc["answer"]["belief"] <= 1.0
+            assert f"answer: {'yes' if doc['answer']['value'] else 'no'} (belief" in r.stdout
+        else:
+            assert set(doc["answer"]["value"]) <= {o["id"] for o in scenes[0]["objects"]}

@@ -1,0 +1,161 @@
+"""The query grammar (semantic_map.web.grammar): every supported form parses to its structure; bad sentences
+are refused on one line naming the word, what was expected and the supported forms."""
+
+from __future__ import annotations
+
+import pytest
+
+from semantic_map.errors import InputError
+from semantic_map.web.grammar import (
+    RELATION_WORDS,
+    SUPPORTED,
+    VERB_WORDS,
+    AnswerKind,
+    Asked,
+    Description,
+    Question,
+    QuestionRelation,
+    parse_question,
+)
+
+YES, OBJ = AnswerKind.YES_NO, AnswerKind.OBJECTS
+R = QuestionRelation
+D = Description
+ANY = D()
+
+
+def q(kind: AnswerKind, subject: D, rel: R | None = None, ref: D | None = None, asked: Asked = Asked.SUBJECT,
+      count: int | None = None) -> Question:  # fmt: skip
+    return Question(kind, subject, rel, ref, asked, count)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # yes / no
+        ("Is the ball on the box?", q(YES, D("ball"), R.ON, D("box"))),
+        ("Is there a cup on the plate?", q(YES, D("cup"), R.ON, D("plate"))),
+        ("Are there two balls?", q(YES, D("ball"), count=2)),
+        ("are there 3 tall cylinders", q(YES, D("cylinder", ("tall",)), count=3)),
+        ("Is there a ball in the cup?", q(YES, D("ball"), R.ON, D("cup"))),
+        ("Is there anything under the plate?", q(YES, ANY, R.BELOW, D("plate"))),
+        ("Are there two cups next to the box?", q(YES, D("cup"), R.NEXT_TO, D("box"), count=2)),
+        ("Is the ball soft?", q(YES, D("ball", ("soft",)))),
+        ("Can the cup be knocked down?", q(YES, D("cup", verbs=("knock_down",)))),
+        # what / which / show
+        ("What is on the box?", q(OBJ, ANY, R.ON, D("box"))),
+        ("What's on the box?", q(OBJ, ANY, R.ON, D("box"))),
+        ("What is to the left of the cup?", q(OBJ, ANY, R.LEFT, D("cup"))),
+        ("What is next to the plate?", q(OBJ, ANY, R.NEXT_TO, D("plate"))),
+        ("Which cup is to the right of the box", q(OBJ, D("cup"), R.RIGHT, D("box"))),
+        ("Which objects can be knocked down?", q(OBJ, D(verbs=("knock_down",)))),
+        ("Which balls can be pushed left?", q(OBJ, D("ball", verbs=("push_left",)))),
+        ("Which ball is soft?", q(OBJ, D("ball", ("soft",)))),
+        ("What is the cup on?", q(OBJ, D("cup"), R.ON, ANY, Asked.REFERENCE)),
+        ("Show me the tall cylinders.", q(OBJ, D("cylinder", ("tall",)))),
+        ("Find the soft balls above the box", q(OBJ, D("ball", ("soft",)), R.ON, D("box"))),
+        # adjectives and verbs as filters, on either side
+        ("the soft ball behind the plate", q(OBJ, D("ball", ("soft",)), R.BEHIND, D("plate"))),
+        (
+            "the ball that can be thrown beside the thin plate",
+            q(OBJ, D("ball", verbs=("throw",)), R.NEXT_TO, D("plate", ("thin",))),
+        ),
+        ("Which objects next to the box can be knocked down?", q(OBJ, D(verbs=("knock_down",)), R.NEXT_TO, D("box"))),
+        (
+            "the ball next to the plate that can be pushed left",
+            q(OBJ, D("ball"), R.NEXT_TO, D("plate", verbs=("push_left",))),
+        ),
+        ("Cups that are tall in front of the box", q(OBJ, D("cup", ("tall",)), R.IN_FRONT_OF, D("box"))),
+        # the Table V forms and their variants
+        ("Object(s) on the right of the box?", q(OBJ, ANY, R.RIGHT, D("box"))),
+        ("Box is on the right of what?", q(OBJ, D("box"), R.RIGHT, ANY, Asked.REFERENCE)),
+        ("Box is below of what?", q(OBJ, D("box"), R.BELOW, ANY, Asked.REFERENCE)),
+        ("Ball is on the left of which object?", q(OBJ, D("ball"), R.LEFT, ANY, Asked.REFERENCE)),
+        ("Cup that is on another object?", q(OBJ, D("cup"), R.ON, ANY)),
+        ("Ball that is behind the box?", q(OBJ, D("ball"), R.BEHIND, D("box"))),
+        ("Objects under cups?", q(OBJ, ANY, R.BELOW, D("cup"))),
+        ("The tool that is left of the cylinder", q(OBJ, D("tool"), R.LEFT, D("cylinder"))),
+        ("What is on top of the plate?", q(OBJ, ANY, R.ON, D("plate"))),
+    ],
+)
+def test_every_form_parses(text: str, expected: Question) -> None:
+    got = parse_question(text)
+    assert got == expected
+    assert got.text == text
+
+
+@pytest.mark.parametrize(
+    ("phrase", "relation"),
+    [
+        ("on", R.ON), ("on top of", R.ON), ("in", R.ON), ("inside", R.ON), ("above", R.ON), ("under", R.BELOW),
+        ("below", R.BELOW), ("beneath", R.BELOW), ("left of", R.LEFT), ("to the left of", R.LEFT),
+        ("on the right of", R.RIGHT), ("right of", R.RIGHT), ("in front of", R.IN_FRONT_OF), ("behind", R.BEHIND),
+        ("next to", R.NEXT_TO), ("beside", R.NEXT_TO),
+    ],
+)  # fmt: skip
+def test_each_relation_phrase(phrase: str, relation: R) -> None:
+    assert RELATION_WORDS[phrase] is relation
+    assert parse_question(f"Is the cup {phrase} the box?").relation is relation
+
+
+def test_next_to_is_lateral_or_depth_adjacency() -> None:
+    assert R.NEXT_TO.directed == ("left", "right", "in_front_of", "behind")
+    assert R.ON.directed == ("on",) and R.BELOW.directed == ("below",)
+
+
+def test_every_verb_phrase_names_a_vocabulary_verb() -> None:
+    from semantic_map.vocabulary import load_tabletop_vocabulary
+
+    verbs = load_tabletop_vocabulary().verbs
+    assert set(VERB_WORDS.values()) == set(verbs)  # each verb can be asked for
+    for phrase, verb in VERB_WORDS.items():
+        assert parse_question(f"Which objects can be {phrase}?").subject.verbs == (verb,)
+
+
+def test_json_form_of_a_parse() -> None:
+    doc = parse_question("Are there two soft balls behind the box?").to_json_dict()
+    assert doc == {
+        "text": "Are there two soft balls behind the box?",
+        "kind": "yes_no",
+        "subject": {"noun": "ball", "adjectives": ["soft"], "verbs": []},
+        "relation": "behind",
+        "reference": {"noun": "box", "adjectives": [], "verbs": []},
+        "asked": "first",
+        "count": 2,
+    }
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("Is the ball purple?", "'purple' is not a noun, adjective, relation or question word.*expected a relation"),
+        ("", "empty query"),
+        ("Dog that is on the box?", "'dog' is not a noun"),
+        ("Where did the ball go?", "'where' is not a noun.*expected a question word"),
+        ("Which objects can be pushed?", "the sentence ends; expected a direction after it"),
+        ("Which objects can be eaten?", "expected a verb after 'can be'"),
+        ("Is the ball on?", "the sentence ends; expected an object after the relation"),
+        ("Cup that is near the box?", "'near' is not a noun.*expected a relation, 'can be'"),
+        ("What is?", "the sentence ends; expected an object or a relation after 'is'"),
+        ("Is on what?", "'on' cannot stand here; expected an object after 'is'"),
+        ("Is the ball on the box behind the plate?", "'behind' cannot stand here; expected one relation per"),
+    ],
+)
+def test_bad_sentences_are_refused_on_one_line(text: str, match: str) -> None:
+    with pytest.raises(InputError, match=match) as err:
+        parse_question(text)
+    message = str(err.value)
+    assert "\n" not in message and message.endswith(SUPPORTED)
+
+
+def test_structures_check_their_fields() -> None:
+    with pytest.raises(InputError, match="unknown noun 'dog'"):
+        Description("dog")
+    with pytest.raises(InputError, match="unknown adjective 'purple'"):
+        Description("ball", ("purple",))
+    with pytest.raises(InputError, match="unknown verb 'eat'"):
+        Description("ball", verbs=("eat",))
+    with pytest.raises(InputError, match="both or neither"):
+        Question(OBJ, ANY, R.ON, None)
+    with pytest.raises(InputError, match="only a yes/no question counts"):
+        Question(OBJ, ANY, count=2)
