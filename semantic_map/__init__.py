@@ -112,7 +112,7 @@ __all__ = [
 _LAZY = {
     "Answer": "semantic_map.web.ask",
     "answer_question": "semantic_map.web.ask",
-    "Question": "semantic_map.web.grammar",
+    "Question": "semantic_map.web.question",
     "parse_question": "semantic_map.web.grammar",
 }
 

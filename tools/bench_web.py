@@ -13,7 +13,7 @@ per unordered pair 3 ternary axis variables, the noun-adjective factors and both
 of issue 15 (<= 6 ms for 6 objects, <= 140 ms for 30: within 2x of PGMax 0.6.1 jitted, 2.7 / 69 ms measured
 on that graph). ``--reference`` also times the engine before the state-major rewrite (the tests' oracle,
 ``tests/web/lbp_reference.py``) in the same run, alternating, and prints old / new. Last, a 20-object
-scene's interpretation plus ten queries (target <= 1 s).
+scene's interpretation plus ten queries, as patterns and as sentences of the grammar (target <= 1 s).
 
     .venv/bin/python tools/bench_web.py [--repeats 7] [--sizes 3,6,10,20,30] [--seed 0] [--reference]
 """
@@ -44,9 +44,25 @@ from semantic_map.web import (
     TrainingObject,
     read_interpretation,
 )
+from semantic_map.web.ask import answer_question
 from semantic_map.web.factor_graph import CompiledGraph, FactorGraph
+from semantic_map.web.grammar import parse_question
 from semantic_map.web.lbp import LoopyBP
 from semantic_map.web.queries import QueryEngine, WebQuery
+
+#: the sentences of the interpretation-plus-queries benchmark: every kind of question of the grammar
+QUESTIONS = (
+    "Is the ball on the box?",
+    "Is there a cup on the plate?",
+    "Are there two balls?",
+    "What is on the box?",
+    "What is to the left of the cup?",
+    "Show me the tall cylinders.",
+    "the soft ball behind the plate",
+    "Which objects can be knocked down?",
+    "What is next to the box?",
+    "Box is on the right of what?",
+)
 
 #: issue 15: objects -> (target ms, PGMax 0.6.1 jitted ms) for 50 sweeps on the benchmark graph
 LBP_TARGETS = {6: (6.0, 2.7), 30: (140.0, 69.0)}
@@ -184,6 +200,20 @@ def bench_queries(repeats: int, ds: Any, model: TabletopWebModel | None, rng: np
     print(
         f"\n20 objects, interpretation + 10 queries: {1e3 * med:.1f} ms (median of {repeats}) vs 1000 ms "
         f"(ratio {med:.2f}; {'met' if med <= 1.0 else 'MISSED'})"
+    )
+    # the same with ten sentences of the grammar, parsed and answered (yes/no, counts, next to, filters)
+    totals = []
+    for _ in range(repeats):
+        ev = real_evidence(ds, 20, rng)
+        t0 = time.perf_counter()
+        interp = model.interpret(ev)
+        for text in QUESTIONS:
+            answer_question(interp, parse_question(text), model)
+        totals.append(time.perf_counter() - t0)
+    med = statistics.median(totals)
+    print(
+        f"20 objects, interpretation + 10 sentences parsed and answered: {1e3 * med:.1f} ms (median of {repeats}) "
+        f"vs 1000 ms (ratio {med:.2f}; {'met' if med <= 1.0 else 'MISSED'})"
     )
 
 

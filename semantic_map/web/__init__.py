@@ -58,13 +58,14 @@ from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, reverse_spatial
 from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
-from .grammar import AnswerKind, Asked, Description, Question, QuestionRelation, parse_question
+from .grammar import parse_question
 from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation
 from .language import parse_query, query_text, table_v_pattern
 from .lbp import BPResult, LoopyBP, Method
 from .prototypes import FeatureScaler, Normalisation, Prototype, PrototypeSet
 from .queries import Match, QueryAnswer, QueryEngine, WebQuery
+from .question import AnswerKind, Asked, Description, Question, QuestionRelation
 from .scene_json import evidence_from_json
 from .scene_model import HybridMRF, RelationClique, SceneGraph
 from .training_labels import AXES, FormationLabels, TrainingFormation, TrainingObject, axis_states

@@ -28,9 +28,9 @@ from ..errors import InputError
 from ..tabletop_data.queries import RELATION_PHRASE
 from ..vocabulary import load_tabletop_vocabulary
 from .concept_web import ConceptWeb
-from .grammar import AnswerKind, Asked, Description, Question
 from .interpret import SceneInterpretation
 from .queries import QueryEngine, WebQuery
+from .question import AnswerKind, Asked, Description, Question
 
 __all__ = ["Answer", "RelationMatch", "answer_question", "object_concept_beliefs"]
 

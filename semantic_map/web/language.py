@@ -14,8 +14,9 @@ from ..errors import InputError
 from ..tabletop_data.queries import RELATION_PHRASE
 from ..tabletop_data.queries import query_text as dataset_query_text
 from ..tabletop_data.records import QueryForm
-from .grammar import AnswerKind, Question, QuestionRelation, parse_question
+from .grammar import parse_question
 from .queries import WebQuery
+from .question import AnswerKind, Question, QuestionRelation
 
 __all__ = ["parse_query", "query_text", "table_v_pattern"]
 

@@ -153,6 +153,7 @@ class QueryEngine:
     ) -> None:
         if decision not in ("map", "probability"):
             raise InputError(f"decision must be 'map' or 'probability', got {decision!r}")
+        conditioning = "cliques" if conditioning == "clique" else conditioning  # the singular, as the design spells it
         if conditioning not in ("cliques", "rerun"):
             raise InputError(f"conditioning must be 'cliques' or 'rerun', got {conditioning!r}")
         self.conditioning = conditioning

@@ -240,8 +240,10 @@ def test_json_answer_format(scene: tuple[Model, SceneInterpretation]) -> None:
 def test_no_bp_rerun_per_pair(scene: tuple[Model, SceneInterpretation]) -> None:
     """The default engine reads the scene run's clique beliefs: asking leaves the rerun cache empty."""
     model, interp = scene
+    engine = QueryEngine(conditioning="clique")  # the design's spelling of the default
+    assert engine.conditioning == "cliques"
     for text in QUESTIONS:
-        answer_question(interp, parse_question(text), model)
+        answer_question(interp, parse_question(text), model, engine)
     assert interp.conditioned == {}
 
 
