@@ -159,3 +159,22 @@ def test_structures_check_their_fields() -> None:
         Question(OBJ, ANY, R.ON, None)
     with pytest.raises(InputError, match="only a yes/no question counts"):
         Question(OBJ, ANY, count=2)
+
+
+def test_the_top_level_api_is_the_grammar_loaded_on_first_use() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, semantic_map\n"
+        "assert 'semantic_map.web' not in sys.modules, 'import semantic_map loaded the web'\n"
+        "from semantic_map import Answer, Question, answer_question, parse_question\n"
+        "import semantic_map.web as w\n"
+        "assert (Answer, Question, answer_question, parse_question) == "
+        "(w.Answer, w.Question, w.answer_question, w.parse_question)\n"
+        "assert parse_question('Are there two balls?').count == 2\n"
+        "try:\n    semantic_map.no_such_name\nexcept AttributeError as e:\n    print(e)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
+    assert r.returncode == 0, r.stderr
+    assert "has no attribute 'no_such_name'" in r.stdout
