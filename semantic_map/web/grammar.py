@@ -18,12 +18,13 @@ The grammar (case-insensitive; ``?``, ``.``, ``!`` and ``,`` are ignored; "what'
     HEAD     := a noun (singular or plural) | object(s) | thing(s) | anything | something | another object
 
 ``BE`` is "is"/"are", ``WH`` "what"/"which", ``COUNT`` a number ("two", "3"). A question holds at most one
-relation. Relations (:data:`RELATION_WORDS`) map onto the web's directed relations: "on", "on top of",
-"in", "inside", "into", "above", "over" -> ``on`` (the web has no containment: an object in a cup rests on
-it, on the vertical axis); "under", "below", "beneath", "underneath" -> ``below``; "(to|on) the left of",
-"left of" -> ``left``; the same for ``right``; "in front of" -> ``in_front_of``; "behind", "in back of" ->
-``behind``; "next to", "beside" -> ``next_to``: lateral-or-depth adjacency, "a next to b" holds when a is
-left of, right of, in front of or behind b. Verbs follow "can be" (:data:`VERB_WORDS`: "pushed left",
+relation; a "can be VERB" after the reference without "that"/"which" is the subject's ("Which objects next to
+the box can be knocked down?"). Relations (:data:`RELATION_WORDS`) map onto the web's directed relations:
+"on", "on top of", "in", "inside", "into", "above", "over" -> ``on`` (the web has no containment: an object in
+a cup rests on it, on the vertical axis); "under", "below", "beneath", "underneath" -> ``below``; "(to|on) the
+left of", "left of" -> ``left``; the same for ``right``; "in front of" -> ``in_front_of``; "behind", "in back
+of" -> ``behind``; "next to", "beside" -> ``next_to``: lateral-or-depth adjacency, "a next to b" holds when a
+is left of, right of, in front of or behind b. Verbs follow "can be" (:data:`VERB_WORDS`: "pushed left",
 "moved forward", "grasped", "picked up", "knocked down", "thrown", "dropped", "shaken", ...).
 
 Why hand-written and not a parser library: the language is closed and small (6 nouns, 10 adjectives, 13

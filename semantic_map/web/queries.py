@@ -6,7 +6,8 @@ belief that the directed clique "a RELATION b" is active with a's noun = first a
 chain ``P(R = a REL b) P(N_a = first | R) P(N_b = second | R, N_a)`` — language clamping: the commanded
 relation is conditioned on, then the first noun (only when it is named). Unnamed nouns contribute 1.
 
-Two ways to condition (``QueryEngine(conditioning=...)``):
+Two ways to condition (``QueryEngine(conditioning=...)``), one pair loop (:meth:`QueryEngine.score_pairs`)
+that differs only in where the conditionals come from:
 
 - ``"cliques"`` (default): from the scene's one converged BP run. The conditionals are read from the
   clique beliefs of the noun-relation factors — the pair cliques' ``b(N_i, R)`` and ``b(R, N_j)``
