@@ -104,8 +104,9 @@ def object_concept_beliefs(
 
     Adjectives: the interpretation's adjective beliefs (the antonym takes the rest). Verbs ("can be knocked
     down"): the web's noun -> verb knowledge, ``sum_n P(N = n) P(verb | n)`` with ``P(verb | n)`` the share of
-    the training objects of noun n the verb was applied to; a verb variable of the interpretation, where
-    the object has one with a belief per verb, is read instead.
+    the training objects of noun n the verb was applied to. (The interpretation's ``verb_beliefs``, present when
+    a behaviour was applied, say which behaviour it was, not what the object affords; they are not read here.
+    Per-object verb beliefs of the web, once it has them, replace the noun -> verb reading in this function.)
     """
     voc = load_tabletop_vocabulary()
     if web is not None and hasattr(web, "noun_verb_counts_"):
@@ -119,9 +120,7 @@ def object_concept_beliefs(
         for pair, active, b in zip(voc.adjective_pairs, reading.adjectives, reading.adjective_beliefs, strict=True):
             other = pair[1] if active == pair[0] else pair[0]
             beliefs[active], beliefs[other] = float(b), 1.0 - float(b)
-        if reading.verb_beliefs is not None:
-            beliefs |= {v: float(p) for v, p in reading.verb_beliefs.items()}
-        elif verb_given_noun is not None:
+        if verb_given_noun is not None:
             p_noun = np.array([reading.noun_beliefs[n] for n in voc.nouns])
             beliefs |= {v: float(p) for v, p in zip(voc.verbs, p_noun @ verb_given_noun, strict=True)}
         out.append(MappingProxyType(beliefs))
@@ -169,6 +168,7 @@ def answer_question(
     matches: list[RelationMatch] = []
     subject, ref = question.subject, question.reference
     if question.relation is None or ref is None:
+        chosen: list[int] = []
         for i, reading in enumerate(interpretation.objects):
             p, ok = _filters(subject, concepts[i])
             if subject.noun is not None:
@@ -176,9 +176,8 @@ def answer_question(
                 ok = ok and reading.noun == subject.noun
             best[ids[i]] = p
             if ok if map_mode else p >= engine.threshold:
-                matches.append(RelationMatch(ids[i], "", ids[i], p))
-        found = tuple(sorted(m.first for m in matches))
-        matches = []
+                chosen.append(ids[i])
+        found = tuple(sorted(chosen))
     else:
         first_side = question.asked is Asked.SUBJECT
         for rel in question.relation.directed:
