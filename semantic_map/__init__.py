@@ -63,6 +63,9 @@ if TYPE_CHECKING:  # the one list of public names; at run time they are imported
         load_places_vocabulary,
         load_tabletop_vocabulary,
     )
+    from .web.ask import Answer, answer_question
+    from .web.grammar import parse_question
+    from .web.question import Question
 
 
 __getattr__, __dir__ = attach(__name__, __file__)
@@ -116,20 +119,3 @@ __all__ = [
     "save_place",
     "train_model_set",
 ]
-
-#: The tabletop query grammar and its answers (semantic_map.web), loaded on first use.
-_LAZY = {
-    "Answer": "semantic_map.web.ask",
-    "answer_question": "semantic_map.web.ask",
-    "Question": "semantic_map.web.question",
-    "parse_question": "semantic_map.web.grammar",
-}
-
-
-def __getattr__(name: str) -> object:
-    """The tabletop query API, imported on first use so that ``import semantic_map`` stays light."""
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'semantic_map' has no attribute {name!r}")
