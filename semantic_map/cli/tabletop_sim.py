@@ -26,6 +26,13 @@ def _non_negative(text: str) -> int:
     return v
 
 
+def _at_least_two(text: str) -> int:
+    v = _non_negative(text)
+    if v < 2:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2 (one train and one test object per noun), got {v}")
+    return v
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=_non_negative, default=0, help="dataset seed (default 0: the committed dataset)")
     p.add_argument("--out", required=True, help="output directory (created; files are replaced atomically)")
@@ -34,6 +41,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=_non_negative,
         default=min(2, os.cpu_count() or 1),
         help="worker processes (results do not depend on it; default: min(2, CPUs))",
+    )
+    p.add_argument(
+        "--objects-per-noun",
+        type=_at_least_two,
+        default=10,
+        help="object instances per noun (sizes, materials, fills varied within each; default 10: the paper's 60)",
     )
     p.add_argument("--formations-per-relation", type=_non_negative, default=100, help="kept formations per relation")
     p.add_argument(
@@ -45,7 +58,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--objects",
         type=lambda t: tuple(_non_negative(x) for x in t.split(",") if x),
         default=None,
-        help="comma-separated object ids to measure (default: all 60); for quick runs",
+        help="comma-separated object ids to measure (default: all of the catalogue); for quick runs",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
@@ -55,6 +68,7 @@ def run_simulate_tabletop(args: argparse.Namespace) -> int:
 
     spec = DatasetSpec(
         seed=args.seed,
+        objects_per_noun=args.objects_per_noun,
         object_ids=args.objects,
         formations_per_relation=args.formations_per_relation,
         canonical=not args.no_canonical,
@@ -87,7 +101,8 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     p = groups["simulate"].add_parser(
         "tabletop",
         help="generate the tabletop dataset (objects, formations, scenes, queries) in MuJoCo",
-        description="Simulate the 60 tabletop objects, behaviours, formations and test scenes; write the dataset.",
+        description="Simulate the tabletop objects (6 nouns x --objects-per-noun), behaviours, formations and "
+        "test scenes; write the dataset.",
     )
     add_arguments(p)
     p.set_defaults(func=run_simulate_tabletop, extras=(Extra.SIM, Extra.PERCEPTION))

@@ -2,8 +2,8 @@
 
 ``interpretation_to_networkx(interp)`` is a ``networkx.MultiDiGraph``: one node ``object/<id>`` per scene object
 (``kind="object"``, ``noun`` and ``noun_belief`` — the MAP noun and its belief —, ``noun_beliefs`` {noun: p},
-``adjectives`` (the active adjective of each pair) with ``adjective_beliefs``, ``verb`` and ``verb_beliefs``
-when a behaviour was applied), and one edge (keyed by its axis) per decided spatial relation ``a -> b``
+``adjectives`` (the active adjective of each pair) with ``adjective_beliefs``, ``verbs`` (the active ones) and
+``verb_beliefs`` {verb: P(active)}), and one edge (keyed by its axis) per decided spatial relation ``a -> b``
 read "a RELATION b" (``kind="relation"``, ``relation``, ``axis``, ``belief``, ``beliefs`` over the axis'
 three states as read "a STATE b"). Pairs whose axis decides "neither" have no edge. Write it with the
 GraphML or node-link writers of :mod:`.writers` (``graphml_ready`` / ``node_link_text``).
@@ -31,9 +31,9 @@ def interpretation_to_networkx(interp: Any) -> nx.MultiDiGraph:
             "noun_beliefs": dict(o.noun_beliefs), "adjectives": tuple(o.adjectives),
             "adjective_beliefs": tuple(float(b) for b in o.adjective_beliefs),
         }  # fmt: skip
-        if o.verb is not None:
-            attrs["verb"] = o.verb
-            attrs["verb_beliefs"] = dict(o.verb_beliefs or {})
+        if o.verb_beliefs:
+            attrs["verbs"] = tuple(o.verbs)
+            attrs["verb_beliefs"] = dict(o.verb_beliefs)
         g.add_node(f"object/{o.id}", **attrs)
     for r in interp.relations:
         if r.value == "neither":

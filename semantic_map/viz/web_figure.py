@@ -96,8 +96,8 @@ def draw_scene_web(
         )
         ax.text(px, py, str(o.id), ha="center", va="center", fontsize=9, weight="bold", zorder=4)
         concepts = f"{o.noun} {o.noun_beliefs[o.noun]:.2f}\n" + " ".join(o.adjectives)
-        if o.verb:
-            concepts += f"\n{o.verb}"
+        if o.applied:
+            concepts += "\n" + " ".join(v for v in o.verbs if v in o.applied)
         ax.text(px, py - 0.035, concepts, ha="center", va="top", fontsize=7, zorder=4)
     xs = [p[0] for p in pos.values()]
     ys = [p[1] for p in pos.values()]

@@ -1,9 +1,11 @@
 """The long-term concept web: concept nodes and co-occurrence cliques learned from training data.
 
-Nodes are the vocabulary's concepts (nouns, adjectives, verbs, spatial relations). An edge joins two
-concepts that co-occurred in a training instance (an object for noun/adjective/verb, a formation for a
-relation and its nouns); relation edges are directed — (first noun -> relation) and (relation -> second
-noun), the two clique nodes of a directed relation in the hybrid MRF.
+Nodes are the vocabulary's concepts (nouns, adjectives, verbs, spatial relations). A clique joins two
+concepts whose co-occurrence in the training instances (an object for noun/adjective/verb — a verb is active
+for an object where its behaviour had its effect, :mod:`semantic_map.web.verb_effects` — a formation for a
+relation and its nouns) departs from chance beyond the significance test; relation cliques are
+directed — (first noun -> relation) and (relation -> second noun), the two clique nodes of a directed
+relation in the hybrid MRF.
 
 Clique potentials are smoothed, PMI-style log-potentials (reconstruction; the paper leaves them open):
 
@@ -55,7 +57,8 @@ class CliqueTables:
     """The clique log-potential tables of a fitted web (see the :class:`ConceptWeb` methods)."""
 
     noun_adjective: tuple[FloatArray, ...]  # per adjective pair, (6, 2)
-    noun_verb: FloatArray  # (6, 13)
+    noun_verb: tuple[FloatArray, ...]  # per verb, (6, 2) over (noun, verb active / not)
+    adjective_verb: tuple[tuple[FloatArray, ...], ...]  # per verb, per adjective pair, (2, 2)
     relation_pair: Mapping[str, tuple[FloatArray, FloatArray]]  # axis -> (N_i, R) (6, 3), (R, N_j) (3, 6)
     relation_triple: Mapping[str, FloatArray]  # axis -> (6, 3, 6)
     relation_presence: FloatArray  # (3, 3, 3) over (vertical, lateral, depth)
@@ -125,6 +128,7 @@ class ConceptWeb:
         na = np.zeros((len(nouns), len(adj)))
         aa = np.zeros((len(adj), len(adj)))
         nv = np.zeros((len(nouns), len(verbs)))
+        av = np.zeros((len(adj), len(verbs)))
         n_count = np.zeros(len(nouns))
         for k, o in enumerate(objects):
             n = self._lookup(nouns, o.noun, "noun", k)
@@ -134,6 +138,7 @@ class ConceptWeb:
             aa[np.ix_(a_idx, a_idx)] += 1
             for v in o.verbs:
                 nv[n, self._lookup(verbs, v, "verb", k)] += 1
+                av[a_idx, verbs[v]] += 1
         observations: list[tuple[int, int, dict[str, int | None]]] = []
         for k, f in enumerate(formations):
             a, b = self._lookup(nouns, f.first, "noun", k), self._lookup(nouns, f.second, "noun", k)
@@ -177,7 +182,8 @@ class ConceptWeb:
         self.noun_counts_: FloatArray = n_count
         self.noun_adjective_counts_: FloatArray = na
         self.adjective_adjective_counts_: FloatArray = aa
-        self.noun_verb_counts_: FloatArray = nv
+        self.noun_verb_counts_: FloatArray = nv  # [noun, verb]: objects of the noun the verb is active for
+        self.adjective_verb_counts_: FloatArray = av  # [adjective, verb]
         self.relation_triple_counts_: FloatArray = triple  # [first noun, relation, second noun]
         self.axis_triple_counts_: dict[str, FloatArray] = axis_triple  # [first noun, state, second noun]
         self.vertical_joint_counts_: dict[str, FloatArray] = vertical_joint  # horizontal axis -> [v state, h state]
@@ -201,11 +207,32 @@ class ConceptWeb:
         joint = self.noun_adjective_counts_[:, cols]
         return self._potential(joint, np.outer(self.noun_counts_, joint.sum(axis=0)) / max(self.n_objects_, 1))
 
-    def noun_verb_table(self) -> FloatArray:
-        """(6, 13) log-potentials between the noun and the verb applied to the object."""
+    def noun_verb_table(self, verb: int) -> FloatArray:
+        """(6, 2) log-potentials between the noun and verb ``verb`` (state 0: active, 1: not active).
+
+        Every training object had every behaviour applied; a verb is active for it where the behaviour had its
+        effect (:mod:`semantic_map.web.verb_effects`). The significance test keeps or drops a noun's row as a
+        whole (see :meth:`_potential`), so that a verb no behaviour was applied to, under its prior, leaves the
+        noun's belief where it was."""
         self._check()
-        joint = self.noun_verb_counts_
-        return self._potential(joint, np.outer(joint.sum(axis=1), joint.sum(axis=0)) / max(float(joint.sum()), 1.0))
+        active = self.noun_verb_counts_[:, verb]
+        joint = np.stack([active, self.noun_counts_ - active], axis=1)
+        expected = np.outer(self.noun_counts_, joint.sum(axis=0)) / max(self.n_objects_, 1)
+        return self._potential(joint, expected, rows=True)
+
+    def adjective_verb_table(self, pair: int, verb: int) -> FloatArray:
+        """(2, 2) log-potentials between adjective pair ``pair`` (state 0: its first adjective) and verb
+        ``verb`` (state 0: active); rows kept or dropped as a whole, as for :meth:`noun_verb_table`."""
+        self._check()
+        a_count = np.diag(self.adjective_adjective_counts_)[[2 * pair, 2 * pair + 1]]
+        active = self.adjective_verb_counts_[[2 * pair, 2 * pair + 1], verb]
+        joint = np.stack([active, a_count - active], axis=1)
+        return self._potential(joint, np.outer(a_count, joint.sum(axis=0)) / max(self.n_objects_, 1), rows=True)
+
+    def verb_prior(self) -> FloatArray:
+        """The share of the training objects each verb is active for, (13,)."""
+        self._check()
+        return np.asarray(self.noun_verb_counts_.sum(axis=0) / max(self.n_objects_, 1))
 
     def relation_tables(self, axis: str) -> tuple[FloatArray, FloatArray]:
         """The two clique nodes of an axis variable R_ij: (N_i, R) of shape (6, 3) and (R, N_j) of shape (3, 6).
@@ -229,14 +256,19 @@ class ConceptWeb:
             s[2, :] = 0.0
         return f, s
 
-    def _potential(self, joint: FloatArray, expected: FloatArray) -> FloatArray:
+    def _potential(self, joint: FloatArray, expected: FloatArray, rows: bool = False) -> FloatArray:
         """Smoothed log rate ratio; 0 (no clique) where the count is within ``significance_z`` Poisson
-        standard deviations of chance."""
+        standard deviations of chance. ``rows``: a row (one value of the first variable) is kept whole where
+        any of its entries passes the test, else dropped whole — the two states of a binary variable are one
+        clique."""
         alpha = self.smoothing
         table = np.log((joint + alpha) / (expected + alpha))
         if self.significance_z > 0:
             z = (joint - expected) / np.sqrt(np.maximum(expected, 1e-12))
-            table = np.where(np.abs(z) >= self.significance_z, table, 0.0)
+            keep = np.abs(z) >= self.significance_z
+            if rows:
+                keep = np.broadcast_to(keep.any(axis=1, keepdims=True), keep.shape)
+            table = np.where(keep, table, 0.0)
         return np.asarray(table)
 
     def _noun_share(self) -> FloatArray:
@@ -281,15 +313,23 @@ class ConceptWeb:
         formation stands on another *and* beside it, so the web learns that the two exclude each other."""
         self._check()
         table = np.zeros((3, 3, 3))
-        for k, axis in enumerate(("lateral", "depth")):
+        for k, pot in enumerate(self._exclusion_potentials().values()):
+            table += pot[:, :, None] if k == 0 else pot[:, None, :]
+        return table
+
+    def _exclusion_potentials(self) -> dict[str, FloatArray]:
+        """Per horizontal axis the (3, 3) log-potentials over (vertical state, that axis' state) of
+        :meth:`relation_exclusion_table`."""
+        out = {}
+        for axis in ("lateral", "depth"):
             joint = self.vertical_joint_counts_[axis]
             total = max(float(joint.sum()), 1.0)
             expected = np.outer(joint.sum(axis=1), joint.sum(axis=0)) / total
             pot = self._potential(joint, expected)
             pot[2, :] = 0.0
             pot[:, 2] = 0.0
-            table += pot[:, :, None] if k == 0 else pot[:, None, :]
-        return table
+            out[axis] = pot
+        return out
 
     def clique_tables(self) -> CliqueTables:
         """Every table the per-scene hybrid MRF uses, computed once per fit."""
@@ -297,7 +337,11 @@ class ConceptWeb:
         if self._clique_tables is None:
             self._clique_tables = CliqueTables(
                 noun_adjective=tuple(self.noun_adjective_table(k) for k in range(len(self.vocabulary.adjective_pairs))),
-                noun_verb=self.noun_verb_table(),
+                noun_verb=tuple(self.noun_verb_table(v) for v in range(len(self.verbs_))),
+                adjective_verb=tuple(
+                    tuple(self.adjective_verb_table(k, v) for k in range(len(self.vocabulary.adjective_pairs)))
+                    for v in range(len(self.verbs_))
+                ),
                 relation_pair={axis: self.relation_tables(axis) for axis in AXES},
                 relation_triple={axis: self.relation_triple_table(axis) for axis in AXES},
                 relation_presence=self.relation_presence_table(),
@@ -306,51 +350,79 @@ class ConceptWeb:
         return self._clique_tables
 
     # -- the web as a graph -----------------------------------------------------------------------------
-    def edges(self) -> list[dict[str, Any]]:
-        """Every co-occurrence edge: ``{"source", "target", "kind", "directed", "count", "pmi"}``.
-
-        Only pairs that co-occurred (count > 0) are edges.
-        """
+    def edges(self, relation_exclusion: bool = True) -> list[dict[str, Any]]:
+        """The cliques of the web inference uses, after the significance test: ``{"source", "target", "kind",
+        "directed", "count", "pmi"}`` per non-zero entry of the clique tables (:meth:`clique_tables`) between
+        two concepts. ``pmi`` is the log-potential of both concepts active (for a verb, ``pmi_inactive`` that
+        of the verb not active); ``count`` the training co-occurrences (0 for a learned exclusion: a relation
+        never seen with a noun although chance expects it, as anything on a ball). Kinds: ``noun-adjective``,
+        ``noun-verb``, ``adjective-verb`` (undirected), ``first-noun`` (noun -> relation) and ``second-noun``
+        (relation -> noun) of the directed relation cliques, and ``relation-relation`` (undirected, the
+        learned exclusion of stacked and beside; with ``relation_exclusion``, as :class:`HybridMRF`'s
+        default). A table whose entries all failed the test is no clique and gives no edge."""
         self._check()
+        voc = self.vocabulary
+        tables = self.clique_tables()
         out: list[dict[str, Any]] = []
-        alpha = self.smoothing
         na = self.noun_adjective_counts_
-        na_pmi = _pmi(na, self.noun_counts_, na.sum(axis=0), self.n_objects_, alpha)
-        for i, n in enumerate(self.nouns_):
-            for j, a in enumerate(self.adjectives_):
-                if na[i, j] > 0:
-                    out.append(_edge(n, a, "noun-adjective", False, na[i, j], na_pmi[i, j]))
-        aa = self.adjective_adjective_counts_
-        a_count = np.diag(aa)
-        aa_pmi = _pmi(aa, a_count, a_count, self.n_objects_, alpha)
-        for i in range(len(self.adjectives_)):
-            for j in range(i + 1, len(self.adjectives_)):
-                if aa[i, j] > 0:
-                    a, b = self.adjectives_[i], self.adjectives_[j]
-                    out.append(_edge(a, b, "adjective-adjective", False, aa[i, j], aa_pmi[i, j]))
-        nv, nv_pmi = self.noun_verb_counts_, self.noun_verb_table()
-        for i, n in enumerate(self.nouns_):
-            for j, v in enumerate(self.verbs_):
-                if nv[i, j] > 0:
-                    out.append(_edge(n, v, "noun-verb", False, nv[i, j], nv_pmi[i, j]))
-        t = self.relation_triple_counts_
-        total = float(t.sum())
-        first, second = t.sum(axis=2), t.sum(axis=0)  # [noun, rel], [rel, noun]
-        f_pmi = _pmi(first, first.sum(axis=1), first.sum(axis=0), total, alpha)
-        s_pmi = _pmi(second, second.sum(axis=1), second.sum(axis=0), total, alpha)
-        for r, rel in enumerate(self.relations_):
+        for k, pair in enumerate(voc.adjective_pairs):
+            t = tables.noun_adjective[k]
             for i, n in enumerate(self.nouns_):
-                if first[i, r] > 0:
-                    out.append(_edge(n, rel, "first-noun", True, first[i, r], f_pmi[i, r]))
-                if second[r, i] > 0:
-                    out.append(_edge(rel, n, "second-noun", True, second[r, i], s_pmi[r, i]))
+                for st, a in enumerate(pair):
+                    if t[i, st] != 0.0:
+                        out.append(_edge(n, a, "noun-adjective", False, na[i, self.adjectives_.index(a)], t[i, st]))
+        nv, av = self.noun_verb_counts_, self.adjective_verb_counts_
+        for v, verb in enumerate(self.verbs_):
+            t = tables.noun_verb[v]
+            for i, n in enumerate(self.nouns_):
+                if t[i].any():
+                    out.append(_edge(n, verb, "noun-verb", False, nv[i, v], t[i, 0], t[i, 1]))
+            for k, pair in enumerate(voc.adjective_pairs):
+                t = tables.adjective_verb[v][k]
+                for st, a in enumerate(pair):
+                    if t[st].any():
+                        count = av[self.adjectives_.index(a), v]
+                        out.append(_edge(a, verb, "adjective-verb", False, count, t[st, 0], t[st, 1]))
+        for axis, (first, second) in tables.relation_pair.items():
+            counts = self.axis_triple_counts_[axis]
+            for st, rel in enumerate(AXES[axis]):
+                for i, n in enumerate(self.nouns_):
+                    if first[i, st] != 0.0:
+                        out.append(_edge(n, rel, "first-noun", True, counts[i, st, :].sum(), first[i, st]))
+                    if second[st, i] != 0.0:
+                        out.append(_edge(rel, n, "second-noun", True, counts[:, st, i].sum(), second[st, i]))
+        if relation_exclusion:
+            for axis, pot in self._exclusion_potentials().items():
+                joint = self.vertical_joint_counts_[axis]
+                for sv, rv in enumerate(AXES["vertical"]):
+                    for sh, rh in enumerate(AXES[axis]):
+                        if pot[sv, sh] != 0.0:
+                            out.append(_edge(rv, rh, "relation-relation", False, joint[sv, sh], pot[sv, sh]))
         return out
 
-    def to_networkx(self) -> Any:
-        """The web as a ``networkx.DiGraph``: nodes carry ``kind`` and ``count``; an undirected co-occurrence
-        is stored as two arcs with ``directed=False``; relation cliques are single arcs (first noun ->
-        relation, relation -> second noun) with ``directed=True``. Edge attributes: ``kind``, ``count``,
-        ``pmi`` and ``energy`` (= -pmi)."""
+    def clique_counts(self, relation_exclusion: bool = True) -> dict[str, int]:
+        """How many cliques of each kind the web inference uses holds (:meth:`edges`): ``{"noun_adjective",
+        "noun_verb", "adjective_verb", "noun_relation", "relation_relation"}`` (noun_relation counts both
+        directed clique nodes, first noun -> relation and relation -> second noun)."""
+        kinds = {
+            "noun-adjective": "noun_adjective",
+            "noun-verb": "noun_verb",
+            "adjective-verb": "adjective_verb",
+            "first-noun": "noun_relation",
+            "second-noun": "noun_relation",
+            "relation-relation": "relation_relation",
+        }
+        out = dict.fromkeys(dict.fromkeys(kinds.values()), 0)
+        for e in self.edges(relation_exclusion):
+            out[kinds[e["kind"]]] += 1
+        return out
+
+    def to_networkx(self, relation_exclusion: bool = True) -> Any:
+        """The web inference uses as a ``networkx.DiGraph`` (the cliques of :meth:`edges`, after the
+        significance test): nodes carry ``kind`` and ``count``; an undirected clique is stored as two arcs
+        with ``directed=False``; relation cliques are single arcs (first noun -> relation, relation -> second
+        noun) with ``directed=True``. Edge attributes: ``kind``, ``count``, ``pmi``, ``energy`` (= -pmi) and,
+        for verb cliques, ``pmi_inactive``."""
         import networkx as nx
 
         self._check()
@@ -363,8 +435,9 @@ class ConceptWeb:
             g.add_node(v, kind="verb", count=float(self.noun_verb_counts_[:, j].sum()))
         for r, rel in enumerate(self.relations_):
             g.add_node(rel, kind="relation", count=float(self.relation_triple_counts_[:, r, :].sum()))
-        for e in self.edges():
-            attrs = {k: e[k] for k in ("kind", "directed", "count", "pmi")}
+        for e in self.edges(relation_exclusion):
+            keys = ("kind", "directed", "count", "pmi", "pmi_inactive")
+            attrs = {k: e[k] for k in keys if k in e}
             attrs["energy"] = -e["pmi"]
             g.add_edge(e["source"], e["target"], **attrs)
             if not e["directed"]:
@@ -372,5 +445,10 @@ class ConceptWeb:
         return g
 
 
-def _edge(a: str, b: str, kind: str, directed: bool, count: float, pmi: float) -> dict[str, Any]:
-    return {"source": a, "target": b, "kind": kind, "directed": directed, "count": float(count), "pmi": float(pmi)}
+def _edge(
+    a: str, b: str, kind: str, directed: bool, count: float, pmi: float, pmi_inactive: float | None = None
+) -> dict[str, Any]:
+    out = {"source": a, "target": b, "kind": kind, "directed": directed, "count": float(count), "pmi": float(pmi)}
+    if pmi_inactive is not None:
+        out["pmi_inactive"] = float(pmi_inactive)
+    return out

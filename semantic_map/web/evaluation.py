@@ -69,11 +69,14 @@ class TabletopReport:
     queries: int
     not_converged: int = 0
     per_scene: tuple[dict[str, Any], ...] = field(default_factory=tuple)
+    #: the cliques of the web inference used, by kind (:meth:`ConceptWeb.clique_counts`)
+    cliques: dict[str, int] = field(default_factory=dict)
 
     def to_json_dict(self) -> dict[str, Any]:
         """``{"noun_rate", "relation_rate", "query_accuracy", "prototypes_only": {...}, "scenes",
-        "relations", "queries", ...}``; ``relations`` counts unordered pairs (as the paper's 37),
-        ``relation_decisions`` the pair x axis decisions the relation rate is over."""
+        "relations", "queries", ..., "web": {"cliques": {"noun_adjective": n, "noun_verb": n,
+        "adjective_verb": n, "noun_relation": n, "relation_relation": n}}}``; ``relations`` counts unordered
+        pairs (as the paper's 37), ``relation_decisions`` the pair x axis decisions the relation rate is over."""
         return {
             **self.web.as_dict(),
             "prototypes_only": self.prototypes_only.as_dict(),
@@ -85,6 +88,7 @@ class TabletopReport:
             "paper": dict(PAPER),
             "counts": {"web": _counts(self.web), "prototypes_only": _counts(self.prototypes_only)},
             "not_converged": self.not_converged,
+            "web": {"cliques": dict(self.cliques)},
             "wrong_queries": {
                 "web": list(self.web.wrong_queries),
                 "prototypes_only": list(self.prototypes_only.wrong_queries),
@@ -101,6 +105,8 @@ class TabletopReport:
         for name, key, what in rows:
             w, p = self.web.as_dict()[key], self.prototypes_only.as_dict()[key]
             out.append(f"{name:16}{100 * w:8.1f}%{100 * p:11.1f}%{100 * PAPER[key]:8.1f}%   ({what})")
+        if self.cliques:
+            out.append("web cliques: " + ", ".join(f"{k.replace('_', '-')} {v}" for k, v in self.cliques.items()))
         if self.not_converged:
             out.append(f"loopy BP did not converge on {self.not_converged} scene runs (iteration cap)")
         return "\n".join(out)
@@ -201,4 +207,5 @@ def evaluate_tabletop(
         queries=tally[True].queries,
         not_converged=not_converged,
         per_scene=tuple(per_scene),
+        cliques=model.web.clique_counts(relation_exclusion=model.mrf.relation_exclusion),
     )

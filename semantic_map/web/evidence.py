@@ -17,7 +17,7 @@ restricted to the consistent configurations:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,8 +31,9 @@ from .calibration import ConceptDetector
 from .factor_graph import FloatArray
 from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading_invariant
 from .training_labels import AXES, FormationLabels, designed_axes
+from .verb_effects import VerbEffectRule
 
-__all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "reverse_spatial"]
+__all__ = ["ConceptDetectors", "SceneEvidence", "SceneUnaries", "effects_array", "reverse_spatial"]
 
 
 def reverse_spatial(features: npt.ArrayLike, vocabulary: TabletopVocabulary | None = None) -> FloatArray:
@@ -105,7 +106,8 @@ class SceneEvidence:
     """The raw features of one scene.
 
     ``entity[i]`` is object i's 91-vector; ``pair_features[i, j]`` the 135-vector with i first (diagonal
-    unused); ``effects[i]`` the 66-vector of a behaviour applied to object i, or NaNs when none was.
+    unused); ``effects[i, v]`` the 66-vector of verb v's behaviour applied to object i (vocabulary verb
+    order), NaNs where it was not applied; ``effects=None``: no behaviour was applied to any object.
     """
 
     object_ids: tuple[int, ...]
@@ -122,16 +124,25 @@ class SceneEvidence:
                 f"scene evidence for {n} objects needs entity ({n}, d) and pair_features ({n}, {n}, d); got "
                 f"{self.entity.shape} and {self.pair_features.shape}"
             )
-        if self.effects is not None and self.effects.shape[0] != n:
-            raise InputError(f"effects must have one row per object ({n}), got {self.effects.shape}")
+        if self.effects is not None:
+            voc = load_tabletop_vocabulary()
+            want = (n, len(voc.verbs), voc.effect_length)
+            if self.effects.shape != want:
+                raise InputError(
+                    f"effects must have the shape (objects, verbs, effect length) = {want}, got {self.effects.shape}; "
+                    "NaN rows mark the behaviours not applied"
+                )
 
     @property
     def n_objects(self) -> int:
         return len(self.object_ids)
 
     @classmethod
-    def from_scene(cls, scene: Any, effects: dict[int, npt.ArrayLike] | None = None) -> SceneEvidence:
-        """From a :class:`semantic_map.tabletop_data.Scene` (objects with ``entity``; pairs with both orders)."""
+    def from_scene(
+        cls, scene: Any, effects: Mapping[int, Mapping[str, npt.ArrayLike]] | None = None
+    ) -> SceneEvidence:
+        """From a :class:`semantic_map.tabletop_data.Scene` (objects with ``entity``; pairs with both orders);
+        ``effects``: object id -> {verb: the effect vector of that behaviour applied to it}."""
         ids = tuple(int(o.id) for o in scene.objects)
         pos = {oid: k for k, oid in enumerate(ids)}
         entity = np.stack([np.asarray(o.entity, dtype=np.float64) for o in scene.objects])
@@ -142,12 +153,33 @@ class SceneEvidence:
             i, j = pos[p.first], pos[p.second]
             pf[i, j] = p.features
             pf[j, i] = p.features_reversed
-        eff = None
-        if effects:
-            eff = np.full((n, load_tabletop_vocabulary().effect_length), np.nan)
-            for oid, vec in effects.items():
-                eff[pos[oid]] = vec
-        return cls(ids, entity, pf, eff)
+        return cls(ids, entity, pf, effects_array(ids, effects))
+
+
+def effects_array(
+    object_ids: Sequence[int], effects: Mapping[int, Mapping[str, npt.ArrayLike]] | None
+) -> FloatArray | None:
+    """``{object id: {verb: effect vector}}`` as the (n, 13, 66) array of :class:`SceneEvidence` (None when
+    no behaviour was applied)."""
+    if not effects:
+        return None
+    voc = load_tabletop_vocabulary()
+    pos = {oid: k for k, oid in enumerate(object_ids)}
+    eff = np.full((len(object_ids), len(voc.verbs), voc.effect_length), np.nan)
+    for oid, applied in effects.items():
+        if oid not in pos:
+            raise InputError(f"effects name object {oid}, which is not in the scene ({list(object_ids)})")
+        for verb, vec in applied.items():
+            if verb not in voc.verbs:
+                raise InputError(f"effects of object {oid}: unknown verb {verb!r}; expected one of {voc.verbs}")
+            row = np.asarray(vec, dtype=np.float64)
+            if row.shape != (voc.effect_length,) or not np.isfinite(row).all():
+                raise InputError(
+                    f"effect of {verb!r} on object {oid} must be {voc.effect_length} finite numbers, "
+                    f"got shape {row.shape}"
+                )
+            eff[pos[oid], voc.verbs.index(verb)] = row
+    return eff
 
 
 @dataclass(frozen=True)
@@ -158,7 +190,10 @@ class SceneUnaries:
     noun: FloatArray  # (n, 6)
     adjective: FloatArray  # (n, K, 2)
     relation: dict[str, FloatArray]  # axis -> (n, n, 3); [i, j] read "i STATE j", used for i < j
-    verb: FloatArray | None = None  # (n, 13), rows of NaN where no behaviour was applied
+    #: (n, 13, 2) over (active, not active): log P(active | effect) where the behaviour was applied, the log
+    #: prior (the share of training applications that had the verb's effect) elsewhere; None: no verb variables
+    verb: FloatArray | None = None
+    verb_applied: npt.NDArray[np.bool_] | None = None  # (n, 13): which behaviours were applied
     detail: dict[str, FloatArray] = field(default_factory=dict)  # per-concept log P(member), for reports
 
 
@@ -220,6 +255,10 @@ class ConceptDetectors:
     balance_blocks : weigh the feature blocks equally in a distance (entity: visual / audio / haptic /
         proprioceptive; spatial: the used blocks) instead of by their number of relevant dimensions
         (default False; see :class:`~semantic_map.web.prototypes.PrototypeSet` ``blocks``).
+    verb_rule : which effects count as each verb's (:class:`~semantic_map.web.verb_effects.VerbEffectRule`): the
+        verb labels of the training applications. A verb's prototype is made from the applications of its
+        behaviour that had its effect; its calibration learns from every training effect, a member where the rule
+        reads the verb's effect in it.
     vocabulary : the tabletop vocabulary (default: shipped).
     """
 
@@ -238,9 +277,11 @@ class ConceptDetectors:
         formation_labels: FormationLabels | str = FormationLabels.AXES,
         prototype_labels: FormationLabels | str = FormationLabels.DESIGNED,
         stacked_negatives: bool = False,
+        verb_rule: VerbEffectRule | None = None,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
         self.stacked_negatives = bool(stacked_negatives)
+        self.verb_rule = verb_rule if verb_rule is not None else VerbEffectRule()
         self.formation_labels = FormationLabels(formation_labels)
         self.prototype_labels = FormationLabels(prototype_labels)
         if noun_unary not in ("odds", "proba"):
@@ -342,9 +383,23 @@ class ConceptDetectors:
         adj = np.array([[a in o.adjective_labels for a in adjectives] for o in objects])
         self.nouns_ = self._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
         self.adjectives_ = self._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
+        # verbs: every effect of the training set; a verb's prototype from the applications of its own
+        # behaviour that had its effect, the calibration from every effect the rule reads as the verb's
         effects = np.stack([np.asarray(o.effects[v], dtype=np.float64) for o in objects for v in voc.verbs])
-        verb_member = np.tile(np.eye(len(voc.verbs), dtype=bool), (len(objects), 1))
-        self.verbs_ = self._detector("verbs", [np.arange(effects.shape[1])]).fit(effects, verb_member, voc.verbs)
+        applied = np.tile(np.eye(len(voc.verbs), dtype=bool), (len(objects), 1))
+        has_effect = self.verb_rule.membership(effects, voc)
+        proto = applied & has_effect
+        # a verb whose behaviour never had its effect, or whose effect every training effect (or none) shows,
+        # has no prototype or no calibration: its unary stays the prior, whatever the effect
+        ok: npt.NDArray[np.bool_] = np.asarray(proto.any(axis=0) & has_effect.any(axis=0) & ~has_effect.all(axis=0))
+        self.verb_detected_: tuple[str, ...] = tuple(v for v, k in zip(voc.verbs, ok, strict=True) if k)
+        if ok.any():
+            self.verbs_ = self._detector("verbs", [np.arange(effects.shape[1])]).fit(
+                effects, proto[:, ok], self.verb_detected_, None, has_effect[:, ok]
+            )
+        # the prior P(active) of each verb: the share of its applications that had its effect
+        share = (applied & has_effect).sum(axis=0) / np.maximum(applied.sum(axis=0), 1)
+        self.verb_prior_: FloatArray = np.clip(share, 1e-3, 1 - 1e-3)
         spatial = np.stack([np.asarray(f.features, dtype=np.float64) for f in formations])
         proto_member, rel_member, known = self._relation_labels(formations)
         if self.augment_inverse:
@@ -384,18 +439,25 @@ class ConceptDetectors:
             s1 = w * (p1 + q0) + w * (p0t + q1t)  # i r1 j  <=>  j r0 i
             s2 = w * (q0 + q1) + w * (q0t + q1t)
             relation[axis] = np.stack([s0, s1, s2], axis=2)
-        verb = None
+        # verbs: the prior where no behaviour was applied, the verb detector's P(active | effect) where one was
+        prior = self.verb_prior_
+        verb = np.broadcast_to(np.stack([np.log(prior), np.log1p(-prior)], axis=1), (n, len(voc.verbs), 2)).copy()
+        applied: npt.NDArray[np.bool_] = np.zeros((n, len(voc.verbs)), dtype=bool)
         if evidence.effects is not None:
-            verb = np.full((n, len(voc.verbs)), np.nan)
-            have = ~np.isnan(evidence.effects).any(axis=1)
-            if have.any():
-                vp, vq = self.verbs_.log_proba(evidence.effects[have])
-                verb[have] = vp + (vq.sum(axis=1, keepdims=True) - vq)
+            applied = np.asarray(~np.isnan(evidence.effects).any(axis=2))  # (n, 13): behaviour applied
+            detected = np.array([v in self.verb_detected_ for v in voc.verbs])
+            rows, cols = np.nonzero(applied & detected)
+            if len(rows):
+                col = np.cumsum(detected) - 1  # a verb's column among the detected ones
+                vp, vq = self.verbs_.log_proba(evidence.effects[rows, cols])
+                verb[rows, cols, 0] = vp[np.arange(len(rows)), col[cols]]
+                verb[rows, cols, 1] = vq[np.arange(len(rows)), col[cols]]
         return SceneUnaries(
             object_ids=evidence.object_ids,
             noun=noun,
             adjective=adjective,
             relation=relation,
             verb=verb,
+            verb_applied=applied,
             detail={"noun_log_p": lp, "adjective_log_p": ap.reshape(n, -1), "relation_log_p": rp},
         )

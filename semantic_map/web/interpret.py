@@ -22,6 +22,7 @@ from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries
 from .lbp import BPResult
 from .scene_model import HybridMRF, SceneGraph
 from .training_labels import AXES, TrainingFormation, TrainingObject, axis_states
+from .verb_effects import active_verbs
 
 __all__ = ["ObjectReading", "RelationReading", "SceneInterpretation", "TabletopWebModel"]
 
@@ -35,12 +36,18 @@ class ObjectReading:
     noun_beliefs: Mapping[str, float]
     adjectives: tuple[str, ...]  # the active adjective of each pair, vocabulary order
     adjective_beliefs: tuple[float, ...]  # belief of each active adjective
-    verb: str | None = None
-    verb_beliefs: Mapping[str, float] | None = None
+    #: the verbs active for the object (belief > 0.5), vocabulary order: what its applied behaviours did, and
+    #: for the others what the web expects of an object of its noun and adjectives ("can be knocked down")
+    verbs: tuple[str, ...] = ()
+    #: belief that each verb is active for the object, all 13 verbs
+    verb_beliefs: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    #: belief of every adjective (both of each antonym pair: they sum to 1)
+    adjective_probabilities: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    applied: tuple[str, ...] = ()  # the behaviours applied to the object (their effects were evidence)
 
     @property
     def active(self) -> tuple[str, ...]:
-        return (self.noun, *self.adjectives, *((self.verb,) if self.verb else ()))
+        return (self.noun, *self.adjectives, *self.verbs)
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,26 @@ class SceneInterpretation:
     @property
     def nouns(self) -> dict[int, str]:
         return {o.id: o.noun for o in self.objects}
+
+    @property
+    def verb_beliefs(self) -> dict[int, dict[str, float]]:
+        """``verb_beliefs[object_id][verb]``: the belief that the verb is active for the object (13 verbs)."""
+        return {o.id: dict(o.verb_beliefs) for o in self.objects}
+
+    @property
+    def adjective_beliefs(self) -> dict[int, dict[str, float]]:
+        """``adjective_beliefs[object_id][adjective]``: the belief of each of the ten adjectives."""
+        return {o.id: dict(o.adjective_probabilities) for o in self.objects}
+
+    @property
+    def noun_beliefs(self) -> dict[int, dict[str, float]]:
+        """``noun_beliefs[object_id][noun]``: the belief of each noun."""
+        return {o.id: dict(o.noun_beliefs) for o in self.objects}
+
+    @property
+    def active_verbs(self) -> dict[int, tuple[str, ...]]:
+        """``active_verbs[object_id]``: the verbs whose belief is above 0.5."""
+        return {o.id: o.verbs for o in self.objects}
 
     def reading(self, a: int, b: int, axis: str) -> RelationReading:
         i, j = self.scene_graph.position(a), self.scene_graph.position(b)
@@ -149,9 +176,9 @@ class TabletopWebModel:
         if len(forms) < len(formations):
             raise InputError(f"{len(formations) - len(forms)} formations use objects outside the training split")
         self.detectors.fit(train, forms)
-        verbs = load_tabletop_vocabulary().verbs
+        rule = self.detectors.verb_rule
         self.web.fit(
-            [TrainingObject(o.noun, tuple(o.adjective_labels), verbs) for o in train],
+            [TrainingObject(o.noun, tuple(o.adjective_labels), active_verbs(o.effects, rule)) for o in train],
             [
                 TrainingFormation(
                     by_id[f.first].noun,
@@ -197,16 +224,17 @@ def read_interpretation(sg: SceneGraph, res: BPResult) -> SceneInterpretation:
     for i, oid in enumerate(sg.object_ids):
         nb = beliefs[sg.noun_var[i], : len(voc.nouns)]
         adj, adj_b = [], []
+        adj_p: dict[str, float] = {}
         for k, pair in enumerate(voc.adjective_pairs):
             ab = beliefs[sg.adjective_var[i, k], :2]
             s = int(np.argmax(ab))
             adj.append(pair[s])
             adj_b.append(float(ab[s]))
-        verb, verb_b = None, None
-        if sg.verb_var[i] >= 0:
-            vb = beliefs[sg.verb_var[i], : len(voc.verbs)]
-            verb = voc.verbs[int(np.argmax(vb))]
-            verb_b = MappingProxyType({v: float(p) for v, p in zip(voc.verbs, vb, strict=True)})
+            adj_p.update({pair[0]: float(ab[0]), pair[1]: float(ab[1])})
+        verb_b: dict[str, float] = {}
+        if sg.verb_var.size and sg.verb_var[i, 0] >= 0:
+            verb_b = {v: float(beliefs[sg.verb_var[i, k], 0]) for k, v in enumerate(voc.verbs)}
+        applied = () if sg.verb_applied is None else tuple(v for k, v in enumerate(voc.verbs) if sg.verb_applied[i, k])
         objects.append(
             ObjectReading(
                 id=oid,
@@ -214,8 +242,10 @@ def read_interpretation(sg: SceneGraph, res: BPResult) -> SceneInterpretation:
                 noun_beliefs=MappingProxyType({n: float(p) for n, p in zip(voc.nouns, nb, strict=True)}),
                 adjectives=tuple(adj),
                 adjective_beliefs=tuple(adj_b),
-                verb=verb,
-                verb_beliefs=verb_b,
+                verbs=tuple(v for v in voc.verbs if verb_b.get(v, 0.0) > 0.5),
+                verb_beliefs=MappingProxyType(verb_b),
+                adjective_probabilities=MappingProxyType(adj_p),
+                applied=applied,
             )
         )
     relations = []

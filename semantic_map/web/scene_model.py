@@ -4,13 +4,16 @@ Variables (the concrete formulation of docs/design.md, "The scene model"):
 
 - ``N_i``: the noun of object i (6 states);
 - ``A_i^k``: adjective pair k of object i (2 states; antonyms exclusive by construction);
-- ``V_i``: the verb of a behaviour applied to object i (13 states; only when one was applied);
+- ``V_i^v``: verb v for object i (2 states: active, not active; one per verb). Its unary is the verb
+  detector's P(active | effect) where the behaviour was applied to the object, the verb's prior otherwise —
+  then the web infers it from the object's noun and adjectives;
 - ``R_ij^axis`` for every unordered pair i < j and axis (vertical, lateral, depth): 3 states read
   "i STATE j" — (on, below, neither), (left, right, neither), (in_front_of, behind, neither) — so inverse
   relations are consistent by construction.
 
-Factors: the unaries (:mod:`semantic_map.web.evidence`); the short-term web ``N_i - A_i^k`` (and
-``N_i - V_i``) from the concept web's co-occurrence tables; and the directed relation cliques: per axis
+Factors: the unaries (:mod:`semantic_map.web.evidence`); the short-term web ``N_i - A_i^k``,
+``N_i - V_i^v`` and ``A_i^k - V_i^v`` from the concept web's co-occurrence tables (only those the
+significance test left a clique); and the directed relation cliques: per axis
 variable the two clique nodes of the hybrid MRF, (N_i, R_ij) — i as first noun — and (R_ij, N_j) — j as
 second noun — (``relation_clique="pair"``, default) or the single (N_i, R_ij, N_j) table
 (``"triple"``). ``use_web=False`` drops every web factor: the prototypes alone.
@@ -29,6 +32,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
 from .concept_web import ConceptWeb
@@ -52,7 +56,8 @@ class SceneGraph:
     """A scene's compiled factor graph and where each concept variable lives in it.
 
     ``relation_var[axis][i, j]`` (i < j, scene positions) is the variable of that axis; -1 elsewhere.
-    ``verb_var[i]`` is -1 for an object without a behaviour. ``relation_factors[axis]`` holds, per pair
+    ``verb_var[i, v]`` is the variable of verb v for object i (-1 everywhere when the scene has no verb
+    variables: unaries without verbs). ``relation_factors[axis]`` holds, per pair
     i < j of ``iu = triu_indices(n, 1)`` order, the factor ids of that axis' noun-relation cliques: columns
     (N_i, R_ij) and (R_ij, N_j) for pair cliques, one (N_i, R_ij, N_j) column for the triple; -1 where the
     clique is not a factor of the graph (dropped as flat, folded into the unaries, or no web).
@@ -66,6 +71,7 @@ class SceneGraph:
     relation_var: Mapping[str, IntArray]
     use_web: bool
     relation_factors: Mapping[str, IntArray] = field(default_factory=dict)
+    verb_applied: npt.NDArray[np.bool_] | None = None  # (n, 13): behaviours applied (their effects are evidence)
 
     @property
     def n_objects(self) -> int:
@@ -98,7 +104,7 @@ class HybridMRF:
     ----------
     use_web : include the web factors (default True); False gives the prototypes-only baseline.
     relation_clique : :class:`RelationClique` (default ``"pair"``).
-    web_weight : scale of the noun-adjective (and noun-verb) clique log-potentials (default 1.0).
+    web_weight : scale of the noun-adjective, noun-verb and adjective-verb clique log-potentials (default 1.0).
     relation_weight : scale of the relation clique log-potentials (default 1.0).
     relation_presence : add per pair the clique over its three axis variables that penalises "no relation
         on any axis" (:meth:`ConceptWeb.relation_presence_table`; default False). The formations are made to
@@ -157,11 +163,13 @@ class HybridMRF:
         k_pairs = unaries.adjective.shape[1]
         names = [f"A{i}.{k}" for i in range(n) for k in range(k_pairs)]
         adjective_var = g.add_variables(names, 2, unaries.adjective.reshape(n * k_pairs, 2)).reshape(n, k_pairs)
-        verb_var = np.full(n, -1, dtype=np.intp)
+        verbs = web.verbs_ if web is not None else None
         if unaries.verb is not None:
-            for i in range(n):
-                if not np.isnan(unaries.verb[i]).any():
-                    verb_var[i] = g.add_variable(f"V{i}", unaries.verb.shape[1], unaries.verb[i])
+            n_verbs = unaries.verb.shape[1]
+            vnames = [f"V{i}.{v}" for i in range(n) for v in range(n_verbs)]
+            verb_var = g.add_variables(vnames, 2, unaries.verb.reshape(n * n_verbs, 2)).reshape(n, n_verbs)
+        else:
+            verb_var = np.full((n, len(verbs) if verbs else 0), -1, dtype=np.intp)
         relation_var: dict[str, IntArray] = {}
         iu = np.triu_indices(n, 1)
         relation = unaries.relation
@@ -186,6 +194,7 @@ class HybridMRF:
             relation_var,
             use_web,
             relation_factors,
+            unaries.verb_applied,
         )
 
     def fold_relation_cliques(self, unaries: SceneUnaries, web: ConceptWeb) -> dict[str, FloatArray]:
@@ -233,10 +242,12 @@ class HybridMRF:
         for k in range(adjective_var.shape[1]):
             table = self.web_weight * tables.noun_adjective[k]
             add(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
-        if (verb_var >= 0).any():
-            nv = self.web_weight * tables.noun_verb
-            have = np.flatnonzero(verb_var >= 0)
-            add(np.stack([noun_var[have], verb_var[have]], axis=1), nv, "N-V")
+        if verb_var.size and (verb_var >= 0).all():
+            for v in range(verb_var.shape[1]):
+                add(np.stack([noun_var, verb_var[:, v]], axis=1), self.web_weight * tables.noun_verb[v], f"N-V.{v}")
+                for k in range(adjective_var.shape[1]):
+                    table = self.web_weight * tables.adjective_verb[v][k]
+                    add(np.stack([adjective_var[:, k], verb_var[:, v]], axis=1), table, f"A.{k}-V.{v}")
         iu = np.triu_indices(n, 1)
         factors = {axis: np.full((len(iu[0]), 2), -1, dtype=np.intp) for axis in AXES}
         for axis, rv in relation_var.items() if self.nouns_from_relations else ():

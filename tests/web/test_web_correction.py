@@ -35,7 +35,9 @@ def test_training_formations_never_put_anything_on_a_ball(model_and_dataset: tup
     assert web.relation_triple_counts_[:, on, ball].sum() == 0  # the data carry physics' prior
     first, second = web.clique_tables().relation_pair["vertical"]
     assert second[0, ball] < -2.0 and first[ball, 1] < -2.0  # "X on ball" / "ball below X" suppressed
-    assert not web.to_networkx().has_edge("on", "ball")  # no clique formed
+    g = web.to_networkx()
+    # the web inference uses holds it as an inhibitory clique: never seen, though chance expects it
+    assert g.edges["on", "ball"]["count"] == 0 and g.edges["on", "ball"]["pmi"] < -2.0
 
 
 def test_ball_seen_on_a_ball_is_dismissed(model_and_dataset: tuple[TabletopWebModel, object]) -> None:

@@ -121,14 +121,16 @@ def test_relation_exclusion_penalises_stacked_and_beside_only() -> None:
     assert joint[0, 0] == 0 and joint[0, 2] > 0 and joint[2, 0] > 0
 
 
-def test_networkx_export_has_edges_only_where_concepts_co_occurred() -> None:
+def test_networkx_export_draws_the_cliques_that_passed_the_significance_test() -> None:
     g = synthetic_web().to_networkx()
     assert g.nodes["ball"]["kind"] == "noun" and g.nodes["on"]["kind"] == "relation"
-    assert g.has_edge("ball", "on")  # ball as first noun of "on"
-    assert not g.has_edge("on", "ball")  # nothing is ever on a ball
-    assert g.has_edge("ball", "round") and g.has_edge("round", "ball")
-    assert not g.has_edge("ball", "edgy")
-    assert g.edges["ball", "round"]["energy"] == pytest.approx(-g.edges["ball", "round"]["pmi"])
+    assert g.has_edge("on", "box") and g.edges["on", "box"]["pmi"] > 0  # things stand on boxes
+    assert not g.has_edge("ball", "on")  # a ball on a support is within chance: no clique after the test
+    assert g.edges["on", "ball"]["count"] == 0 and g.edges["on", "ball"]["pmi"] < 0  # nothing is ever on a ball
+    assert g.has_edge("ball", "soft") and g.has_edge("soft", "ball")
+    assert g.edges["ball", "soft"]["energy"] == pytest.approx(-g.edges["ball", "soft"]["pmi"])
+    assert not g.has_edge("ball", "round")  # round: four nouns of six, within chance for seven balls
+    assert all(d["pmi"] != 0.0 or d.get("pmi_inactive", 0.0) != 0.0 for _, _, d in g.edges(data=True))
 
 
 def test_graph_structure_counts() -> None:
@@ -326,15 +328,42 @@ def test_a_designed_label_alone_says_nothing_about_the_other_horizontal_axis() -
     assert ConceptDetectors(formation_negatives="all")._known("left", "in_front_of")
 
 
-def test_optional_verb_variable_only_where_a_behaviour_was_applied() -> None:
-    u = unaries(["ball", "box"])
-    verb = np.full((2, len(VOC.verbs)), np.nan)
-    verb[0] = 0.0
-    verb[0, VOC.verbs.index("push_left")] = 3.0
-    u = SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb)
+def _verb_web() -> ConceptWeb:
+    """Cylinders and cups can be knocked down (they tip), balls and plates cannot; tall objects tip."""
+    tips = {"cylinder", "cup"}
+    objects = [
+        TrainingObject(n, ADJ[n], tuple(v for v in VOC.verbs if v != "knock_down" or n in tips))
+        for n in NOUNS
+        for _ in range(30)
+    ]
+    forms = [TrainingFormation(a, "left", b) for a in NOUNS for b in NOUNS] * 4
+    return ConceptWeb().fit(objects, forms)
+
+
+def test_verb_variables_are_inferred_from_the_noun_without_an_action_and_from_the_effect_with_one() -> None:
+    web = _verb_web()
+    kd = VOC.verbs.index("knock_down")
+    assert web.clique_counts()["noun_verb"] > 0 and web.clique_counts()["adjective_verb"] > 0
+    u = unaries(["cylinder", "ball"])
+    prior = np.clip(web.verb_prior(), 1e-3, 1 - 1e-3)
+    verb = np.broadcast_to(np.stack([np.log(prior), np.log1p(-prior)], axis=1), (2, len(VOC.verbs), 2)).copy()
+    applied = np.zeros((2, len(VOC.verbs)), dtype=bool)
+    base = SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb, applied)
     mrf = HybridMRF()
-    sg = mrf.build(u, synthetic_web())
-    assert sg.verb_var[0] >= 0 and sg.verb_var[1] == -1
+    sg = mrf.build(base, web)
+    assert sg.verb_var.shape == (2, len(VOC.verbs)) and (sg.verb_var >= 0).all()
     interp = read_interpretation(sg, mrf.run(sg))
-    assert interp.object(100).verb == "push_left" and interp.object(101).verb is None
-    assert interp.object(100).active[-1] == "push_left"
+    assert interp.verb_beliefs[100]["knock_down"] > 0.8 > 0.2 > interp.verb_beliefs[101]["knock_down"]
+    assert "knock_down" in interp.object(100).verbs and "knock_down" not in interp.object(101).verbs
+    assert interp.adjective_beliefs[100]["tall"] > 0.5 and interp.object(100).applied == ()
+    # the prototypes alone: no cliques, the prior only, the same for both objects
+    bare = HybridMRF(use_web=False)
+    alone = read_interpretation(bare.build(base, web), bare.run(bare.build(base, web)))
+    assert alone.verb_beliefs[100]["knock_down"] == pytest.approx(alone.verb_beliefs[101]["knock_down"])
+    # an effect seen: a ball knocked down that tipped after all (strong evidence beats the noun's clique)
+    verb2, applied2 = verb.copy(), applied.copy()
+    verb2[1, kd] = (np.log(0.999), np.log(0.001))
+    applied2[1, kd] = True
+    sg2 = mrf.build(SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb2, applied2), web)
+    seen = read_interpretation(sg2, mrf.run(sg2))
+    assert seen.verb_beliefs[101]["knock_down"] > 0.5 and seen.object(101).applied == ("knock_down",)

@@ -40,7 +40,7 @@ from ...tabletop_data import (
 from ...vocabulary import load_tabletop_vocabulary
 from .formations import FormationAttempt, FormationConfig, run_formation_attempt
 from .generate import scene_seed
-from .objects import ObjectSpec, adjectives_of, build_catalogue
+from .objects import OBJECTS_PER_NOUN, ObjectSpec, adjectives_of, build_catalogue
 from .queries import scene_queries
 from .scenes import CANONICAL_SCENES, SceneConfig, canonical_scene, random_scene
 from .trials import ObjectMeasurement, TrialConfig, measure_object
@@ -58,7 +58,8 @@ class DatasetSpec:
     """What to generate. The defaults make the committed dataset (``seed=0``)."""
 
     seed: int = 0
-    object_ids: tuple[int, ...] | None = None  # a subset of the 60 (None: all)
+    objects_per_noun: int = OBJECTS_PER_NOUN  # the catalogue's size per noun (10: the paper's 60 objects)
+    object_ids: tuple[int, ...] | None = None  # a subset of the catalogue (None: all)
     formations_per_relation: int = 100
     canonical: bool = True
     generated_scenes: int = 10
@@ -141,7 +142,7 @@ def _executor(workers: int) -> Executor | _Serial:
 def generate_dataset(spec: DatasetSpec, out_dir: str | Path, workers: int = 1, progress: bool = True) -> dict[str, Any]:
     """Run every trial, write the five files into ``out_dir`` and return the manifest."""
     vocab = load_tabletop_vocabulary()
-    catalogue = build_catalogue(spec.seed)
+    catalogue = build_catalogue(spec.seed, objects_per_noun=spec.objects_per_noun)
     chosen = catalogue if spec.object_ids is None else tuple(s for s in catalogue if s.id in set(spec.object_ids))
     if spec.object_ids is not None and len(chosen) != len(set(spec.object_ids)):
         raise InputError(f"object ids must lie in 0..{len(catalogue) - 1}, got {sorted(spec.object_ids)}")
@@ -285,6 +286,7 @@ def _manifest(
         "seed": spec.seed,
         "generator": "semantic_map.sim.tabletop.dataset.generate_dataset",
         "parameters": {
+            "objects_per_noun": spec.objects_per_noun,
             "formations_per_relation": spec.formations_per_relation,
             "canonical": spec.canonical,
             "generated_scenes": spec.generated_scenes,

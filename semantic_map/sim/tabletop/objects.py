@@ -40,8 +40,8 @@ __all__ = [
     "build_catalogue",
 ]
 
-OBJECTS_PER_NOUN = 10
-TEST_PER_NOUN_TOTAL = 15
+OBJECTS_PER_NOUN = 10  # the paper's: 60 objects
+TEST_SHARE = 0.25  # the paper's 15 of 60
 
 
 @dataclass(frozen=True)
@@ -225,24 +225,44 @@ def _balanced(values: list[bool], n: int, rng: np.random.Generator) -> list[bool
     return [reps[i] for i in rng.permutation(n)]
 
 
-def build_catalogue(seed: int = 0, rule: AdjectiveRule | None = None) -> tuple[ObjectSpec, ...]:
-    """The 60 objects (10 per noun) with a stratified 45/15 split, ids shuffled by ``seed``."""
+def test_counts(objects_per_noun: int, n_nouns: int) -> list[int]:
+    """Test objects per noun: ``TEST_SHARE`` of all objects (rounded), spread as evenly as the nouns allow
+    (60 objects: 15 test, three nouns with 3 and three with 2); the first entries are the larger ones."""
+    total = round(TEST_SHARE * objects_per_noun * n_nouns)
+    base, extra = divmod(total, n_nouns)
+    return [base + 1] * extra + [base] * (n_nouns - extra)
+
+
+def build_catalogue(
+    seed: int = 0, rule: AdjectiveRule | None = None, objects_per_noun: int = OBJECTS_PER_NOUN
+) -> tuple[ObjectSpec, ...]:
+    """``6 * objects_per_noun`` objects (default 10 per noun: the paper's 60) with a stratified split
+    (:data:`TEST_SHARE` test: 45/15 for 60), ids shuffled by ``seed``. Within a noun, sizes, materials
+    (stiffness, density, friction) and fills (rattles) are drawn per object; the adjective combinations are
+    balanced over what the noun allows. ``objects_per_noun=10`` is the catalogue of the committed dataset."""
     if not isinstance(seed, int) or seed < 0:
         raise InputError(f"seed must be a non-negative integer, got {seed!r}")
+    if not isinstance(objects_per_noun, int) or objects_per_noun < 2:
+        raise InputError(
+            f"objects_per_noun must be an integer >= 2 (one train and one test object per noun), "
+            f"got {objects_per_noun!r}"
+        )
+    per_noun = objects_per_noun
     rule = rule or AdjectiveRule()
     rng = np.random.default_rng([seed, 0x7AB1E])
     nouns = load_tabletop_vocabulary().nouns
-    # which nouns get 3 test objects (15 = 3 * 3 + 2 * 3)
-    three = set(rng.permutation(len(nouns))[:3].tolist())
+    counts = test_counts(per_noun, len(nouns))
+    # which nouns get the larger test share (60 objects: 15 = 3 * 3 + 2 * 3)
+    larger = set(rng.permutation(len(nouns))[: counts.count(counts[0]) if counts[0] != counts[-1] else 0].tolist())
     specs: list[ObjectSpec] = []
     for k, noun in enumerate(nouns):
         combos = _feasible(noun)
-        shape_draws = [combos[i % len(combos)] for i in rng.permutation(OBJECTS_PER_NOUN)]
-        hard = _balanced([True, False], OBJECTS_PER_NOUN, rng)
-        noisy = _balanced([True, False], OBJECTS_PER_NOUN, rng)
-        n_test = 3 if k in three else 2
-        test_idx = set(rng.permutation(OBJECTS_PER_NOUN)[:n_test].tolist())
-        for i in range(OBJECTS_PER_NOUN):
+        shape_draws = [combos[i % len(combos)] for i in rng.permutation(per_noun)]
+        hard = _balanced([True, False], per_noun, rng)
+        noisy = _balanced([True, False], per_noun, rng)
+        n_test = max(1, min(per_noun - 1, counts[0] if k in larger else counts[-1]))
+        test_idx = set(rng.permutation(per_noun)[:n_test].tolist())
+        for i in range(per_noun):
             tall, thin, round_section = shape_draws[i]
             g = _geometry(noun, tall, thin, rng)
             is_hard = hard[i]
