@@ -15,7 +15,11 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     e = groups["evaluate"].add_parser(
         "tabletop", help="noun, relation and query rates of the concept web, with and without the web"
     )
-    e.add_argument("--data", type=Path, help="tabletop dataset folder (default: datasets/tabletop of the source tree)")
+    e.add_argument(
+        "--data",
+        type=Path,
+        help="tabletop dataset folder of the test scenes (default: datasets/tabletop of the source tree)",
+    )
     e.add_argument("--seed", type=int, help="generate fresh test scenes and queries through the MuJoCo tabletop world")
     e.add_argument(
         "--scenes", type=int, help="number of scenes: fresh ones with --seed (default 5), else the dataset's first N"
@@ -28,6 +32,12 @@ def register(top: Any, groups: dict[str, Any]) -> None:
         "flat top, offsets near the relation margins kept, Kinect v1 depth noise; 'clean' is the 3 x 3 grid clear "
         "of the margins (the committed dataset's scenes)",
     )
+    e.add_argument(
+        "--train",
+        type=Path,
+        help="training dataset folder (default: --data when given, the paper's protocol of one dataset; else "
+        "datasets/tabletop_large, the default model's 50 objects per noun)",
+    )
     e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
@@ -36,10 +46,19 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     q.add_argument("text", help="the query, in a Table V form (e.g. 'Object(s) on the right of the box?')")
     q.add_argument("--scene", type=Path, required=True, help="scene JSON: one scene record, or a list as scenes.json")
     q.add_argument("--scene-id", help="the scene to use when --scene holds several")
-    q.add_argument("--data", type=Path, help="training dataset folder (default: datasets/tabletop of the source tree)")
+    q.add_argument(
+        "--data", type=Path, help="training dataset folder (default: datasets/tabletop_large of the source tree)"
+    )
     q.add_argument("--png", type=Path, help="write a figure of the scene's web (objects, concepts, relations)")
     q.add_argument("--no-web", action="store_true", help="answer from the prototypes alone")
     q.set_defaults(func=_query)
+
+
+def _training(train: Path | None, data: Path | None) -> Any:
+    """The training dataset: ``train``, else ``data`` (one dataset trains and tests), else the default model's."""
+    from ..tabletop_data import default_training_dir
+
+    return _dataset(train if train is not None else data if data is not None else default_training_dir())
 
 
 def _dataset(data: Path | None) -> Any:
@@ -66,9 +85,9 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
-    check_outputs([("--data", args.data)], [("--json", args.json)])
+    check_outputs([("--data", args.data), ("--train", args.train)], [("--json", args.json)])
     ds = _dataset(args.data)
-    model = _model(ds)
+    model = _model(_training(args.train, args.data))
     if args.seed is not None:
         import importlib
 
@@ -90,6 +109,7 @@ def _evaluate(args: argparse.Namespace) -> int:
             "seed": args.seed,
             "regime": args.regime if args.seed is not None else None,
             "data": str(args.data) if args.data else None,
+            "train": str(args.train) if args.train else None,
         }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
@@ -125,7 +145,7 @@ def _query(args: argparse.Namespace) -> int:
     scene = _read_scene(args.scene, args.scene_id)
     evidence = evidence_from_json(scene, str(args.scene))
     positions = scene_positions(scene, str(args.scene))
-    model = _model(_dataset(args.data))
+    model = _model(_training(None, args.data))
     use_web = not args.no_web
     interp = model.interpret(evidence, use_web=use_web)
     answer = QueryEngine().answer(interp, query, model.mrf_for(use_web))

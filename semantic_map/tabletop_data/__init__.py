@@ -26,6 +26,7 @@ from __future__ import annotations
 from .io import (
     DATASET_FORMAT,
     default_dataset_dir,
+    default_training_dir,
     dump_formations,
     dump_objects,
     dump_queries,
@@ -75,6 +76,7 @@ __all__ = [
     "adjective_key",
     "answer_pattern",
     "default_dataset_dir",
+    "default_training_dir",
     "dump_formations",
     "dump_objects",
     "dump_queries",

@@ -35,6 +35,7 @@ __all__ = [
     "DATASET_FORMAT",
     "FLOAT_DECIMALS",
     "default_dataset_dir",
+    "default_training_dir",
     "dump_formations",
     "dump_objects",
     "dump_queries",
@@ -276,6 +277,13 @@ def _read_json(path: Path) -> Any:
 def default_dataset_dir() -> Path:
     """``datasets/tabletop`` of the source tree this package was imported from."""
     return Path(__file__).resolve().parent.parent.parent / "datasets" / "tabletop"
+
+
+def default_training_dir() -> Path:
+    """``datasets/tabletop_large`` of the source tree (50 objects per noun: the default model's training data);
+    ``datasets/tabletop`` where that is absent."""
+    large = default_dataset_dir().parent / "tabletop_large"
+    return large if (large / "manifest.json").is_file() else default_dataset_dir()
 
 
 def load_tabletop_dataset(directory: str | Path | None = None) -> TabletopDataset:

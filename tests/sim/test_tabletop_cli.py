@@ -68,6 +68,26 @@ def test_tiny_run_is_reproducible_and_loads(tmp_path: Path) -> None:
             assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
 
 
+def test_objects_per_noun_makes_a_larger_catalogue(tmp_path: Path) -> None:
+    """``--objects-per-noun 3``: 18 objects (ids 0..17); two of them measured; the manifest says the size."""
+    big = build_catalogue(0, objects_per_noun=3)
+    ids = [s.id for s in big if s.split == "train"][:2]
+    r = _cli(
+        "simulate", "tabletop", "--seed", "0", "--objects-per-noun", "3", "--objects", f"{ids[0]},{ids[1]}",
+        "--formations-per-relation", "0", "--generated-scenes", "0", "--no-canonical", "--workers", "1",
+        "--no-progress", "--out", str(tmp_path / "a"),
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    ds = load_tabletop_dataset(tmp_path / "a")
+    assert ds.manifest["parameters"]["objects_per_noun"] == 3
+    assert [o.id for o in ds.objects] == ids
+    assert [o.noun for o in ds.objects] == [s.noun for s in big if s.id in ids]
+    bad = _cli("simulate", "tabletop", "--out", str(tmp_path / "b"), "--objects-per-noun", "1", "--no-progress")
+    assert bad.returncode == 2 and "expected an integer >= 2" in bad.stderr and "Traceback" not in bad.stderr
+    wrong = _cli("simulate", "tabletop", "--out", str(tmp_path / "c"), "--objects-per-noun", "3", "--objects", "18")
+    assert wrong.returncode == 2 and "object ids must lie in 0..17" in wrong.stderr
+
+
 def test_bad_object_ids_exit_2_with_a_message(tmp_path: Path) -> None:
     r = _cli("simulate", "tabletop", "--out", str(tmp_path / "x"), "--objects", "3,99", "--no-progress")
     assert r.returncode == 2
@@ -81,5 +101,6 @@ def test_register_adds_simulate_tabletop() -> None:
     parser = groups["simulate"].choices["tabletop"]
     args = parser.parse_args(["--out", "d", "--seed", "4"])
     assert args.seed == 4 and args.formations_per_relation == 100 and callable(args.func)
+    assert args.objects_per_noun == 10  # the paper's
     with pytest.raises(SystemExit):
         parser.parse_args(["--out", "d", "--seed", "-1"])

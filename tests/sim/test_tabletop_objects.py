@@ -33,6 +33,26 @@ def test_catalogue_is_seeded() -> None:
         build_catalogue(-1)
 
 
+def test_objects_per_noun_makes_more_instances_varied_within_each_noun() -> None:
+    big = build_catalogue(0, objects_per_noun=50)
+    assert len(big) == 300 and [s.id for s in big] == list(range(300))
+    assert Counter(s.noun for s in big) == {n: 50 for n in load_tabletop_vocabulary().nouns}
+    assert Counter(s.split for s in big) == {"train": 225, "test": 75}  # a quarter, as the paper's 15 of 60
+    assert all(12 <= v <= 13 for v in Counter(s.noun for s in big if s.split == "test").values())
+    assert build_catalogue(0, objects_per_noun=10) == CAT  # the committed dataset's catalogue
+    for noun in load_tabletop_vocabulary().nouns:
+        mine = [s for s in big if s.noun == noun]
+        # sizes, materials and fills vary within a noun, and every rule threshold keeps its gap
+        assert len({round(s.length_m, 4) for s in mine}) > 40 and len({round(s.density_kg_m3) for s in mine}) > 40
+        assert {adjectives_of(s)["hard|soft"] for s in mine} == {"hard", "soft"}
+        assert {adjectives_of(s)["noisy|silent"] for s in mine} == {"noisy", "silent"}
+        assert all(abs(s.height_m - RULE.tall_min_height_m) >= 0.009 for s in mine)
+    tiny = build_catalogue(0, objects_per_noun=2)
+    assert Counter(s.split for s in tiny) == {"train": 6, "test": 6}
+    with pytest.raises(InputError, match="objects_per_noun must be an integer >= 2"):
+        build_catalogue(0, objects_per_noun=1)
+
+
 def test_rule_reads_the_properties_with_a_gap() -> None:
     for s in CAT:
         adj = adjectives_of(s, RULE)

@@ -60,6 +60,10 @@ def test_evaluate_writes_the_json_contract(tmp_path: Path) -> None:
     assert doc["scenes"] == 2
     for key in ("noun_rate", "relation_rate", "query_accuracy"):
         assert 0.0 <= doc[key] <= 1.0 and 0.0 <= doc["prototypes_only"][key] <= 1.0
+    cliques = doc["web"]["cliques"]  # the default model trains on datasets/tabletop_large
+    kinds = {"noun_adjective", "noun_verb", "adjective_verb", "noun_relation", "relation_relation"}
+    assert set(cliques) == kinds and all(cliques[k] > 0 for k in kinds), cliques
+    assert "web cliques: noun-adjective" in r.stdout
 
 
 @needs_data
