@@ -4,12 +4,15 @@ web, the per-scene hybrid MRF, interpretation, queries and the tabletop protocol
 Pure numpy/scipy (networkx only for :meth:`ConceptWeb.to_networkx`).
 
 ```python
-from semantic_map.tabletop_data import load_tabletop_dataset
+from semantic_map.tabletop_data import default_training_dir, load_tabletop_dataset
 from semantic_map.web import TabletopWebModel, QueryEngine, parse_query
 
-ds = load_tabletop_dataset()
-model = TabletopWebModel.from_dataset(ds)                # trains on the 45 training objects + formations
-interp = model.interpret(ds.scenes[0])                   # nouns, adjectives, relations with beliefs
+ds = load_tabletop_dataset()                             # datasets/tabletop (the paper's 60 objects)
+train = load_tabletop_dataset(default_training_dir())    # datasets/tabletop_large (50 per noun): the default
+model = TabletopWebModel.from_dataset(train)             # trains on the training objects + formations
+interp = model.interpret(ds.scenes[0])                   # nouns, adjectives, verbs, relations with beliefs
+interp.verb_beliefs[oid]["knock_down"]                   # P(knock_down active for object oid)
+interp.adjective_beliefs[oid]["soft"]                    # P(soft), all ten adjectives
 answer = QueryEngine().answer(interp, parse_query("Cup that is on another object?"), model.mrf)
 ```
 
@@ -45,6 +48,13 @@ committed dataset and development seeds < 1000):
   probabilities, ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))``: the web then corrects a relation by the
   nouns (a ball seen on a ball is dismissed) but no relation renames a noun (joined, a ball dropped into a
   cup, seen as stacked, can be renamed a tool, as "a ball carries nothing").
+- verbs: a verb is active for an object where its behaviour had its effect (``VerbEffectRule``: moved at least
+  5 cm along the behaviour's direction upright, tipped for knock_down, stayed put for grasp / drop / shake),
+  the labels of the verb prototypes and of the noun-verb and adjective-verb cliques (a significant row kept
+  whole: both states of a verb are one clique). A verb whose behaviour was applied to a scene object is a
+  variable of loopy BP with the detector's P(active | effect); the others are read out after BP from the
+  object's noun and adjective beliefs through the same cliques (``HybridMRF(unobserved_verbs="readout")``;
+  ``"joint"`` makes them BP variables under their prior, which double-counts and renames nouns).
 - loopy BP: sum-product, damping 0.5, tolerance 1e-6, at most 100 sweeps; decisions are the largest
   marginals. Queries condition on the named concepts through the scene run's noun-relation clique beliefs
   (no BP rerun; ``QueryEngine(conditioning="rerun")`` clamps and reruns from reset messages instead); a pair
@@ -65,6 +75,7 @@ from .queries import Match, QueryAnswer, QueryEngine, WebQuery
 from .scene_json import evidence_from_json
 from .scene_model import HybridMRF, RelationClique, SceneGraph
 from .training_labels import AXES, FormationLabels, TrainingFormation, TrainingObject, axis_states
+from .verb_effects import VerbEffectRule, active_verbs
 
 __all__ = [
     "AXES",
@@ -103,7 +114,9 @@ __all__ = [
     "TrainingFormation",
     "TrainingObject",
     "Variable",
+    "VerbEffectRule",
     "WebQuery",
+    "active_verbs",
     "axis_states",
     "azimuth_spectrum",
     "evaluate_tabletop",

@@ -162,6 +162,7 @@ class TabletopWebModel:
         self.mrf = mrf if mrf is not None else HybridMRF()
         self._baseline = HybridMRF(
             use_web=False,
+            unobserved_verbs=self.mrf.unobserved_verbs,
             method=self.mrf.bp.method,
             damping=self.mrf.bp.damping,
             tol=self.mrf.bp.tol,
@@ -220,6 +221,7 @@ def read_interpretation(sg: SceneGraph, res: BPResult) -> SceneInterpretation:
     """Decode a BP result on a scene graph: the state of largest belief per variable."""
     voc = load_tabletop_vocabulary()
     beliefs = np.exp(res.log_beliefs)
+    verb_p = sg.read_verbs(res.log_beliefs)
     objects = []
     for i, oid in enumerate(sg.object_ids):
         nb = beliefs[sg.noun_var[i], : len(voc.nouns)]
@@ -232,8 +234,8 @@ def read_interpretation(sg: SceneGraph, res: BPResult) -> SceneInterpretation:
             adj_b.append(float(ab[s]))
             adj_p.update({pair[0]: float(ab[0]), pair[1]: float(ab[1])})
         verb_b: dict[str, float] = {}
-        if sg.verb_var.size and sg.verb_var[i, 0] >= 0:
-            verb_b = {v: float(beliefs[sg.verb_var[i, k], 0]) for k, v in enumerate(voc.verbs)}
+        if verb_p.size:
+            verb_b = {v: float(verb_p[i, k]) for k, v in enumerate(voc.verbs)}
         applied = () if sg.verb_applied is None else tuple(v for k, v in enumerate(voc.verbs) if sg.verb_applied[i, k])
         objects.append(
             ObjectReading(

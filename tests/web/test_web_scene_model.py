@@ -351,9 +351,16 @@ def test_verb_variables_are_inferred_from_the_noun_without_an_action_and_from_th
     base = SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb, applied)
     mrf = HybridMRF()
     sg = mrf.build(base, web)
-    assert sg.verb_var.shape == (2, len(VOC.verbs)) and (sg.verb_var >= 0).all()
+    assert sg.verb_var.shape == (2, len(VOC.verbs)) and (sg.verb_var == -1).all()  # no action: read out after BP
     interp = read_interpretation(sg, mrf.run(sg))
     assert interp.verb_beliefs[100]["knock_down"] > 0.8 > 0.2 > interp.verb_beliefs[101]["knock_down"]
+    joint = HybridMRF(unobserved_verbs="joint")
+    sg_j = joint.build(base, web)
+    assert (sg_j.verb_var >= 0).all()
+    in_bp = read_interpretation(sg_j, joint.run(sg_j))
+    assert in_bp.verb_beliefs[100]["knock_down"] > 0.8 > 0.2 > in_bp.verb_beliefs[101]["knock_down"]
+    with pytest.raises(InputError, match="unobserved_verbs"):
+        HybridMRF(unobserved_verbs="later")
     assert "knock_down" in interp.object(100).verbs and "knock_down" not in interp.object(101).verbs
     assert interp.adjective_beliefs[100]["tall"] > 0.5 and interp.object(100).applied == ()
     # the prototypes alone: no cliques, the prior only, the same for both objects
@@ -365,5 +372,6 @@ def test_verb_variables_are_inferred_from_the_noun_without_an_action_and_from_th
     verb2[1, kd] = (np.log(0.999), np.log(0.001))
     applied2[1, kd] = True
     sg2 = mrf.build(SceneUnaries(u.object_ids, u.noun, u.adjective, u.relation, verb2, applied2), web)
+    assert sg2.verb_var[1, kd] >= 0 and (np.delete(sg2.verb_var, kd, axis=1) == -1).all()
     seen = read_interpretation(sg2, mrf.run(sg2))
     assert seen.verb_beliefs[101]["knock_down"] > 0.5 and seen.object(101).applied == ("knock_down",)

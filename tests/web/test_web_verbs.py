@@ -120,7 +120,7 @@ _KINDS = {("noun", "verb"): "noun-verb", ("adjective", "verb"): "adjective-verb"
 
 def _factor_edges(model: TabletopWebModel, scene: object) -> dict[tuple[str, str, str], tuple[float, ...]]:
     """The concept pairs (source, target, kind) and their log-potentials read off the factors of a scene's graph."""
-    sg = model.build(scene)
+    sg = model.mrf.build(model.unaries(scene), model.web)
     kind: dict[int, tuple[str, int, int]] = {}  # variable -> (family, object or (i, j), index)
     for i, v in enumerate(sg.noun_var):
         kind[int(v)] = ("noun", i, 0)
@@ -165,8 +165,13 @@ def _factor_edges(model: TabletopWebModel, scene: object) -> dict[tuple[str, str
 
 @needs_large
 def test_to_networkx_draws_the_cliques_inference_uses(large: TabletopWebModel) -> None:
-    scene = load_tabletop_dataset(SMALL).scenes[3]
-    used = _factor_edges(large, scene)  # every clique table is instantiated whole in a scene of >= 2 objects
+    ds = load_tabletop_dataset(SMALL)
+    scene = ds.scenes[3]
+    # every behaviour applied to one object (the effects its training twin had), so every verb clique is a factor;
+    # every noun clique table is instantiated whole in a scene of two objects or more
+    twin = next(o for o in ds.objects if o.split == "train")
+    ev = SceneEvidence.from_scene(scene, effects={scene.objects[0].id: dict(twin.effects)})
+    used = _factor_edges(large, ev)
     drawn = {}
     for s, t, d in large.web.to_networkx().edges(data=True):
         values = (d["pmi"], d["pmi_inactive"]) if "pmi_inactive" in d else (d["pmi"],)
