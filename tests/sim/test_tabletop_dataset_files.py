@@ -102,3 +102,21 @@ def test_features_carry_the_physics(ds) -> None:  # type: ignore[no-untyped-def]
     assert np.allclose(moved[:, 1], 0.10, atol=0.03) and np.all(np.abs(moved[:, 0]) < 0.03)
     pushed = np.array([o.effects["push_forward"][0] for o in ds.objects])
     assert np.all(pushed > 0.03)
+
+
+LARGE = DIR.parent / "tabletop_large"
+
+
+@pytest.mark.skipif(not (LARGE / "manifest.json").exists(), reason="datasets/tabletop_large not generated")
+def test_the_large_dataset_is_the_catalogue_of_50_per_noun() -> None:
+    big = load_tabletop_dataset(LARGE)
+    n = big.manifest["parameters"]["objects_per_noun"]
+    assert n == 50 and [o.id for o in big.objects] == list(range(300))
+    cat = {s.id: s for s in build_catalogue(int(big.manifest["seed"]), objects_per_noun=n)}
+    for o in big.objects:  # the manifest's size rebuilds the catalogue: nouns, splits and the rule's labels
+        spec = cat[o.id]
+        assert o.noun == spec.noun and o.split == spec.split and dict(o.adjectives) == adjectives_of(spec)
+    assert Counter(o.split for o in big.objects) == {"train": 225, "test": 75}
+    assert Counter(f.relation for f in big.formations) == {r: 100 for r in VOCAB.spatial_relations}
+    train = {o.id for o in big.objects if o.split == "train"}
+    assert all(f.first in train and f.second in train for f in big.formations)
