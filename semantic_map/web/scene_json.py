@@ -9,7 +9,7 @@ import numpy as np
 from ..bounds import position_m
 from ..errors import DataFormatError, InputError
 from ..vocabulary import load_tabletop_vocabulary
-from .evidence import SceneEvidence
+from .evidence import SceneEvidence, effects_array
 
 __all__ = ["evidence_from_json", "scene_positions"]
 
@@ -17,7 +17,8 @@ __all__ = ["evidence_from_json", "scene_positions"]
 def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
     """A scene record as in ``datasets/tabletop/scenes.json`` (labels, if present, are ignored):
     ``{"objects": [{"id", "entity": [91]}, ...], "pairs": [{"first", "second", "features": [135],
-    "features_reversed": [135]}, ...]}`` with every unordered pair once."""
+    "features_reversed": [135]}, ...]}`` with every unordered pair once. An object may carry ``"effects":
+    {verb: [66 numbers]}``, the effect vectors of the behaviours applied to it (evidence for its verbs)."""
     voc = load_tabletop_vocabulary()
     if not isinstance(doc, dict) or not isinstance(doc.get("objects"), list) or not isinstance(doc.get("pairs"), list):
         raise DataFormatError(source, "<scene>", "expected an object with lists 'objects' and 'pairs'")
@@ -57,7 +58,19 @@ def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
         missing = [(ids[i], ids[j]) for i in range(n) for j in range(i + 1, n) if np.isnan(pf[i, j]).any()]
         raise DataFormatError(source, "pairs", f"missing or non-finite features for pairs {missing[:5]}")
     pf[~off] = 0.0
-    return SceneEvidence(ids, entity, pf)
+    effects: dict[int, dict[str, Any]] = {}
+    for k, o in enumerate(doc["objects"]):
+        applied = o.get("effects")
+        if applied is None:
+            continue
+        if not isinstance(applied, dict):
+            raise DataFormatError(source, f"objects[{k}].effects", "expected an object {verb: [66 numbers]}")
+        effects[ids[k]] = applied
+    try:
+        eff = effects_array(ids, effects)
+    except (InputError, TypeError, ValueError) as exc:
+        raise DataFormatError(source, "objects[].effects", str(exc)) from exc
+    return SceneEvidence(ids, entity, pf, eff)
 
 
 def scene_positions(doc: Any, source: str = "<scene>") -> dict[int, tuple[float, float, float]]:

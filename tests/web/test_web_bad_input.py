@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from semantic_map.errors import DataFormatError, InputError
@@ -103,3 +104,22 @@ def test_a_long_query_is_echoed_cut_short() -> None:
     assert len(message) < 400 and "…" in message and "10024 characters" in message
     err_line = _one_line(_query(text, "--scene", "nowhere.json"))
     assert len(err_line) < 400
+
+
+@needs_data
+def test_scene_effects_are_read_and_checked() -> None:
+    scene = _scene()
+    oid = scene["objects"][0]["id"]
+    scene["objects"][0]["effects"] = {"knock_down": [0.0] * 66}
+    ev = evidence_from_json(scene, "s.json")
+    assert ev.effects is not None and ev.effects.shape == (len(scene["objects"]), 13, 66)
+    kd = 9  # knock_down, vocabulary order
+    assert not ev.effects[0, kd].any() and np.isnan(np.delete(ev.effects, kd, axis=1)).all()  # NaN: not applied
+    assert np.isnan(ev.effects[1:]).all()
+    scene["objects"][0]["effects"] = {"roll": [0.0] * 66}
+    with pytest.raises(DataFormatError, match="unknown verb 'roll'") as err:
+        evidence_from_json(scene, "s.json")
+    assert err.value.field == "objects[].effects"
+    scene["objects"][0]["effects"] = {"knock_down": [0.0] * 5}
+    with pytest.raises(DataFormatError, match=f"knock_down' on object {oid} must be 66 finite numbers"):
+        evidence_from_json(scene, "s.json")
