@@ -102,11 +102,11 @@ def object_concept_beliefs(
 ) -> tuple[Mapping[str, float], ...]:
     """Per scene object (graph order), the belief of every adjective and verb: the one place filters read them.
 
-    Adjectives: the interpretation's adjective beliefs (the antonym takes the rest). Verbs ("can be knocked
-    down"): the web's noun -> verb knowledge, ``sum_n P(N = n) P(verb | n)`` with ``P(verb | n)`` the share of
-    the training objects of noun n the verb was applied to. (The interpretation's ``verb_beliefs``, present when
-    a behaviour was applied, say which behaviour it was, not what the object affords; they are not read here.
-    Per-object verb beliefs of the web, once it has them, replace the noun -> verb reading in this function.)
+    Adjectives: the interpretation's belief of each of the ten (an antonym pair sums to 1). Verbs ("can be
+    knocked down"): the web's per-object verb beliefs, from the applied behaviour's effect where one was
+    applied and read out from the noun and adjective beliefs elsewhere. An interpretation without them (built
+    by hand, or by an older model) falls back on the web's noun -> verb knowledge, ``sum_n P(N = n) P(verb | n)``
+    with ``P(verb | n)`` the share of the training objects of noun n the verb is active for.
     """
     voc = load_tabletop_vocabulary()
     if web is not None and hasattr(web, "noun_verb_counts_"):
@@ -117,10 +117,15 @@ def object_concept_beliefs(
     out = []
     for reading in interpretation.objects:
         beliefs: dict[str, float] = {}
-        for pair, active, b in zip(voc.adjective_pairs, reading.adjectives, reading.adjective_beliefs, strict=True):
-            other = pair[1] if active == pair[0] else pair[0]
-            beliefs[active], beliefs[other] = float(b), 1.0 - float(b)
-        if verb_given_noun is not None:
+        if reading.adjective_probabilities:
+            beliefs |= {a: float(p) for a, p in reading.adjective_probabilities.items()}
+        else:
+            for pair, active, b in zip(voc.adjective_pairs, reading.adjectives, reading.adjective_beliefs, strict=True):
+                other = pair[1] if active == pair[0] else pair[0]
+                beliefs[active], beliefs[other] = float(b), 1.0 - float(b)
+        if reading.verb_beliefs:
+            beliefs |= {v: float(p) for v, p in reading.verb_beliefs.items()}
+        elif verb_given_noun is not None:
             p_noun = np.array([reading.noun_beliefs[n] for n in voc.nouns])
             beliefs |= {v: float(p) for v, p in zip(voc.verbs, p_noun @ verb_given_noun, strict=True)}
         out.append(MappingProxyType(beliefs))

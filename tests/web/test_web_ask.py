@@ -3,7 +3,9 @@ concepts and the beliefs of the interpretation directly; the Table V forms answe
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+from types import MappingProxyType
 
 import numpy as np
 import pytest
@@ -87,8 +89,10 @@ def oracle_concepts(interp: SceneInterpretation, obj: int) -> dict[str, float]:
     for pair, active, b in zip(VOC.adjective_pairs, reading.adjectives, reading.adjective_beliefs, strict=True):
         out[active] = b
         out[pair[1 - pair.index(active)]] = 1.0 - b
+    if reading.adjective_probabilities:
+        out = dict(reading.adjective_probabilities)
     for v in VOC.verbs:
-        out[v] = sum(p for n, p in reading.noun_beliefs.items() if v in VERBS_OF[n])
+        out[v] = reading.verb_beliefs.get(v, sum(p for n, p in reading.noun_beliefs.items() if v in VERBS_OF[n]))
     return out
 
 
@@ -226,6 +230,26 @@ def test_verb_beliefs_come_from_the_web_noun_verb_knowledge(scene: tuple[Model, 
             assert beliefs[concept] == pytest.approx(p, abs=1e-12)
     with pytest.raises(InputError, match="needs the model's concept web"):
         answer_question(interp, parse_question("Which objects can be thrown?"))
+
+
+def test_the_web_s_per_object_verb_beliefs_win_over_the_noun_verb_fallback(
+    scene: tuple[Model, SceneInterpretation],
+) -> None:
+    model, interp = scene
+    ids = interp.object_ids
+    knockable = {ids[0], ids[2]}  # per-object beliefs that no noun -> verb reading would give
+    readings = tuple(
+        dataclasses.replace(
+            o,
+            verb_beliefs=MappingProxyType({v: (0.9 if o.id in knockable else 0.1) for v in VOC.verbs}),
+        )
+        for o in interp.objects
+    )
+    with_verbs = dataclasses.replace(interp, objects=readings)
+    got = object_concept_beliefs(with_verbs, model.web)
+    assert [b["knock_down"] for b in got] == [0.9 if o in knockable else 0.1 for o in ids]
+    answer = answer_question(with_verbs, parse_question("Which objects can be knocked down?"), model)
+    assert set(answer.objects) == knockable
 
 
 def test_json_answer_format(scene: tuple[Model, SceneInterpretation]) -> None:
