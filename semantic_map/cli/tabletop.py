@@ -22,11 +22,13 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     )
     e.add_argument(
         "--regime",
-        choices=("realistic", "clean"),
+        choices=("realistic", "clean", "robot"),
         default="realistic",
         help="fresh scenes (with --seed): 'realistic' (default) places objects freely, touching, stacked on any "
         "flat top, offsets near the relation margins kept, Kinect v1 depth noise; 'clean' is the 3 x 3 grid clear "
-        "of the margins (the committed dataset's scenes)",
+        "of the margins (the committed dataset's scenes); 'robot' segments the scene by the perception pipeline "
+        "itself (merged and split segments scored by point ownership), 6-20 fresh unseen objects, partial "
+        "occlusion up to a half, Kinect v1 noise",
     )
     e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -66,6 +68,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
+    if args.regime == "robot" and args.seed is None:
+        raise InputError("--regime robot generates fresh scenes: give --seed S (the committed dataset's scenes are clean)")
     check_outputs([("--data", args.data)], [("--json", args.json)])
     ds = _dataset(args.data)
     model = _model(ds)
@@ -74,8 +78,12 @@ def _evaluate(args: argparse.Namespace) -> int:
 
         sim = importlib.import_module("semantic_map.sim.tabletop")  # mujoco: imported only here
         scenes_mod = importlib.import_module("semantic_map.sim.tabletop.scenes")
-        config = scenes_mod.realistic_scene_config() if args.regime == "realistic" else scenes_mod.SceneConfig()
-        scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5, config=config)
+        if args.regime == "robot":
+            robot = importlib.import_module("semantic_map.sim.tabletop.robot_scenes")
+            scenes, queries = robot.generate_robot_scenes(args.seed, args.scenes or 5)
+        else:
+            config = scenes_mod.realistic_scene_config() if args.regime == "realistic" else scenes_mod.SceneConfig()
+            scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5, config=config)
         source = f"fresh {args.regime} scenes from seed {args.seed}"
     else:
         scenes = ds.scenes[: args.scenes] if args.scenes else ds.scenes
@@ -91,6 +99,13 @@ def _evaluate(args: argparse.Namespace) -> int:
             "regime": args.regime if args.seed is not None else None,
             "data": str(args.data) if args.data else None,
         }
+        if args.regime == "robot" and args.seed is not None:
+            doc["segmentation"] = {
+                "percepts": sum(len(s.percepts.objects) for s in scenes),
+                "merged": sum(s.merged for s in scenes),
+                "fragments": sum(s.fragments for s in scenes),
+                "unmatched": sum(s.unmatched for s in scenes),
+            }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
 

@@ -13,7 +13,7 @@ Each histogram is normalised to sum 1.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -87,11 +87,13 @@ def _capped_voxels(points: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
 
 @dataclass(frozen=True)
 class FramePerception:
-    """What one depth frame yields: the table plane, segments and their visual features."""
+    """What one depth frame yields: the table plane, segments and their visual features; ``pixels[label]``
+    are the flat image indices of a segment's points (before its voxel downsampling)."""
 
     plane: np.ndarray  # (a, b, c, d), normal up
     segments: dict[int, Segment]
     features: dict[int, np.ndarray]
+    pixels: dict[int, np.ndarray] = field(default_factory=dict)
 
 
 def perceive_frame(
@@ -121,6 +123,7 @@ def perceive_frame(
     cam = T_robot_from_optical[:3, 3]
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
+    pixels: dict[int, np.ndarray] = {}
     for label, idx in parts.items():
         if only is not None and label not in only:
             continue
@@ -131,4 +134,5 @@ def perceive_frame(
         seg = Segment(label, p, n)
         segments[label] = seg
         features[label] = visual_features(seg, cfg)
-    return FramePerception(plane, segments, features)
+        pixels[label] = flat[idx]
+    return FramePerception(plane, segments, features, pixels)

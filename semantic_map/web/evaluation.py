@@ -18,7 +18,9 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from ..progress import Progress
+from ..tabletop_data.percepts import PerceivedScene
 from .interpret import SceneInterpretation, TabletopWebModel
+from .percept_scoring import score_perceived_scene
 from .queries import QueryEngine, WebQuery
 from .training_labels import AXES
 
@@ -165,7 +167,8 @@ def evaluate_tabletop(
     engine: QueryEngine | None = None,
     show_progress: bool = True,
 ) -> TabletopReport:
-    """Score a fitted model on scenes (``tabletop_data.Scene``) and their queries (``tabletop_data.Query``)."""
+    """Score a fitted model on scenes (``tabletop_data.Scene``, or robot-regime ``PerceivedScene`` scored by
+    :mod:`.percept_scoring`) and their queries (``tabletop_data.Query``)."""
     engine = engine if engine is not None else QueryEngine()
     by_scene: dict[str, list[Any]] = {}
     for q in queries:
@@ -175,15 +178,20 @@ def evaluate_tabletop(
     per_scene = []
     with Progress(len(scenes), "tabletop", unit="scene", enabled=show_progress) as bar:
         for scene in scenes:
-            row: dict[str, Any] = {"scene": scene.id, "objects": len(scene.objects), "pairs": len(scene.pairs)}
+            perceived = isinstance(scene, PerceivedScene)  # the robot regime: percepts scored against objects
+            truth = scene.truth if perceived else scene
+            row: dict[str, Any] = {"scene": scene.id, "objects": len(truth.objects), "pairs": len(truth.pairs)}
+            if perceived:
+                row["percepts"] = len(scene.percepts.objects)
             qs = by_scene.get(scene.id, [])
             for use_web in (True, False):
-                interp = model.interpret(scene, use_web=use_web)
+                interp = model.interpret(scene.percepts if perceived else scene, use_web=use_web)
                 not_converged += int(not interp.converged)
-                n_ok, r_ok, r_n, q_ok, wrong = _score_scene(interp, scene, qs, model, engine, use_web)
+                score = score_perceived_scene if perceived else _score_scene
+                n_ok, r_ok, r_n, q_ok, wrong = score(interp, scene, qs, model, engine, use_web)
                 t = tally[use_web]
                 t.nouns_ok += n_ok
-                t.nouns += len(scene.objects)
+                t.nouns += len(truth.objects)
                 t.relations_ok += r_ok
                 t.relations += r_n
                 t.queries_ok += q_ok
@@ -197,7 +205,7 @@ def evaluate_tabletop(
         web=tally[True].rates(),
         prototypes_only=tally[False].rates(),
         scenes=len(scenes),
-        pairs=sum(len(s.pairs) for s in scenes),
+        pairs=sum(len(s.truth.pairs if isinstance(s, PerceivedScene) else s.pairs) for s in scenes),
         queries=tally[True].queries,
         not_converged=not_converged,
         per_scene=tuple(per_scene),
