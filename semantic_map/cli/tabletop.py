@@ -69,7 +69,9 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
     if args.regime == "robot" and args.seed is None:
-        raise InputError("--regime robot generates fresh scenes: give --seed S (the committed dataset's scenes are clean)")
+        raise InputError(
+            "--regime robot generates fresh scenes: give --seed S (the committed dataset's scenes are clean)"
+        )
     check_outputs([("--data", args.data)], [("--json", args.json)])
     ds = _dataset(args.data)
     model = _model(ds)

@@ -59,9 +59,8 @@ def score_perceived_scene(
             decided = NEITHER if ha == hb else interp.value(ha, axis, hb)
             rel_ok += int(decided == p.axes[axis])
     q_ok, wrong = 0, []
-    mrf = model.mrf_for(use_web)
     for q in queries:
-        ans = engine.answer(interp, WebQuery(q.first, q.relation, q.second, q.asked), mrf)
+        ans = engine.answer(interp, WebQuery(q.first, q.relation, q.second, q.asked), model.mrf_for(use_web))
         if answer_as_objects(scene, ans.objects) == set(q.answer):
             q_ok += 1
         else:

@@ -36,7 +36,7 @@ from ...tabletop_data.percepts import PerceivedScene
 from ...vocabulary import load_tabletop_vocabulary
 from .camera import DepthCamera
 from .generate import scene_seed
-from .layout import SceneConfig, fits, place_slots
+from .layout import SceneConfig, Slot, fits, place_slots
 from .objects import ObjectSpec, adjectives_of, build_catalogue
 from .queries import scene_queries
 from .relations import true_axes
@@ -44,7 +44,16 @@ from .scenes import _free_slots, realistic_scene_config
 from .trials import measure_interaction, spatial_vector
 from .world import TabletopWorld
 
-__all__ = ["RobotRegime", "fresh_objects", "generate_robot_scenes", "robot_regime", "robot_scene", "visible_fractions"]
+__all__ = [
+    "RobotRegime",
+    "build_robot_scene",
+    "fresh_objects",
+    "generate_robot_scenes",
+    "robot_regime",
+    "robot_scene",
+    "robot_scene_config",
+    "visible_fractions",
+]
 
 _AWAY_M = 50.0  # where objects are parked while another is rendered alone (far outside the view)
 
@@ -96,7 +105,9 @@ def fresh_objects(seed: int) -> tuple[ObjectSpec, ...]:
     return build_catalogue(cat)
 
 
-def visible_fractions(world: TabletopWorld, camera: DepthCamera, ids: Sequence[int], seen_ids: np.ndarray) -> dict[int, float]:
+def visible_fractions(
+    world: TabletopWorld, camera: DepthCamera, ids: Sequence[int], seen_ids: np.ndarray
+) -> dict[int, float]:
     """Per object: its pixels in ``seen_ids`` (a frame's object ids) over its pixels rendered alone."""
     from . import _mujoco
 
@@ -129,11 +140,26 @@ def _frozen(a: np.ndarray) -> np.ndarray:
 def _attempt(
     scene_id: str, pool: Sequence[ObjectSpec], seed: int, attempt: int, regime: RobotRegime
 ) -> PerceivedScene | None:
-    cfg = regime.scene
     rng = np.random.default_rng([seed, 0x6E, attempt])
     n = int(rng.integers(regime.min_objects, min(regime.max_objects, len(pool)) + 1))
     specs = [pool[int(k)] for k in rng.choice(len(pool), size=n, replace=False)]
-    slots = _free_slots(specs, rng, cfg)
+    slots = _free_slots(specs, rng, regime.scene)
+    return build_robot_scene(scene_id, specs, slots, seed, attempt, regime, rng)
+
+
+def build_robot_scene(
+    scene_id: str,
+    specs: Sequence[ObjectSpec],
+    slots: Sequence[Slot],
+    seed: int,
+    attempt: int,
+    regime: RobotRegime,
+    rng: np.random.Generator | None = None,
+) -> PerceivedScene | None:
+    """Settle, check, photograph and segment one layout; None when it is not acceptable (an object left the
+    workspace, a designed stack fell, an object is hidden by more than ``max_hidden_fraction``)."""
+    cfg = regime.scene
+    rng = rng if rng is not None else np.random.default_rng([seed, 0x6E, attempt])
     placements = place_slots(specs, slots, rng, cfg)
     if placements is None or not fits(placements, slots, cfg):
         return None
@@ -206,7 +232,10 @@ def _attempt(
         spec = by_id[oid]
         t_objects.append(
             SceneObject(
-                oid, spec.noun, FrozenMap(adjectives_of(spec)), (float(c[0]), float(c[1]), float(c[2])),
+                oid,
+                spec.noun,
+                FrozenMap(adjectives_of(spec)),
+                (float(c[0]), float(c[1]), float(c[2])),
                 _frozen(np.zeros(voc.entity_length)),
             )
         )
@@ -230,7 +259,9 @@ def robot_scene(
     """One robot-regime scene of objects drawn from ``objects`` (redrawn until acceptable)."""
     reg = regime or RobotRegime()
     if len(objects) < reg.min_objects:
-        raise InputError(f"a robot-regime scene needs at least {reg.min_objects} objects to draw from, got {len(objects)}")
+        raise InputError(
+            f"a robot-regime scene needs at least {reg.min_objects} objects to draw from, got {len(objects)}"
+        )
     for attempt in range(reg.scene.max_attempts):
         scene = _attempt(scene_id, objects, seed, attempt, reg)
         if scene is not None:
