@@ -1,0 +1,47 @@
+"""Subprocess tests of ``evaluate tabletop --regime robot``."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from semantic_map.tabletop_data import default_dataset_dir
+
+SHIM = (
+    "import sys; import semantic_map.cli as c; "
+    "c.COMMAND_MODULES = tuple(dict.fromkeys(c.COMMAND_MODULES + ('semantic_map.cli.tabletop',))); "
+    "sys.exit(c.main(sys.argv[1:]))"
+)
+DATA = default_dataset_dir()
+needs_data = pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-c", SHIM, *args], capture_output=True, text=True, timeout=600, check=False)
+
+
+def test_robot_regime_needs_a_seed() -> None:
+    r = run("evaluate", "tabletop", "--regime", "robot")
+    assert r.returncode == 2
+    assert r.stderr.startswith("error:") and "--seed" in r.stderr and "Traceback" not in r.stderr
+
+
+@needs_data
+def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -> None:
+    out = tmp_path / "robot.json"
+    # seed 262: its first scene holds 6 objects (the fewest the regime draws), so the run stays short
+    r = run("evaluate", "tabletop", "--seed", "262", "--scenes", "1", "--regime", "robot", "--json", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "fresh robot scenes from seed 262" in r.stdout
+    doc = json.loads(out.read_text())
+    assert doc["source"]["regime"] == "robot"
+    assert 6 <= doc["objects"] <= 20 and doc["relations"] == doc["objects"] * (doc["objects"] - 1) // 2
+    seg = doc["segmentation"]
+    assert set(seg) == {"percepts", "merged", "fragments", "unmatched"}
+    # every percept hosts an object, or is a fragment; a merged percept hosts two or more
+    assert seg["percepts"] - seg["fragments"] <= doc["objects"] - seg["merged"] - seg["unmatched"]
+    assert doc["counts"]["web"]["nouns"] == doc["objects"]
