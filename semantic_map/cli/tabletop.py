@@ -30,6 +30,11 @@ def register(top: Any, groups: dict[str, Any]) -> None:
         "itself (merged and split segments scored by point ownership), 6-20 fresh unseen objects, partial "
         "occlusion up to a half, Kinect v1 noise",
     )
+    e.add_argument(
+        "--robot-scenes",
+        type=Path,
+        help="score the robot-regime scenes saved in this folder by 'simulate tabletop --regime robot'",
+    )
     e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
@@ -68,14 +73,23 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
-    if args.regime == "robot" and args.seed is None:
+    if args.robot_scenes is not None and args.seed is not None:
+        raise InputError("--robot-scenes scores saved scenes; --seed generates fresh ones: give one of them")
+    if args.regime == "robot" and args.seed is None and args.robot_scenes is None:
         raise InputError(
             "--regime robot generates fresh scenes: give --seed S (the committed dataset's scenes are clean)"
         )
-    check_outputs([("--data", args.data)], [("--json", args.json)])
+    check_outputs([("--data", args.data), ("--robot-scenes", args.robot_scenes)], [("--json", args.json)])
     ds = _dataset(args.data)
     model = _model(ds)
-    if args.seed is not None:
+    robot = args.regime == "robot" or args.robot_scenes is not None
+    if args.robot_scenes is not None:
+        scenes, queries = _robot_scenes(args.robot_scenes)
+        scenes = scenes[: args.scenes] if args.scenes else scenes
+        ids = {s.id for s in scenes}
+        queries = tuple(q for q in queries if q.scene in ids)
+        source = f"saved robot scenes in {args.robot_scenes}"
+    elif args.seed is not None:
         import importlib
 
         sim = importlib.import_module("semantic_map.sim.tabletop")  # mujoco: imported only here
@@ -98,10 +112,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         doc = report.to_json_dict()
         doc["source"] = {
             "seed": args.seed,
-            "regime": args.regime if args.seed is not None else None,
+            "regime": "robot" if robot else args.regime if args.seed is not None else None,
             "data": str(args.data) if args.data else None,
         }
-        if args.regime == "robot" and args.seed is not None:
+        if robot:
             doc["segmentation"] = {
                 "percepts": sum(len(s.percepts.objects) for s in scenes),
                 "merged": sum(s.merged for s in scenes),
@@ -110,6 +124,22 @@ def _evaluate(args: argparse.Namespace) -> int:
             }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
+
+
+def _robot_scenes(folder: Path) -> tuple[Any, Any]:
+    from ..jsonio import load_json_file
+    from ..tabletop_data import queries_from_json
+    from ..tabletop_data.percepts import perceived_scenes_from_json
+
+    files = [folder / "robot_scenes.json", folder / "robot_queries.json"]
+    if not all(f.is_file() for f in files):
+        raise InputError(
+            f"no robot-regime scenes in {str(folder)!r} (robot_scenes.json and robot_queries.json); write them with "
+            "'semantic-map simulate tabletop --regime robot --seed S --out DIR'"
+        )
+    scenes = perceived_scenes_from_json(load_json_file(files[0], what="robot scenes"), str(files[0]))
+    queries = queries_from_json(load_json_file(files[1], what="robot queries"), str(files[1]))
+    return scenes, queries
 
 
 def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:

@@ -9,6 +9,7 @@ import os
 import time
 from typing import Any
 
+from ..errors import InputError
 from ..extras import Extra
 
 __all__ = ["register", "run_simulate_tabletop"]
@@ -48,10 +49,60 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="comma-separated object ids to measure (default: all 60); for quick runs",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument(
+        "--regime",
+        choices=("paper", "robot"),
+        default="paper",
+        help="'paper' (default): the whole dataset (objects, formations, the clean test scenes, queries); 'robot': "
+        "only test scenes of the robot regime (--generated-scenes of them, fresh unseen objects, segmented by the "
+        "perception pipeline) and their queries, written as robot_scenes.json, robot_queries.json and "
+        "robot_manifest.json (score them with 'evaluate tabletop --robot-scenes DIR')",
+    )
+
+
+def run_simulate_robot_scenes(args: argparse.Namespace) -> int:
+    """``simulate tabletop --regime robot``: robot-regime test scenes and their queries only."""
+    from pathlib import Path
+
+    from ..atomic import atomic_write_text
+    from ..sim.tabletop.robot_scenes import generate_robot_scenes
+    from ..tabletop_data import dump_queries, json_text
+    from ..tabletop_data.percepts import dump_perceived_scenes
+
+    n = args.generated_scenes
+    if n < 1:
+        raise InputError(f"--regime robot writes --generated-scenes scenes; give at least 1, got {n}")
+    t0 = time.perf_counter()
+    scenes, queries = generate_robot_scenes(args.seed, n, queries_per_scene=args.queries_per_scene)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "robot_scenes.json", json_text(dump_perceived_scenes(scenes)))
+    atomic_write_text(out / "robot_queries.json", json_text(dump_queries(queries)))
+    counts = {
+        "scenes": len(scenes),
+        "objects": sum(len(s.truth.objects) for s in scenes),
+        "percepts": sum(len(s.percepts.objects) for s in scenes),
+        "merged": sum(s.merged for s in scenes),
+        "fragments": sum(s.fragments for s in scenes),
+        "unmatched": sum(s.unmatched for s in scenes),
+        "queries": len(queries),
+    }
+    manifest = {
+        "format": "semantic_map.tabletop_robot_scenes/1",
+        "regime": "robot",
+        "seed": args.seed,
+        "counts": counts,
+    }
+    atomic_write_text(out / "robot_manifest.json", json_text(manifest))
+    print(json.dumps({"out": str(out), "seconds": round(time.perf_counter() - t0, 1), **counts}))
+    return 0
 
 
 def run_simulate_tabletop(args: argparse.Namespace) -> int:
     from ..sim.tabletop.dataset import DatasetSpec, generate_dataset
+
+    if getattr(args, "regime", "paper") == "robot":
+        return run_simulate_robot_scenes(args)
 
     spec = DatasetSpec(
         seed=args.seed,

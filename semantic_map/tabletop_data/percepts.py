@@ -20,13 +20,18 @@ host represent nothing.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
-from ..errors import InputError
-from .records import Scene
+import numpy as np
 
-__all__ = ["PerceivedScene"]
+from ..errors import DataFormatError, InputError
+from ..vocabulary import load_tabletop_vocabulary
+from .io import dump_scenes, scenes_from_json
+from .records import Axis, FrozenMap, Scene, SceneObject, ScenePair
+
+__all__ = ["PerceivedScene", "dump_perceived_scenes", "perceived_scenes_from_json"]
 
 
 @dataclass(frozen=True)
@@ -93,3 +98,64 @@ class PerceivedScene:
     def unmatched(self) -> int:
         """True objects no percept holds."""
         return sum(1 for h in self.hosts().values() if h is None)
+
+
+def dump_perceived_scenes(scenes: Iterable[PerceivedScene]) -> list[dict[str, Any]]:
+    """JSON records: ``{"id", "seed", "percepts": <a scenes.json record>, "truth": {"objects": [{"id", "noun",
+    "adjectives", "position"}], "pairs": [{"first", "second", "vertical", "lateral", "depth"}]},
+    "owners": {percept id: {object id: pixels}}, "visible": {object id: share}}`` (ids as JSON strings)."""
+    out = []
+    for s in scenes:
+        t = s.truth
+        out.append(
+            {
+                "id": s.id,
+                "seed": s.seed,
+                "percepts": dump_scenes([s.percepts])[0],
+                "truth": {
+                    "objects": [
+                        {"id": o.id, "noun": o.noun, "adjectives": dict(o.adjectives), "position": list(o.position)}
+                        for o in t.objects
+                    ],
+                    "pairs": [
+                        {"first": p.first, "second": p.second, **{a.value: p.axes[a] for a in Axis}} for p in t.pairs
+                    ],
+                },
+                "owners": {str(k): {str(o): int(n) for o, n in m.items()} for k, m in s.owners.items()},
+                "visible": {str(k): round(float(v), 4) for k, v in s.visible.items()},
+            }
+        )
+    return out
+
+
+def perceived_scenes_from_json(doc: Any, path: str = "robot_scenes.json") -> tuple[PerceivedScene, ...]:
+    """The records of :func:`dump_perceived_scenes` back (features of the truth scene are zeros)."""
+    voc = load_tabletop_vocabulary()
+    if not isinstance(doc, list):
+        raise DataFormatError(path, "<document>", "expected a list of robot-regime scenes")
+    out = []
+    for k, raw in enumerate(doc):
+        w = f"[{k}]"
+        if not isinstance(raw, dict) or not all(key in raw for key in ("id", "seed", "percepts", "truth", "owners")):
+            raise DataFormatError(path, w, "expected an object with id, seed, percepts, truth, owners and visible")
+        percepts = scenes_from_json([raw["percepts"]], path)[0]
+        try:
+            ent, spa = np.zeros(voc.entity_length), np.zeros(voc.spatial_length)
+            ent.flags.writeable = spa.flags.writeable = False
+            objs = tuple(
+                SceneObject(int(o["id"]), str(o["noun"]), FrozenMap(o["adjectives"]), tuple(o["position"]), ent)
+                for o in raw["truth"]["objects"]
+            )
+            pairs = tuple(
+                ScenePair(int(p["first"]), int(p["second"]), FrozenMap({a: str(p[a.value]) for a in Axis}), spa, spa)
+                for p in raw["truth"]["pairs"]
+            )
+            owners = FrozenMap(
+                {int(pk): FrozenMap({int(o): int(n) for o, n in m.items()}) for pk, m in raw["owners"].items()}
+            )
+            visible = FrozenMap({int(o): float(v) for o, v in raw.get("visible", {}).items()})
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise DataFormatError(path, w, f"malformed truth, owners or visible: {exc!r}") from exc
+        truth = Scene(str(raw["id"]), False, int(raw["seed"]), objs, pairs)
+        out.append(PerceivedScene(percepts, truth, owners, visible))
+    return tuple(out)

@@ -43,7 +43,12 @@ def _stack_layout() -> tuple[list, list[Slot]]:  # type: ignore[type-arg]
     ball = next(s for s in objs if s.noun == "ball" and s.width_m < 0.06)
     cup = next(s for s in objs if s.noun == "cup")
     tool = next(s for s in objs if s.noun == "tool")
-    return [box, ball, cup, tool], [Slot("box", free=True), Slot("ball", on=0), Slot("cup", free=True), Slot("tool", free=True)]
+    return [box, ball, cup, tool], [
+        Slot("box", free=True),
+        Slot("ball", on=0),
+        Slot("cup", free=True),
+        Slot("tool", free=True),
+    ]
 
 
 def test_a_stack_is_one_percept_of_the_dbscan_pipeline() -> None:

@@ -30,11 +30,27 @@ def test_robot_regime_needs_a_seed() -> None:
     assert r.stderr.startswith("error:") and "--seed" in r.stderr and "Traceback" not in r.stderr
 
 
+def test_saved_scenes_need_their_files(tmp_path: Path) -> None:
+    r = run("evaluate", "tabletop", "--robot-scenes", str(tmp_path))
+    assert r.returncode == 2 and "robot_scenes.json" in r.stderr and "simulate tabletop --regime robot" in r.stderr
+    r = run("evaluate", "tabletop", "--robot-scenes", str(tmp_path), "--seed", "3")
+    assert r.returncode == 2 and "give one of them" in r.stderr
+
+
 @needs_data
 def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -> None:
-    out = tmp_path / "robot.json"
-    # seed 262: its first scene holds 6 objects (the fewest the regime draws), so the run stays short
-    r = run("evaluate", "tabletop", "--seed", "262", "--scenes", "1", "--regime", "robot", "--json", str(out), "--quiet")
+    # seed 262: its first scene holds 6 objects (the fewest the regime draws), so the runs stay short
+    sim = run(
+        "simulate", "tabletop", "--regime", "robot", "--seed", "262", "--generated-scenes", "1",
+        "--queries-per-scene", "20", "--out", str(tmp_path / "robot"),
+    )  # fmt: skip
+    assert sim.returncode == 0, sim.stderr
+    assert {p.name for p in (tmp_path / "robot").iterdir()} == {
+        "robot_scenes.json", "robot_queries.json", "robot_manifest.json"
+    }  # fmt: skip
+    out, saved = tmp_path / "robot.json", tmp_path / "saved.json"
+    fresh = ("--seed", "262", "--scenes", "1", "--regime", "robot")
+    r = run("evaluate", "tabletop", *fresh, "--json", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
     assert "fresh robot scenes from seed 262" in r.stdout
     doc = json.loads(out.read_text())
@@ -45,3 +61,7 @@ def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -
     # every percept hosts an object, or is a fragment; a merged percept hosts two or more
     assert seg["percepts"] - seg["fragments"] <= doc["objects"] - seg["merged"] - seg["unmatched"]
     assert doc["counts"]["web"]["nouns"] == doc["objects"]
+    r = run("evaluate", "tabletop", "--robot-scenes", str(tmp_path / "robot"), "--json", str(saved), "--quiet")
+    assert r.returncode == 0, r.stderr
+    back = json.loads(saved.read_text())
+    assert back["counts"] == doc["counts"] and back["segmentation"] == seg  # the saved scenes are the fresh ones
