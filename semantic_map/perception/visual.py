@@ -30,6 +30,7 @@ from .pointcloud import (
     voxel_downsample,
 )
 from .shape_index import shape_index
+from .stacks import StackSplit, split_stack
 
 __all__ = ["VISUAL_LENGTH", "FramePerception", "histogram", "perceive_frame", "visual_features"]
 
@@ -85,6 +86,31 @@ def _capped_voxels(points: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     return p
 
 
+def _split_stacks(
+    parts: dict[int, np.ndarray], pts: np.ndarray, cam: np.ndarray, cfg: PerceptionConfig, stacks: StackSplit
+) -> dict[int, np.ndarray]:
+    out: dict[int, np.ndarray] = {}
+    extra = max(parts, default=-1) + 1
+    for label, idx in parts.items():
+        p = _capped_voxels(pts[idx], cfg)
+        cuts = split_stack(p, estimate_normals(p, cam, cfg), stacks) if len(p) >= 6 else []
+        if not cuts:
+            out[label] = idx
+            continue
+        z = pts[idx, 2]
+        level = np.searchsorted(np.asarray(cuts), z)  # 0: below the first cut (the support), 1, 2 ...
+        for k in range(len(cuts) + 1):
+            part = idx[level == k]
+            if len(part) < cfg.min_segment_points:
+                continue
+            if k == 0:
+                out[label] = part
+            else:
+                out[extra] = part
+                extra += 1
+    return out
+
+
 @dataclass(frozen=True)
 class FramePerception:
     """What one depth frame yields: the table plane, segments and their visual features; ``pixels[label]``
@@ -103,12 +129,15 @@ def perceive_frame(
     instance_labels: np.ndarray | None = None,
     config: PerceptionConfig | None = None,
     only: set[int] | None = None,
+    stacks: StackSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
     ``instance_labels`` (H, W) gives an instance id per pixel (-1: none): the simulated instance segmentation
     used where objects touch (stacks). Without it, segments are DBSCAN clusters (labels 0, 1, ...).
-    ``only`` restricts feature extraction to these labels.
+    ``only`` restricts feature extraction to these labels. ``stacks`` (DBSCAN segments only) splits a
+    segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
+    get new labels after the DBSCAN ones.
     """
     cfg = config or PerceptionConfig()
     fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
@@ -121,6 +150,8 @@ def perceive_frame(
     labels = None if instance_labels is None else np.asarray(instance_labels).ravel()[flat]
     parts = segment_cloud(pts, labels, cfg)
     cam = T_robot_from_optical[:3, 3]
+    if stacks is not None and instance_labels is None:
+        parts = _split_stacks(parts, pts, cam, cfg, stacks)
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

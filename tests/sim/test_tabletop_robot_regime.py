@@ -51,24 +51,31 @@ def _stack_layout() -> tuple[list, list[Slot]]:  # type: ignore[type-arg]
     ]
 
 
-def test_a_stack_is_one_percept_of_the_dbscan_pipeline() -> None:
+def _build(regime: RobotRegime) -> object:
     specs, slots = _stack_layout()
-    scene = None
     for attempt in range(6):
-        scene = build_robot_scene("stack", specs, slots, 5, attempt, REGIME)
+        scene = build_robot_scene("stack", specs, slots, 5, attempt, regime)
         if scene is not None:
-            break
-    assert scene is not None
+            return scene
+    pytest.fail("no acceptable layout of the stack in 6 attempts")
+
+
+def test_a_stack_is_one_dbscan_percept_unless_split() -> None:
+    specs, _ = _stack_layout()
     box, ball, cup, tool = (s.id for s in specs)
-    assert scene.truth.pair(ball, box).value(Axis.VERTICAL, ball) == "on"
-    hosts = scene.hosts()
+    merged = _build(RobotRegime(stacks=None))  # DBSCAN alone
+    assert merged.truth.pair(ball, box).value(Axis.VERTICAL, ball) == "on"  # type: ignore[attr-defined]
+    hosts = merged.hosts()  # type: ignore[attr-defined]
     assert hosts[ball] == hosts[box] is not None  # the ball touches the box's top: DBSCAN joins them
-    assert scene.represented(hosts[box]) == {box, ball} and scene.merged == 1
+    assert merged.represented(hosts[box]) == {box, ball} and merged.merged == 1  # type: ignore[attr-defined]
     assert len({hosts[box], hosts[cup], hosts[tool]}) == 3  # the free-standing objects stay apart
-    assert len(scene.percepts.objects) == 3 + scene.fragments
-    assert all(0.5 <= scene.visible[o] <= 1.0 + 1e-9 for o in (box, cup, tool))
-    for p in scene.percepts.objects:
+    assert all(0.5 <= merged.visible[o] <= 1.0 + 1e-9 for o in (box, cup, tool))  # type: ignore[attr-defined]
+    for p in merged.percepts.objects:  # type: ignore[attr-defined]
         assert p.entity.shape == (91,) and np.all(np.isfinite(p.entity))
-        # the percept's centre is that of its segment, not of an object: the stack's lies between its objects
-    stack = scene.percepts.object(hosts[box])
-    assert stack.position[2] > scene.truth.object(box).position[2]
+    stack = merged.percepts.object(hosts[box])  # type: ignore[attr-defined]
+    assert stack.position[2] > merged.truth.object(box).position[2]  # type: ignore[attr-defined]
+    split = _build(RobotRegime())  # the default: a stack split off its support's top
+    hosts = split.hosts()  # type: ignore[attr-defined]
+    assert len({hosts[box], hosts[ball], hosts[cup], hosts[tool]}) == 4 and split.merged == 0  # type: ignore[attr-defined]
+    top = split.owners[hosts[ball]]  # type: ignore[attr-defined]
+    assert top[ball] > 0.9 * sum(top.values())

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...errors import InputError, SimulationError
+from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
 from ...tabletop_data import Axis, FrozenMap, Query, Scene, SceneObject, ScenePair
 from ...tabletop_data.percepts import PerceivedScene
@@ -66,6 +67,7 @@ class RobotRegime:
     min_objects: int = 6
     max_objects: int = 20
     max_hidden_fraction: float = 0.5
+    stacks: StackSplit | None = field(default_factory=StackSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -183,7 +185,9 @@ def build_robot_scene(
         camera.close()
     if min(visible.values()) < 1.0 - regime.max_hidden_fraction:
         return None
-    seen = perceive_frame(frame.depth_m, frame.intrinsics, frame.T_robot_from_optical, None, cfg.trial.perception)
+    seen = perceive_frame(
+        frame.depth_m, frame.intrinsics, frame.T_robot_from_optical, None, cfg.trial.perception, stacks=regime.stacks
+    )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []
     for label in sorted(seen.segments):
