@@ -35,6 +35,12 @@ def register(top: Any, groups: dict[str, Any]) -> None:
         type=Path,
         help="score the robot-regime scenes saved in this folder by 'simulate tabletop --regime robot'",
     )
+    e.add_argument(
+        "--no-robot-calibration",
+        action="store_true",
+        help="robot regime: keep the detectors trained on the objects alone (default: nouns and adjectives are "
+        "refitted with the dataset's robot_calibration.json, training objects seen in robot-regime scenes)",
+    )
     e.add_argument("--json", type=Path, help="write the rates as numbers to this file")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_evaluate)
@@ -83,6 +89,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     ds = _dataset(args.data)
     model = _model(ds)
     robot = args.regime == "robot" or args.robot_scenes is not None
+    calibrated = _robot_calibration(model, ds, args) if robot else 0
     if args.robot_scenes is not None:
         scenes, queries = _robot_scenes(args.robot_scenes)
         scenes = scenes[: args.scenes] if args.scenes else scenes
@@ -107,7 +114,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         queries = tuple(q for q in ds.queries if q.scene in ids)
         source = "the committed dataset"
     report = evaluate_tabletop(model, scenes, queries, show_progress=not args.quiet)
-    print(f"{report.format_table()}\n(scenes: {source})")
+    note = f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
+    print(f"{report.format_table()}\n(scenes: {source}{note})")
     if args.json is not None:
         doc = report.to_json_dict()
         doc["source"] = {
@@ -116,6 +124,7 @@ def _evaluate(args: argparse.Namespace) -> int:
             "data": str(args.data) if args.data else None,
         }
         if robot:
+            doc["calibration_percepts"] = calibrated
             doc["segmentation"] = {
                 "percepts": sum(len(s.percepts.objects) for s in scenes),
                 "merged": sum(s.merged for s in scenes),
@@ -124,6 +133,20 @@ def _evaluate(args: argparse.Namespace) -> int:
             }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
+
+
+def _robot_calibration(model: Any, ds: Any, args: argparse.Namespace) -> int:
+    """Refit the noun and adjective detectors on the dataset's robot-regime calibration percepts, when the
+    dataset folder holds them (and ``--no-robot-calibration`` is not given); returns how many were used."""
+    from ..tabletop_data import default_dataset_dir
+    from ..web.robot_calibration import CALIBRATION_FILE, load_calibration, refit_on_percepts
+
+    path = (args.data if args.data is not None else default_dataset_dir()) / CALIBRATION_FILE
+    if args.no_robot_calibration or not path.is_file():
+        return 0
+    percepts = load_calibration(path)
+    refit_on_percepts(model, ds.objects, percepts)
+    return len(percepts)
 
 
 def _robot_scenes(folder: Path) -> tuple[Any, Any]:

@@ -18,7 +18,8 @@ y left, z up; "A left of B": A has larger y; "A in front of B": A is nearer the 
 "A on B": A rests on B's top surface.
 
 Layout: :mod:`.records` (the frozen records, axes and relations), :mod:`.queries` (Table V wording, parser
-and answer pattern), :mod:`.io` (json readers, :func:`load_tabletop_dataset`, writers).
+and answer pattern), :mod:`.io` (json readers, :func:`load_tabletop_dataset`, writers), :mod:`.percepts`
+(robot-regime scenes: percepts beside the true objects, and their json).
 """
 
 from __future__ import annotations
