@@ -24,10 +24,10 @@ def main(argv: list[str] | None = None) -> int:
     from semantic_map.sim.tabletop.objects import build_catalogue
     from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes
     from semantic_map.tabletop_data import json_text
-    from semantic_map.web.robot_calibration import calibration_percepts, dump_calibration
+    from semantic_map.web.robot_calibration import CalibrationPercept, calibration_percepts, dump_calibration
 
     train = tuple(s for s in build_catalogue(args.catalogue_seed) if s.split == "train")
-    percepts = []
+    percepts: list[CalibrationPercept] = []
     for seed in args.seeds:
         scenes, _ = generate_robot_scenes(seed, args.scenes, objects=train, queries_per_scene=0)
         percepts += calibration_percepts(scenes)

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from ..tabletop_data import NEITHER
+from ..tabletop_data import NEITHER, Axis
 from ..tabletop_data.percepts import PerceivedScene
 from .interpret import SceneInterpretation, TabletopWebModel
 from .queries import QueryEngine, WebQuery
@@ -46,10 +46,10 @@ def score_perceived_scene(
 ) -> tuple[int, int, int, int, list[str]]:
     """(nouns right, relation decisions right, relation decisions, queries right, wrong query ids)."""
     hosts = scene.hosts()
-    noun_ok = sum(
-        int(hosts[o.id] is not None and interp.object(int(hosts[o.id])).noun == o.noun)  # type: ignore[arg-type]
-        for o in scene.truth.objects
-    )
+    noun_ok = 0
+    for o in scene.truth.objects:
+        h = hosts[o.id]
+        noun_ok += int(h is not None and interp.object(h).noun == o.noun)
     rel_ok = 0
     for p in scene.truth.pairs:
         ha, hb = hosts[p.first], hosts[p.second]
@@ -57,7 +57,7 @@ def score_perceived_scene(
             continue
         for axis in AXES:
             decided = NEITHER if ha == hb else interp.value(ha, axis, hb)
-            rel_ok += int(decided == p.axes[axis])
+            rel_ok += int(decided == p.axes[Axis(axis)])
     q_ok, wrong = 0, []
     for q in queries:
         ans = engine.answer(interp, WebQuery(q.first, q.relation, q.second, q.asked), model.mrf_for(use_web))

@@ -94,7 +94,7 @@ def refit_on_percepts(
     adj = np.array([[a in r.adjective_labels for a in adjectives] for r in records])
     det.nouns_ = det._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
     det.adjectives_ = det._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
-    model.n_calibration_percepts_ = len(percepts)
+    model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
     return model
 
 
