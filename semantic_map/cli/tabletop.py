@@ -26,11 +26,24 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     )
     e.add_argument(
         "--regime",
-        choices=("realistic", "clean"),
+        choices=("realistic", "clean", "robot"),
         default="realistic",
         help="fresh scenes (with --seed): 'realistic' (default) places objects freely, touching, stacked on any "
         "flat top, offsets near the relation margins kept, Kinect v1 depth noise; 'clean' is the 3 x 3 grid clear "
-        "of the margins (the committed dataset's scenes)",
+        "of the margins (the committed dataset's scenes); 'robot' segments the scene by the perception pipeline "
+        "itself (merged and split segments scored by point ownership), 6-20 fresh unseen objects, partial "
+        "occlusion up to a half, Kinect v1 noise",
+    )
+    e.add_argument(
+        "--robot-scenes",
+        type=Path,
+        help="score the robot-regime scenes saved in this folder by 'simulate tabletop --regime robot'",
+    )
+    e.add_argument(
+        "--no-robot-calibration",
+        action="store_true",
+        help="robot regime: keep the detectors trained on the objects alone (default: nouns and adjectives are "
+        "refitted with the dataset's robot_calibration.json, training objects seen in robot-regime scenes)",
     )
     e.add_argument(
         "--train",
@@ -93,16 +106,37 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     if args.scenes is not None and args.scenes < 1:
         raise InputError(f"--scenes must be >= 1, got {args.scenes}")
-    check_outputs([("--data", args.data), ("--train", args.train)], [("--json", args.json)])
+    if args.robot_scenes is not None and args.seed is not None:
+        raise InputError("--robot-scenes scores saved scenes; --seed generates fresh ones: give one of them")
+    if args.regime == "robot" and args.seed is None and args.robot_scenes is None:
+        raise InputError(
+            "--regime robot generates fresh scenes: give --seed S (the committed dataset's scenes are clean)"
+        )
+    check_outputs(
+        [("--data", args.data), ("--train", args.train), ("--robot-scenes", args.robot_scenes)], [("--json", args.json)]
+    )
     ds = _dataset(args.data)
-    model = _model(_training(args.train, args.data))
-    if args.seed is not None:
+    train = _training(args.train, args.data)
+    model = _model(train)
+    robot_regime = args.regime == "robot" or args.robot_scenes is not None
+    calibrated = _robot_calibration(model, train, args) if robot_regime else 0
+    if args.robot_scenes is not None:
+        scenes, queries = _robot_scenes(args.robot_scenes)
+        scenes = scenes[: args.scenes] if args.scenes else scenes
+        ids = {s.id for s in scenes}
+        queries = tuple(q for q in queries if q.scene in ids)
+        source = f"saved robot scenes in {args.robot_scenes}"
+    elif args.seed is not None:
         import importlib
 
         sim = importlib.import_module("semantic_map.sim.tabletop")  # mujoco: imported only here
         scenes_mod = importlib.import_module("semantic_map.sim.tabletop.scenes")
-        config = scenes_mod.realistic_scene_config() if args.regime == "realistic" else scenes_mod.SceneConfig()
-        scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5, config=config)
+        if args.regime == "robot":
+            robot_scenes = importlib.import_module("semantic_map.sim.tabletop.robot_scenes")
+            scenes, queries = robot_scenes.generate_robot_scenes(args.seed, args.scenes or 5)
+        else:
+            config = scenes_mod.realistic_scene_config() if args.regime == "realistic" else scenes_mod.SceneConfig()
+            scenes, queries = sim.generate_scenes(seed=args.seed, n_scenes=args.scenes or 5, config=config)
         source = f"fresh {args.regime} scenes from seed {args.seed}"
     else:
         scenes = ds.scenes[: args.scenes] if args.scenes else ds.scenes
@@ -110,17 +144,57 @@ def _evaluate(args: argparse.Namespace) -> int:
         queries = tuple(q for q in ds.queries if q.scene in ids)
         source = "the committed dataset"
     report = evaluate_tabletop(model, scenes, queries, show_progress=not args.quiet)
-    print(f"{report.format_table()}\n(scenes: {source})")
+    note = f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
+    print(f"{report.format_table()}\n(scenes: {source}{note})")
     if args.json is not None:
         doc = report.to_json_dict()
         doc["source"] = {
             "seed": args.seed,
-            "regime": args.regime if args.seed is not None else None,
+            "regime": "robot" if robot_regime else args.regime if args.seed is not None else None,
             "data": str(args.data) if args.data else None,
             "train": str(args.train) if args.train else None,
         }
+        if robot_regime:
+            doc["calibration_percepts"] = calibrated
+            doc["segmentation"] = {
+                "percepts": sum(len(s.percepts.objects) for s in scenes),
+                "merged": sum(s.merged for s in scenes),
+                "fragments": sum(s.fragments for s in scenes),
+                "unmatched": sum(s.unmatched for s in scenes),
+            }
         atomic_write_text(args.json, json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
+
+
+def _robot_calibration(model: Any, train: Any, args: argparse.Namespace) -> int:
+    """Refit the noun and adjective detectors on the training objects of ``train`` and the dataset's robot-regime
+    calibration percepts, when the dataset folder holds them (and ``--no-robot-calibration`` is not given);
+    returns how many percepts were used."""
+    from ..tabletop_data import default_dataset_dir
+    from ..web.robot_calibration import CALIBRATION_FILE, load_calibration, refit_on_percepts
+
+    path = (args.data if args.data is not None else default_dataset_dir()) / CALIBRATION_FILE
+    if args.no_robot_calibration or not path.is_file():
+        return 0
+    percepts = load_calibration(path)
+    refit_on_percepts(model, train.objects, percepts)
+    return len(percepts)
+
+
+def _robot_scenes(folder: Path) -> tuple[Any, Any]:
+    from ..jsonio import load_json_file
+    from ..tabletop_data import queries_from_json
+    from ..tabletop_data.percepts import perceived_scenes_from_json
+
+    files = [folder / "robot_scenes.json", folder / "robot_queries.json"]
+    if not all(f.is_file() for f in files):
+        raise InputError(
+            f"no robot-regime scenes in {str(folder)!r} (robot_scenes.json and robot_queries.json); write them with "
+            "'semantic-map simulate tabletop --regime robot --seed S --out DIR'"
+        )
+    scenes = perceived_scenes_from_json(load_json_file(files[0], what="robot scenes"), str(files[0]))
+    queries = queries_from_json(load_json_file(files[1], what="robot queries"), str(files[1]))
+    return scenes, queries
 
 
 def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
