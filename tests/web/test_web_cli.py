@@ -134,7 +134,7 @@ def test_query_json_holds_the_parse_and_the_answer_the_api_gives(tmp_path: Path)
         ("Which objects next to the box can be knocked down?", "objects"),
     ):
         out = tmp_path / "answer.json"
-        r = run("query", text, "--scene", str(one), "--json", str(out))
+        r = run("query", text, "--scene", str(one), "--data", str(DATA), "--json", str(out))  # trains on DATA too
         assert r.returncode == 0, r.stderr
         doc = json.loads(out.read_text())
         expected = answer_question(interp, parse_question(text), model)
