@@ -44,8 +44,7 @@ def make_bags(folder: Path, n: int, seed: int = 0) -> list[Path]:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from make_example_bags import build_scene
 
-    from semantic_map.ros.example_bag import write_walk_bag
-    from semantic_map.ros.synth import WalkParams
+    from semantic_map.sim.walk import WalkParams, write_walk_bag
 
     folder.mkdir(parents=True, exist_ok=True)
     first = folder / "walk_00.mcap"

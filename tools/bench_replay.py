@@ -100,7 +100,7 @@ def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d")
     """Write the benchmark bag (``detections``: ``"3d"`` or ``"2d"``, see the module doc); returns its
     message count."""
     from semantic_map.ros.depth import CameraIntrinsics
-    from semantic_map.ros.example_bag import _pointcloud, _transform_msg, vocabulary_ids
+    from semantic_map.ros.label_map import vocabulary_ids
     from semantic_map.ros.msgdefs import (
         CAMERA_INFO,
         DETECTION2D_ARRAY,
@@ -110,9 +110,10 @@ def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d")
         TF_MESSAGE,
     )
     from semantic_map.ros.msgs2d import DepthEncoding, camera_info_msg, depth_msg, detection2d_array_msg
-    from semantic_map.ros.synth import CameraModel, WalkParams, camera_transform, odom_drift
-    from semantic_map.ros.tf_buffer import RigidTransform
-    from semantic_map.ros.writer import BagWriter, make_header, make_message
+    from semantic_map.ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
+    from semantic_map.sim.mobile_base import planar_transform
+    from semantic_map.sim.walk import CameraModel, WalkParams, camera_transform, odom_drift
+    from semantic_map.sim.walk.bag import _pointcloud
 
     rng = np.random.default_rng(seed)
     ids = vocabulary_ids()
@@ -146,22 +147,22 @@ def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d")
             c_det = w.add_topic("/detections", DETECTION2D_ARRAY)
             c_depth = w.add_topic("/camera/depth/image_raw", IMAGE)
             c_info = w.add_topic("/camera/depth/camera_info", CAMERA_INFO)
-        static = [_transform_msg(st, "base_link", "camera_link", t0, T_base_link),
-                  _transform_msg(st, "camera_link", "camera_optical_frame", t0, T_link_opt)]  # fmt: skip
-        w.write(c_static, t0 - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
+        static = [make_transform(st, "base_link", "camera_link", t0, T_base_link),
+                  make_transform(st, "camera_link", "camera_optical_frame", t0, T_link_opt)]  # fmt: skip
+        w.write(c_static, t0 - 1_000_000, make_tf_message(st, static))
         for log_ns, kind, stamp in events:
             t = (stamp - t0) / 1e9
             phase = (t * speed) % (2 * span)
             x = phase if phase <= span else 2 * span - phase
             yaw = 0.0 if phase <= span else math.pi
-            T_map_base = RigidTransform((x, 0.0, 0.0), (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))
+            T_map_base = planar_transform(x, 0.0, yaw)
             T_map_odom = odom_drift(t, wp)
             if kind == 0:
-                tr = _transform_msg(st, "odom", "base_link", stamp, T_map_odom.inverse().compose(T_map_base))
-                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+                tr = make_transform(st, "odom", "base_link", stamp, T_map_odom.inverse().compose(T_map_base))
+                w.write(c_tf, log_ns, make_tf_message(st, [tr]))
             elif kind == 1:
-                tr = _transform_msg(st, "map", "odom", stamp, T_map_odom)
-                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+                tr = make_transform(st, "map", "odom", stamp, T_map_odom)
+                w.write(c_tf, log_ns, make_tf_message(st, [tr]))
             elif kind == 2 and detections == "2d":
                 p_all = T_map_base.compose(T_base_opt).inverse().apply(objects)
                 seen, boxes, depth = _frame_2d(p_all, rng)

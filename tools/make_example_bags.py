@@ -6,7 +6,7 @@ The rooms come from the seeded layout model (``semantic_map.layout.generate_room
 kitchen seeds (from ``--seed`` on) whose doors lie on opposite walls, whose objects number 15..45 each, and
 whose same-label objects stand apart by more than the map's fusion gate (``EXAMPLE_LAYOUT``; at most one
 close pair per room, so the object count is a fair test of fusion), are put side by side with the two
-doors as one doorway. A base with a camera (``semantic_map.ros.synth``) loops each room at ``--inset``
+doors as one doorway. A base with a camera (``semantic_map.sim.walk``) loops each room at ``--inset``
 metres from the walls, turning a full circle at two opposite corners, passing from the office into the
 kitchen through the doorway (the path ignores furniture: it is a sensor simulation, not a planner). Writes
 ``office_kitchen.bag`` (ROS 1, lz4 chunks), ``office_kitchen.mcap`` (ROS 2 mcap file, zstd chunks),
@@ -27,8 +27,7 @@ from pathlib import Path
 from semantic_map.atomic import atomic_write_text
 from semantic_map.layout import LayoutParams, RoomLayout, generate_room
 from semantic_map.mapping import MapParams
-from semantic_map.ros.example_bag import write_walk_bag
-from semantic_map.ros.synth import CameraModel, Scene, SceneDoor, SceneObject, SceneRoom, WalkParams
+from semantic_map.sim.walk import CameraModel, Scene, SceneDoor, SceneObject, SceneRoom, WalkParams, write_walk_bag
 
 OPPOSITE = {0: 2, 1: 3, 2: 0, 3: 1}  # wall: 0 south, 1 east, 2 north, 3 west
 DOOR_Z_M = 1.0

@@ -43,11 +43,13 @@ __all__ = [
     "SHIPPED_LABEL_MAPS",
     "SHIPPED_LABEL_MAP_FILES",
     "VISION_INFO_PREFIX",
+    "VISION_INFO_TOPIC",
     "LabelMap",
     "likely_label_map",
     "load_label_map",
     "normalise_key",
     "shipped_map_of_vision_info",
+    "vocabulary_ids",
 ]
 
 LABEL_MAP_FORMAT = "semantic_map.label_map/1"
@@ -67,6 +69,7 @@ _SENSE_RE = re.compile(r"_\([^)]*\)$")
 
 MAX_LABEL_MAP_BYTES = 16 << 20  # a map of every class of the largest detectors is a few hundred kB
 VISION_INFO_PREFIX = "semantic_map/label_maps/"  # VisionInfo.database_location of a shipped map: prefix + name
+VISION_INFO_TOPIC = "/detections/vision_info"  # where the simulations write their VisionInfo
 _INT_RE = re.compile(r"^[+-]?\d+$")
 
 
@@ -289,3 +292,11 @@ def likely_label_map(class_counts: Mapping[str, int], exclude: str = "") -> tupl
         if n > 0 and (best is None or n > best[1]):
             best = (name, n)
     return best
+
+
+def vocabulary_ids(vocabulary: str = "places") -> dict[str, int]:
+    """Label -> integer id of the shipped ``vocabulary`` label map (``door`` included) of ``vocabulary``
+    (``places`` or ``home``): the ids simulated ROS 1 bags carry."""
+    fname = "vocabulary.json" if vocabulary == "places" else f"{vocabulary}_vocabulary.json"
+    doc = json.loads(resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text())
+    return {c["type"]: int(c["id"]) for c in doc["classes"]}

@@ -8,6 +8,7 @@ reader (rosbags, ROS tools, Foxglove) can decode them.
 
 :func:`make_message` builds a message object of any registered type from keyword fields, filling every
 field not given with its zero value (recursively) — handy where ROS 1 and ROS 2 layouts differ.
+:func:`make_transform` and :func:`make_tf_message` are the one builder of TF messages every writer uses.
 """
 
 from __future__ import annotations
@@ -15,17 +16,22 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+from collections.abc import Iterable
 from enum import StrEnum
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import BagError
-from .msgdefs import RosVersion, shipped_typestore
+from .msgdefs import TF_MESSAGE, RosVersion, shipped_typestore
 
-__all__ = ["BagForm", "BagWriter", "form_for_path", "make_header", "make_message", "make_time"]
+if TYPE_CHECKING:
+    from .tf_buffer import RigidTransform
+
+__all__ = ["BagForm", "BagWriter", "form_for_path", "make_header", "make_message", "make_tf_message", "make_time",
+           "make_transform"]
 
 _NP_DTYPES = {
     "bool": np.bool_, "byte": np.uint8, "char": np.uint8, "int8": np.int8, "uint8": np.uint8,
@@ -109,6 +115,21 @@ def make_header(store: Any, stamp_ns: int, frame_id: str, seq: int = 0) -> Any:
     fields = {f for f, _ in store.fielddefs["std_msgs/msg/Header"][1]}
     extra = {"seq": seq} if "seq" in fields else {}
     return make_message(store, "std_msgs/msg/Header", stamp=make_time(store, stamp_ns), frame_id=frame_id, **extra)
+
+
+def make_transform(store: Any, parent: str, child: str, stamp_ns: int, T_parent_from_child: RigidTransform) -> Any:
+    """``geometry_msgs/TransformStamped`` of ``T_parent_from_child`` (translation, ``quat_xyzw``) at ``stamp_ns``."""
+    tr = make_message(store, "geometry_msgs/msg/TransformStamped", header=make_header(store, stamp_ns, parent),
+                      child_frame_id=child)  # fmt: skip
+    t, r = tr.transform.translation, tr.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in T_parent_from_child.translation_m)
+    r.x, r.y, r.z, r.w = (float(v) for v in T_parent_from_child.quat_xyzw)
+    return tr
+
+
+def make_tf_message(store: Any, transforms: Iterable[Any]) -> Any:
+    """``tf2_msgs/TFMessage`` of ``TransformStamped`` messages (:func:`make_transform`)."""
+    return make_message(store, TF_MESSAGE, transforms=list(transforms))
 
 
 class BagWriter:

@@ -12,8 +12,7 @@ from pathlib import Path
 import psutil
 
 from semantic_map.cli import main as cli_main
-from semantic_map.ros.example_bag import write_walk_bag
-from semantic_map.ros.synth import Scene, SceneDoor, SceneObject, SceneRoom, WalkParams
+from semantic_map.sim.walk import Scene, SceneDoor, SceneObject, SceneRoom, WalkParams, write_walk_bag
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE_BAGS = ROOT / "datasets" / "bags"

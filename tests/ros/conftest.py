@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from ros_fixtures import tiny_scene, tiny_walk_params, toy_model_set
 
-from semantic_map.ros.example_bag import WalkRecord, write_walk_bag
+from semantic_map.sim.walk import WalkRecord, write_walk_bag
 
 
 @pytest.fixture(scope="session")

@@ -13,11 +13,12 @@ import numpy as np
 
 from semantic_map.concepts import ModelBundle, ModelSet, train_model_set
 from semantic_map.records import LabelledObject, LabelledPlace
-from semantic_map.ros.example_bag import vocabulary_ids
+from semantic_map.ros.label_map import vocabulary_ids
 from semantic_map.ros.msgdefs import DETECTION3D_ARRAY, TF_MESSAGE
-from semantic_map.ros.synth import Scene, SceneDoor, SceneObject, SceneRoom, WalkParams
 from semantic_map.ros.tf_buffer import RigidTransform
-from semantic_map.ros.writer import BagWriter, make_header, make_message
+from semantic_map.ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
+from semantic_map.rotations import yaw_quat_xyzw
+from semantic_map.sim.walk import Scene, SceneDoor, SceneObject, SceneRoom, WalkParams
 from semantic_map.vocabulary import load_places_vocabulary
 
 SHARED_BAGS = Path(__file__).resolve().parents[3] / "shared" / "data" / "rosbags"
@@ -79,11 +80,8 @@ def tiny_walk_params(seed: int = 1) -> WalkParams:
 # ------------------------------------------------------------------------------------ hand-made bags
 def tf_msg(store: Any, parent: str, child: str, stamp_ns: int, xyz: Sequence[float] = (0, 0, 0),
            yaw: float = 0.0) -> Any:  # fmt: skip
-    tr = make_message(store, "geometry_msgs/msg/TransformStamped", header=make_header(store, stamp_ns, parent),
-                      child_frame_id=child)  # fmt: skip
-    tr.transform.translation.x, tr.transform.translation.y, tr.transform.translation.z = (float(v) for v in xyz)
-    tr.transform.rotation.z, tr.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-    return make_message(store, TF_MESSAGE, transforms=[tr])
+    T = RigidTransform((float(xyz[0]), float(xyz[1]), float(xyz[2])), yaw_quat_xyzw(yaw))
+    return make_tf_message(store, [make_transform(store, parent, child, stamp_ns, T)])
 
 
 def det_array(store: Any, stamp_ns: int, frame: str, dets: Sequence[tuple[object, float, Sequence[float]]]) -> Any:

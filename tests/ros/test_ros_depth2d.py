@@ -76,7 +76,7 @@ def detections(path: Path, **kw: Any) -> tuple[list[Any], ReplayStats]:
 @pytest.mark.parametrize("encoding", list(DepthEncoding))
 @pytest.mark.parametrize("suffix", [".mcap", ".bag"])
 def test_every_encoding_places_the_box_where_the_hand_computation_does(tmp_path, encoding, suffix):
-    from semantic_map.ros.example_bag import vocabulary_ids
+    from semantic_map.ros.label_map import vocabulary_ids
 
     cid: object = vocabulary_ids()["desk"] if suffix == ".bag" else "desk"  # ROS 1: int64 ids
     path = depth2d_bag(tmp_path / f"d{suffix}", encoding, class_id=cid)

@@ -13,7 +13,7 @@ from semantic_map.ros import map_document, replay
 from semantic_map.ros.markers import MARKER_TOPIC, build_marker_array, write_marker_bag
 from semantic_map.ros.msgdefs import MARKER_ARRAY, shipped_typestore
 from semantic_map.ros.reader import BagReader
-from semantic_map.ros.synth import CameraModel, camera_transform
+from semantic_map.sim.walk import CameraModel, camera_transform
 from semantic_map.viz.topdown import concept_colour, region_polygon
 
 pts = st.lists(st.tuples(st.floats(-10, 10), st.floats(-10, 10)), min_size=1, max_size=12)

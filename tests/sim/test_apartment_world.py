@@ -99,8 +99,8 @@ def test_scene_compiles_and_steps_without_warnings_or_collisions(seed: int) -> N
 
 
 def test_camera_pose_matches_the_tf_chain() -> None:
-    from semantic_map.sim.apartment.record import OPTICAL_FROM_LINK_XYZW
     from semantic_map.sim.apartment.world import ApartmentWorld
+    from semantic_map.sim.mobile_base import OPTICAL_FROM_LINK_XYZW
 
     a = generate_apartment(3, small_apartment())
     w = ApartmentWorld(a)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from xml.sax.saxutils import quoteattr
 
+from ...rotations import pitch_quat_xyzw, wxyz_from_xyzw, yaw_quat_wxyz
 from .floorplan import Apartment, SimObject
 from .params import CameraParams, DriveParams
 from .shapes import OPEN_UNITS, Primitive, colour_of, primitives
@@ -40,10 +41,6 @@ def _f(v: float) -> str:
 
 def _vec(values: tuple[float, ...] | list[float]) -> str:
     return " ".join(_f(float(v)) for v in values)
-
-
-def _yaw_quat_wxyz(yaw: float) -> tuple[float, float, float, float]:
-    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
 
 def _geom(p: Primitive, rgba: tuple[float, ...], name: str | None = None) -> str:
@@ -110,7 +107,7 @@ def apartment_xml(apartment: Apartment, camera: CameraParams | None = None, driv
         k = counts[f.room] = counts.get(f.room, -1) + 1
         fhalf = tuple(v / 2 for v in f.size_m)
         out.append(f'<geom name="fixture:{f.room}/{k}" type="box" pos="{_vec(f.position)}" size="{_vec(fhalf)}" '
-                   f'quat="{_vec(_yaw_quat_wxyz(f.yaw_rad))}" rgba="0.7 0.66 0.6 1"/>')  # fmt: skip
+                   f'quat="{_vec(yaw_quat_wxyz(f.yaw_rad))}" rgba="0.7 0.66 0.6 1"/>')  # fmt: skip
     by_room: dict[str, list[SimObject]] = {}
     for o in apartment.objects:
         by_room.setdefault(o.room, []).append(o)
@@ -118,7 +115,7 @@ def apartment_xml(apartment: Apartment, camera: CameraParams | None = None, driv
         boards = shelf_boards(o, by_room[o.room]) if o.label in OPEN_UNITS else []
         rgba = (*colour_of(o.label), 1.0)
         name = f"obj:{o.key}"
-        out.append(f'<body name={quoteattr(name)} pos="{_vec(o.position)}" quat="{_vec(_yaw_quat_wxyz(o.yaw_rad))}">')
+        out.append(f'<body name={quoteattr(name)} pos="{_vec(o.position)}" quat="{_vec(yaw_quat_wxyz(o.yaw_rad))}">')
         out.extend(_geom(p, rgba) for p in primitives(o.label, o.size_m, boards))
         out.append("</body>")
         tags.append((name, _tag(o.label, o.group, o.concept, o.room)))
@@ -150,7 +147,7 @@ def apartment_xml(apartment: Apartment, camera: CameraParams | None = None, driv
         'rgba="0.2 0.2 0.25 1"/>',
         f'<geom name="robot_mast" type="box" size="0.03 0.03 {_f(mz / 2 - 0.1)}" pos="0 0 {_f(mz / 2 + 0.1)}" '
         f'group="{g}" mass="2" rgba="0.3 0.3 0.3 1"/>',
-        f'<body name="camera_link" pos="{_vec((mx, my, mz))}" quat="{_vec((math.cos(p / 2), 0, math.sin(p / 2), 0))}">',
+        f'<body name="camera_link" pos="{_vec((mx, my, mz))}" quat="{_vec(wxyz_from_xyzw(pitch_quat_xyzw(p)))}">',
         f'<geom name="camera_head" type="box" size="0.025 0.08 0.02" pos="-0.04 0 0" group="{g}" mass="0.3"/>',
         f'<camera name="rgbd" xyaxes="0 -1 0 0 0 1" fovy="{_f(cam.vfov_deg)}"/>',
         "</body>",

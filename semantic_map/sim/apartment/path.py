@@ -12,7 +12,7 @@ points are Dijkstra paths on the occupancy grid, shortened to straight free segm
 keeps ``robot_radius_m + clearance_m`` from every obstacle (checked again when the trajectory is built).
 
 Timing: the robot turns in place (``yaw_rate_rps``) towards the next waypoint, then drives to it
-(``speed_mps``); ``Trajectory.at(t)`` interpolates linearly, yaw unwrapped.
+(``speed_mps``); the :class:`~semantic_map.sim.mobile_base.Trajectory` interpolates linearly, yaw unwrapped.
 """
 
 from __future__ import annotations
@@ -24,40 +24,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import SimulationError
+from ..mobile_base import Trajectory
 from .floorplan import Apartment, SimRoom
 from .occupancy import Grid, PathWindow, occupancy_grid
 from .params import DriveParams
 
-__all__ = ["Route", "Trajectory", "plan_route"]
+__all__ = ["Route", "plan_route"]
 
 XY = tuple[float, float]
 VIEW_BEYOND_DOOR_M = 0.3  # viewpoints keep this much more than door_open_radius_m from the door
-
-
-@dataclass(frozen=True)
-class Trajectory:
-    """Key poses: time (s from the start), x, y (m), yaw (rad, unwrapped), path length so far (m)."""
-
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    yaw: np.ndarray
-    s: np.ndarray
-
-    @property
-    def duration_s(self) -> float:
-        return float(self.t[-1])
-
-    @property
-    def length_m(self) -> float:
-        return float(self.s[-1])
-
-    def at(self, t: float) -> tuple[float, float, float]:
-        return (float(np.interp(t, self.t, self.x)), float(np.interp(t, self.t, self.y)),
-                float(np.interp(t, self.t, self.yaw)))  # fmt: skip
-
-    def travelled_m(self, t: float) -> float:
-        return float(np.interp(t, self.t, self.s))
 
 
 @dataclass(frozen=True)
@@ -182,8 +157,7 @@ def _timing(waypoints: list[XY], spins: set[int], drive: DriveParams) -> Traject
                 keys.append((t, x, y, yaw, s))
         if i in spins:
             turn_by(2 * math.pi)
-    a = np.array(keys, dtype=float)
-    return Trajectory(a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4])
+    return Trajectory.from_keys(keys)
 
 
 def plan_route(apartment: Apartment, drive: DriveParams | None = None, grid: Grid | None = None) -> Route:

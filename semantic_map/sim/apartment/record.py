@@ -36,21 +36,20 @@ from typing import Any
 import numpy as np
 
 from ...errors import InputError
-from ...ros.example_bag import VISION_INFO_TOPIC, vocabulary_ids
-from ...ros.label_map import VISION_INFO_PREFIX
+from ...ros.label_map import VISION_INFO_PREFIX, VISION_INFO_TOPIC, vocabulary_ids
 from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
 from ...ros.tf_buffer import RigidTransform
-from ...ros.writer import BagWriter, make_header, make_message
+from ...ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
+from ..mobile_base import Trajectory, camera_mount, planar_transform
 from .camera import Frame, RgbdCamera
 from .floorplan import Apartment
 from .params import ApartmentKind, CameraParams, DriveParams, RecordParams, SensorParams
-from .path import Route, Trajectory
+from .path import Route
 from .sensing import Detector, SimDetection
 from .world import ApartmentWorld
 
 __all__ = ["FRAMES", "RecordResult", "frame_times", "record_run"]
 
-OPTICAL_FROM_LINK_XYZW = (-0.5, 0.5, -0.5, 0.5)  # T_camera_link_from_optical rotation (REP-103)
 FRAMES = {"map": "map", "odom": "odom", "base": "base_link", "camera": "camera_link", "optical": "camera_optical_frame"}
 DETECTIONS_TOPIC = "/detections"
 POINTS_TOPIC = "/camera/depth/points"
@@ -91,10 +90,6 @@ def frame_times(trajectory: Trajectory, record: RecordParams, frames: int | None
     return np.array([0.0]) if frames == 1 else np.linspace(0.0, T, frames)
 
 
-def _yaw_tf(x: float, y: float, yaw: float) -> RigidTransform:
-    return RigidTransform((x, y, 0.0), (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))
-
-
 class _Odometry:
     """Odometry and localisation: ``odom -> base_link`` and ``map -> odom`` at time t (see RecordParams)."""
 
@@ -110,11 +105,11 @@ class _Odometry:
     def T_odom_base(self, t: float) -> RigidTransform:
         x, y, yaw = self.traj.at(t)
         if not self.rp.odometry_drift:
-            return _yaw_tf(x, y, yaw)
+            return planar_transform(x, y, yaw)
         s = self.traj.travelled_m(t)
         e = self.rp.drift_per_m * s
-        return _yaw_tf(x + e * math.cos(self.heading), y + e * math.sin(self.heading),
-                       yaw + self.sign * self.rp.drift_rad_per_m * s)  # fmt: skip
+        return planar_transform(x + e * math.cos(self.heading), y + e * math.sin(self.heading),
+                                yaw + self.sign * self.rp.drift_rad_per_m * s)  # fmt: skip
 
     def T_map_odom(self, t: float) -> RigidTransform:
         if not self.rp.odometry_drift:
@@ -123,17 +118,8 @@ class _Odometry:
         ex, ey, eyaw = (a * math.sin(w * t + p) for a, w, p in
                         zip((self.rp.residual_m, self.rp.residual_m, self.rp.residual_rad), self.omega, self.phase,
                             strict=True))  # fmt: skip
-        est = _yaw_tf(x + ex, y + ey, yaw + eyaw)
+        est = planar_transform(x + ex, y + ey, yaw + eyaw)
         return est.compose(self.T_odom_base(t).inverse())
-
-
-def _transform(store: Any, parent: str, child: str, stamp_ns: int, T: RigidTransform) -> Any:
-    tr = make_message(store, "geometry_msgs/msg/TransformStamped", header=make_header(store, stamp_ns, parent),
-                      child_frame_id=child)  # fmt: skip
-    tr.transform.translation.x, tr.transform.translation.y, tr.transform.translation.z = T.translation_m
-    q = T.quat_xyzw
-    tr.transform.rotation.x, tr.transform.rotation.y, tr.transform.rotation.z, tr.transform.rotation.w = q
-    return tr
 
 
 def _detection_msg(store: Any, ros1: bool, ids: dict[str, int], stamp_ns: int, det: SimDetection) -> Any:
@@ -214,9 +200,7 @@ def record_run(
     events.sort()
     res = RecordResult(duration_s=traj.duration_s)
     ids = vocabulary_ids(apartment_kind.vocabulary)
-    T_base_link = RigidTransform(cam_p.mount_xyz_m, (0.0, math.sin(cam_p.pitch_rad / 2), 0.0,
-                                                     math.cos(cam_p.pitch_rad / 2)))  # fmt: skip
-    T_link_opt = RigidTransform((0.0, 0.0, 0.0), OPTICAL_FROM_LINK_XYZW)
+    T_base_link, T_link_opt = camera_mount(cam_p.mount_xyz_m, cam_p.pitch_rad)
     with RgbdCamera(world) as rgbd, BagWriter(out, storage=storage) as w:
         st = w.store
         ros1 = w.ros_version == 1
@@ -230,9 +214,9 @@ def record_run(
                                UNKNOWN_CLASS_ID, apartment.seed, cam_p.depth_noise_at_1m_m)  # fmt: skip
         c_det = None if rec2d is not None else w.add_topic(DETECTIONS_TOPIC, DETECTION3D_ARRAY)
         c_pc = w.add_topic(POINTS_TOPIC, POINTCLOUD2) if rp.pointcloud else None
-        static = [_transform(st, FRAMES["base"], FRAMES["camera"], start_ns, T_base_link),
-                  _transform(st, FRAMES["camera"], FRAMES["optical"], start_ns, T_link_opt)]  # fmt: skip
-        w.write(c_static, start_ns - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
+        static = [make_transform(st, FRAMES["base"], FRAMES["camera"], start_ns, T_base_link),
+                  make_transform(st, FRAMES["camera"], FRAMES["optical"], start_ns, T_link_opt)]  # fmt: skip
+        w.write(c_static, start_ns - 1_000_000, make_tf_message(st, static))
         res.messages += 1
         if apartment_kind is ApartmentKind.HOME:
             c_info = w.add_topic(VISION_INFO_TOPIC, VISION_INFO, latched=True)
@@ -244,11 +228,11 @@ def record_run(
         for log_ns, kind, stamp, _k in events:
             t = (stamp - start_ns) / 1e9
             if kind == 0:
-                tr = _transform(st, FRAMES["odom"], FRAMES["base"], stamp, odo.T_odom_base(t))
-                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+                tr = make_transform(st, FRAMES["odom"], FRAMES["base"], stamp, odo.T_odom_base(t))
+                w.write(c_tf, log_ns, make_tf_message(st, [tr]))
             elif kind == 1:
-                tr = _transform(st, FRAMES["map"], FRAMES["odom"], stamp, odo.T_map_odom(t))
-                w.write(c_tf, log_ns, make_message(st, TF_MESSAGE, transforms=[tr]))
+                tr = make_transform(st, FRAMES["map"], FRAMES["odom"], stamp, odo.T_map_odom(t))
+                w.write(c_tf, log_ns, make_tf_message(st, [tr]))
             else:
                 x, y, yaw = traj.at(t)
                 world.set_pose(x, y, yaw)

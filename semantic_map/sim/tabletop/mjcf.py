@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...rotations import yaw_quat_wxyz
 from .objects import ObjectSpec
 
 __all__ = [
@@ -97,8 +98,7 @@ class Placement:
     extra: dict[str, float] = field(default_factory=dict)
 
 
-def quat_wxyz_from_yaw(yaw_rad: float) -> tuple[float, float, float, float]:
-    return (math.cos(yaw_rad / 2), 0.0, 0.0, math.sin(yaw_rad / 2))
+quat_wxyz_from_yaw = yaw_quat_wxyz  # the one yaw conversion, under the name the tabletop modules use
 
 
 def object_body_name(object_id: int) -> str:

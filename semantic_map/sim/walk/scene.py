@@ -1,12 +1,13 @@
 """A simulated recording: a mobile base with a camera walks through a scene and detects what it sees.
 
-Pure numpy; :mod:`semantic_map.ros.example_bag` turns it into messages. Frames (REP-103 / REP-105):
+Pure numpy (no MuJoCo: the camera sees box centres, not renders); :mod:`.bag` turns it into messages.
+Frames (REP-103 / REP-105, see :mod:`semantic_map.sim.mobile_base`):
 
 - ``map``: the world, z up; ``odom``: drifts slowly from ``map`` (``map -> odom`` is the localisation's
   correction); ``base_link``: the robot, x forward, y left, z up, at floor height;
 - ``camera_link``: on a mast, x forward, pitched down by ``camera_pitch_rad`` (a rotation about +y);
 - ``camera_optical_frame``: the REP-103 optical convention, z forward (into the image), x right, y down;
-  ``T_camera_link_from_optical`` has ``quat_xyzw = (-0.5, 0.5, -0.5, 0.5)``.
+  ``T_camera_link_from_optical`` has ``quat_xyzw = (-0.5, 0.5, -0.5, 0.5)`` (``OPTICAL_FROM_LINK_XYZW``).
 
 Visibility: an object is seen when its centre lies in the camera's field of view (``hfov``/``vfov``)
 between ``min_range_m`` and ``max_range_m``, and in the room the robot stands in (walls occlude; a door is
@@ -24,28 +25,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
-from .tf_buffer import RigidTransform
+from ...errors import InputError
+from ...ros.tf_buffer import RigidTransform
+from ...rotations import yaw_quat_xyzw
+from ..mobile_base import Trajectory, camera_mount
 
 __all__ = [
-    "OPTICAL_FROM_LINK_XYZW",
     "CameraModel",
     "Scene",
     "SceneDoor",
     "SceneObject",
     "SceneRoom",
-    "Trajectory",
     "WalkParams",
     "camera_transform",
     "odom_drift",
     "point_in_polygon",
     "room_of",
+    "scene_targets",
     "see",
     "walk_trajectory",
-    "yaw_quat_xyzw",
 ]
-
-OPTICAL_FROM_LINK_XYZW = (-0.5, 0.5, -0.5, 0.5)  # T_camera_link_from_optical rotation (REP-103)
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,10 +121,6 @@ class WalkParams:
                 raise InputError(f"WalkParams.{name} must be > 0, got {getattr(self, name)!r}")
 
 
-def yaw_quat_xyzw(yaw: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
-
-
 def point_in_polygon(x: float, y: float, poly: tuple[tuple[float, float], ...]) -> bool:
     inside = False
     n = len(poly)
@@ -140,32 +135,14 @@ def room_of(scene: Scene, x: float, y: float) -> int | None:
     return next((i for i, r in enumerate(scene.rooms) if point_in_polygon(x, y, r.polygon_xy)), None)
 
 
-@dataclass(frozen=True)
-class Trajectory:
-    """Key poses of the walk: times (s from start), x, y (m), yaw (rad); linear in between."""
-
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    yaw: np.ndarray
-
-    @property
-    def duration_s(self) -> float:
-        return float(self.t[-1])
-
-    def at(self, t: float) -> tuple[float, float, float]:
-        return (float(np.interp(t, self.t, self.x)), float(np.interp(t, self.t, self.y)),
-                float(np.interp(t, self.t, self.yaw)))  # fmt: skip
-
-
 def walk_trajectory(scene: Scene, params: WalkParams) -> Trajectory:
     """Turn in place towards each next waypoint, drive to it; a full turn at ``scene.spin_at``."""
     if len(scene.waypoints) < 2:
         raise InputError("a walk needs at least two waypoints")
-    t, (x, y) = 0.0, scene.waypoints[0]
+    t, s, (x, y) = 0.0, 0.0, scene.waypoints[0]
     x1, y1 = scene.waypoints[1]
     yaw = math.atan2(y1 - y, x1 - x)
-    keys = [(t, x, y, yaw)]
+    keys = [(t, x, y, yaw, s)]
 
     def turn_to(target: float) -> None:
         nonlocal t, yaw
@@ -173,21 +150,21 @@ def walk_trajectory(scene: Scene, params: WalkParams) -> Trajectory:
         if abs(d) > 1e-9:
             t += abs(d) / params.yaw_rate_rps
             yaw += d
-            keys.append((t, x, y, yaw))
+            keys.append((t, x, y, yaw, s))
 
     for i, (nx, ny) in enumerate(scene.waypoints):
         if i > 0:
             turn_to(math.atan2(ny - y, nx - x))
             t += math.hypot(nx - x, ny - y) / params.speed_mps
+            s += math.hypot(nx - x, ny - y)
             x, y = nx, ny
-            keys.append((t, x, y, yaw))
+            keys.append((t, x, y, yaw, s))
         if i in scene.spin_at:
             for _ in range(4):
                 t += (math.pi / 2) / params.yaw_rate_rps
                 yaw += math.pi / 2
-                keys.append((t, x, y, yaw))
-    arr = np.array(keys, dtype=float)
-    return Trajectory(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3])
+                keys.append((t, x, y, yaw, s))
+    return Trajectory.from_keys(keys)
 
 
 def odom_drift(t: float, params: WalkParams) -> RigidTransform:
@@ -203,9 +180,7 @@ def odom_drift(t: float, params: WalkParams) -> RigidTransform:
 
 def camera_transform(camera: CameraModel) -> tuple[RigidTransform, RigidTransform]:
     """(``T_base_link_from_camera_link``, ``T_camera_link_from_optical``): the two static transforms."""
-    p = camera.camera_pitch_rad
-    link = RigidTransform(camera.mount_xyz_m, (0.0, math.sin(p / 2), 0.0, math.cos(p / 2)))
-    return link, RigidTransform((0.0, 0.0, 0.0), OPTICAL_FROM_LINK_XYZW)
+    return camera_mount(camera.mount_xyz_m, camera.camera_pitch_rad)
 
 
 def see(

@@ -1,4 +1,4 @@
-"""Write a simulated walk (:mod:`semantic_map.ros.synth`) as a bag in any of the three forms.
+"""Write a simulated walk (:mod:`.scene`) as a bag in any of the three forms (:mod:`semantic_map.ros.writer`).
 
 Topics: ``/tf_static`` (latched; ``base_link -> camera_link -> camera_optical_frame``), ``/tf``
 (``odom -> base_link`` at ``tf_hz``, ``map -> odom`` at ``map_odom_hz``), ``/detections``
@@ -16,33 +16,24 @@ reader sees one order.
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .label_map import VISION_INFO_PREFIX
-from .msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
-from .synth import CameraModel, Scene, WalkParams, camera_transform, odom_drift, scene_targets, see, walk_trajectory
-from .tf_buffer import RigidTransform
-from .writer import BagWriter, make_header, make_message
+from ...ros.label_map import VISION_INFO_PREFIX, VISION_INFO_TOPIC, vocabulary_ids
+from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
+from ...ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
+from ..mobile_base import planar_transform
+from .scene import CameraModel, Scene, WalkParams, camera_transform, odom_drift, scene_targets, see, walk_trajectory
 
-__all__ = ["CLUTTER_CLASS", "VISION_INFO_TOPIC", "WalkRecord", "vocabulary_ids", "write_walk_bag"]
+__all__ = ["CLUTTER_CLASS", "WalkRecord", "write_walk_bag"]
 
 CLUTTER_CLASS = ("person", 999)
-VISION_INFO_TOPIC = "/detections/vision_info"
-
-
-def vocabulary_ids(vocabulary: str = "places") -> dict[str, int]:
-    """Label -> integer id of the shipped ``vocabulary`` label map (``door`` included) of ``vocabulary``
-    (``places`` or ``home``)."""
-    fname = "vocabulary.json" if vocabulary == "places" else f"{vocabulary}_vocabulary.json"
-    doc = json.loads(resources.files("semantic_map").joinpath("data", "label_maps", fname).read_text())
-    return {c["type"]: int(c["id"]) for c in doc["classes"]}
+# VisionInfo.method: the name the walk's bags have carried from the start (kept so they stay byte-identical)
+WALK_METHOD = "semantic_map.ros.synth walk"
 
 
 @dataclass(frozen=True)
@@ -54,15 +45,6 @@ class WalkRecord:
     detections: int
     seen_objects: frozenset[int]
     duration_s: float
-
-
-def _transform_msg(store: Any, parent: str, child: str, stamp_ns: int, T: RigidTransform) -> Any:
-    tr = make_message(store, "geometry_msgs/msg/TransformStamped", header=make_header(store, stamp_ns, parent),
-                      child_frame_id=child)  # fmt: skip
-    tr.transform.translation.x, tr.transform.translation.y, tr.transform.translation.z = T.translation_m
-    q = T.quat_xyzw
-    tr.transform.rotation.x, tr.transform.rotation.y, tr.transform.rotation.z, tr.transform.rotation.w = q
-    return tr
 
 
 def _detection(store: Any, ros1: bool, ids: dict[str, int], stamp_ns: int, frame: str, label: str,
@@ -134,26 +116,25 @@ def write_walk_bag(
         c_det = w.add_topic("/detections", DETECTION3D_ARRAY)
         c_info = w.add_topic(VISION_INFO_TOPIC, VISION_INFO, latched=True)
         c_pc = w.add_topic("/camera/depth/points", POINTCLOUD2) if params.pointcloud_hz > 0 else None
-        static = [_transform_msg(st, "base_link", "camera_link", start_ns, T_base_link),
-                  _transform_msg(st, "camera_link", "camera_optical_frame", start_ns, T_link_opt)]  # fmt: skip
-        w.write(c_static, start_ns - 1_000_000, make_message(st, TF_MESSAGE, transforms=static))
+        static = [make_transform(st, "base_link", "camera_link", start_ns, T_base_link),
+                  make_transform(st, "camera_link", "camera_optical_frame", start_ns, T_link_opt)]  # fmt: skip
+        w.write(c_static, start_ns - 1_000_000, make_tf_message(st, static))
         info = make_message(st, VISION_INFO, header=make_header(st, start_ns, "camera_optical_frame"),
-                            method="semantic_map.ros.synth walk", database_location=VISION_INFO_PREFIX + "vocabulary",
+                            method=WALK_METHOD, database_location=VISION_INFO_PREFIX + "vocabulary",
                             database_version=1)  # fmt: skip
         w.write(c_info, start_ns - 500_000, info)
         n_msgs += 2
         for log_ns, kind, stamp in events:
             t = (stamp - start_ns) / 1e9
             x, y, yaw = traj.at(t)
-            T_map_base = RigidTransform((x, y, 0.0), (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))
+            T_map_base = planar_transform(x, y, yaw)
             T_map_odom = odom_drift(t, params)
             if kind == 0:
                 T_odom_base = T_map_odom.inverse().compose(T_map_base)
-                tr = _transform_msg(st, "odom", "base_link", stamp, T_odom_base)
-                msg = make_message(st, TF_MESSAGE, transforms=[tr])
+                msg = make_tf_message(st, [make_transform(st, "odom", "base_link", stamp, T_odom_base)])
                 w.write(c_tf, log_ns, msg)
             elif kind == 1:
-                msg = make_message(st, TF_MESSAGE, transforms=[_transform_msg(st, "map", "odom", stamp, T_map_odom)])
+                msg = make_tf_message(st, [make_transform(st, "map", "odom", stamp, T_map_odom)])
                 w.write(c_tf, log_ns, msg)
             elif kind == 2:
                 T_map_opt = T_map_base.compose(T_base_opt)
