@@ -16,7 +16,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "semantic_map"
 
 TRAJECTORY = re.compile(r"^\s*class\s+\w*Trajectory\b", re.M)
-TF_BUILT = re.compile(r"TransformStamped[\"']|TF_MESSAGE\s*,\s*transforms\s*=|tf2_msgs/msg/TFMessage[\"']\s*,\s*transforms")
+TF_BUILT = re.compile(
+    r"TransformStamped[\"']|TF_MESSAGE\s*,\s*transforms\s*=|tf2_msgs/msg/TFMessage[\"']\s*,\s*transforms"
+)
 HALF_ANGLE = re.compile(r"\b(?:sin|cos)\(\s*[^()]*(?:\([^()]*\))?[^()]*/\s*2(?:\.0)?\s*\)|\b(?:sin|cos)\(\s*0?\.5\s*\*")
 SCIPY_YAW = re.compile(r"from_euler\(\s*[\"'][zZ][\"']")
 
