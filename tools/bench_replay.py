@@ -11,9 +11,11 @@ lies beside them; the robot drives back and forth along a row of 120 objects and
 frame. With ``--detections 2d`` they are ``vision_msgs/Detection2DArray`` with a 640x480 ``16UC1`` depth
 image (about 18 MB of bag a second) and its ``sensor_msgs/CameraInfo``, all three at 30 Hz: four rows of
 objects along the path (beyond both of its ends, so the camera always faces some), and each frame the 20
-nearest whose centres project into the image and that are at most a third hidden by nearer ones, painted
+nearest whose centres project into the image and that are at most 15 % hidden by nearer ones, painted
 into the depth image (over a wall 5 m away) as 0.3 m squares sloping from 0.15 m in front of their centre
-(bottom rows) to 0.15 m behind it (top rows).
+(bottom rows) to 0.15 m behind it (top rows). (The replay takes a box's depth at the 20th percentile of its
+pixels, right while nearer objects cover under a fifth of it; with up to a third hidden, the boxes hidden 20-33 %
+took their occluder's depth and each started a map object: 400 map objects for 130 objects seen in 10 s.)
 
 Reported per length (medians over ``--repeats`` interleaved runs, each in a fresh process so peak RSS is
 its own; wall time, and CPU time, which a busy machine disturbs less):
@@ -53,6 +55,7 @@ LABELS = ("desk", "office_chair", "monitor", "keyboard", "mouse", "bookcase", "c
 
 WIDTH, HEIGHT, FX = 640, 480, 320.0  # the 2D bag's depth camera (pixels): 90 degrees across
 WALL_M = 5.0  # depth of the 2D bag's background
+MAX_HIDDEN = 0.15  # the share of a box nearer objects may hide for it to be detected (under a fifth)
 
 
 def _objects_2d(rng: np.random.Generator, span_m: float) -> np.ndarray:
@@ -65,8 +68,8 @@ def _objects_2d(rng: np.random.Generator, span_m: float) -> np.ndarray:
 def _frame_2d(p_opt: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(indices of the boxes' objects, boxes (N, 4) centre u, v, width, height in pixels, depth image m).
 
-    Nearest first, an object is detected when its centre projects into the image and at most a third of its
-    box is hidden behind the nearer ones already detected (a detector misses what it cannot see)."""
+    Nearest first, an object is detected when its centre projects into the image and at most ``MAX_HIDDEN``
+    of its box is hidden behind the nearer ones already detected (a detector misses what it cannot see)."""
     z = p_opt[:, 2]
     front = z > 0.4
     u = np.where(front, FX * p_opt[:, 0] / np.maximum(z, 1e-3) + (WIDTH / 2 - 0.5), -1.0)
@@ -83,7 +86,7 @@ def _frame_2d(p_opt: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, 
         u0, u1 = max(int(uc - side / 2), 0), min(int(uc + side / 2) + 1, WIDTH)
         v0, v1 = max(int(vc - side / 2), 0), min(int(vc + side / 2) + 1, HEIGHT)
         region = taken[v0:v1, u0:u1]
-        if region.size == 0 or region.mean() > 1 / 3:
+        if region.size == 0 or region.mean() > MAX_HIDDEN:
             continue
         # a 0.3 m object's visible surface: its front edge (bottom rows) to its back (top rows)
         surface = z[i] + np.linspace(-0.15, 0.15, v1 - v0)[::-1, None]

@@ -25,10 +25,16 @@ the box's pixel size × depth / focal length. Pixel (u, v) looks along ``((u - c
 (the ROS convention: integer coordinates are pixel centres), so a point lands in the camera's optical
 frame (x right, y down, z forward). An in-image rotation ``theta`` of the 2D box becomes a rotation of
 the 3D box about the optical axis; the pixels used are those of the axis-aligned box.
+
+A box of more than ``MAX_BOX_SAMPLES`` pixels is read on a regular grid (every ``s``-th row and column,
+``s = ceil(sqrt(pixels / MAX_BOX_SAMPLES))``): percentiles of about a thousand evenly spread pixels differ
+from those of all of them by well under a percent of rank, while a near object's box holds tens of
+thousands. The three percentiles come from one partition of the sampled valid depths.
 """
 
 from __future__ import annotations
 
+import math
 import struct
 import zlib
 from dataclasses import dataclass
@@ -40,6 +46,7 @@ from ..errors import BagError
 from ..perception.pointcloud import CameraIntrinsics  # one camera model for ROS input and simulation
 
 __all__ = [
+    "MAX_BOX_SAMPLES",
     "CameraIntrinsics",
     "DepthBoxes",
     "box_points",
@@ -47,7 +54,10 @@ __all__ = [
     "decode_png16_numpy",
     "depth_of_compressed",
     "depth_of_image",
+    "depth_units_of_compressed",
+    "depth_units_of_image",
     "encode_png16",
+    "metres",
 ]
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -55,6 +65,7 @@ COMPRESSED_DEPTH_HEADER = struct.Struct("<iff")
 
 
 def _image_array(data: Any, height: int, width: int, step: int, dtype: str, big_endian: bool) -> np.ndarray:
+    """The (height, width) pixels of an image buffer of row ``step`` bytes: a view of ``data`` (no copy)."""
     buf = np.frombuffer(memoryview(data), dtype=np.uint8)
     itemsize = np.dtype(dtype).itemsize
     if step < width * itemsize or buf.size < step * height:
@@ -62,30 +73,46 @@ def _image_array(data: Any, height: int, width: int, step: int, dtype: str, big_
             f"depth image data of {buf.size} bytes does not hold {height} rows of step {step} "
             f"({width} pixels of {itemsize} bytes)"
         )
+    order = np.dtype(dtype).newbyteorder(">" if big_endian else "<")
+    if step % itemsize == 0:  # rows are whole pixels apart: a strided view
+        return np.frombuffer(memoryview(data), dtype=order, count=(step // itemsize) * height).reshape(
+            height, step // itemsize
+        )[:, :width]
     rows = buf[: step * height].reshape(height, step)[:, : width * itemsize]
-    return rows.copy().view(np.dtype(dtype).newbyteorder(">" if big_endian else "<")).reshape(height, width)
+    return rows.copy().view(order).reshape(height, width)
+
+
+def depth_units_of_image(msg: Any) -> tuple[np.ndarray, float]:
+    """A ``sensor_msgs/Image`` as it is stored, with its unit: ``16UC1`` / ``mono16`` -> (the uint16 pixels, a
+    view of the message's data, 0.001 m), 0 = no return; ``32FC1`` -> (the float32 pixels, 1.0 m), NaN, inf or
+    <= 0 = no return. :func:`box_points` reads either; converting the whole image would cost more than the
+    few thousand pixels the boxes read."""
+    enc = str(getattr(msg, "encoding", "")).strip()
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    big = bool(getattr(msg, "is_bigendian", 0))
+    if enc.upper() in ("16UC1", "MONO16"):
+        return _image_array(msg.data, h, w, step, "u2", big), 0.001
+    if enc.upper() == "32FC1":
+        return _image_array(msg.data, h, w, step, "f4", big), 1.0
+    raise BagError(f"depth image encoding {enc!r} is not supported; expected 16UC1 (mm) or 32FC1 (m)")
+
+
+def metres(values: np.ndarray, unit_m: float) -> np.ndarray:
+    """Depth pixels of ``unit_m`` metres each (0, NaN, inf or < 0 = no return) as float32 metres, NaN = no
+    return."""
+    z = np.multiply(values, np.float32(unit_m), dtype=np.float32)
+    z[~(np.isfinite(z) & (z > 0))] = np.nan
+    return z
 
 
 def depth_of_image(msg: Any) -> np.ndarray:
     """A ``sensor_msgs/Image`` (16UC1 / mono16 mm, or 32FC1 m) as (H, W) float32 metres, NaN = no return."""
-    enc = str(getattr(msg, "encoding", "")).strip()
-    h, w, step = int(msg.height), int(msg.width), int(msg.step)
-    big = bool(getattr(msg, "is_bigendian", 0))
-    data = msg.data
-    if enc.upper() in ("16UC1", "MONO16"):
-        mm = _image_array(data, h, w, step, "u2", big)
-        z = mm.astype(np.float32) * np.float32(0.001)
-        z[mm == 0] = np.nan
-        return z
-    if enc.upper() == "32FC1":
-        z = _image_array(data, h, w, step, "f4", big).astype(np.float32)
-        z[~np.isfinite(z) | (z <= 0)] = np.nan
-        return z
-    raise BagError(f"depth image encoding {enc!r} is not supported; expected 16UC1 (mm) or 32FC1 (m)")
+    return metres(*depth_units_of_image(msg))
 
 
-def depth_of_compressed(msg: Any) -> np.ndarray:
-    """A ``sensor_msgs/CompressedImage`` in ``compressedDepth`` form as (H, W) float32 metres, NaN = no return."""
+def depth_units_of_compressed(msg: Any) -> tuple[np.ndarray, float]:
+    """A ``sensor_msgs/CompressedImage`` in ``compressedDepth`` form as (pixels, metres per unit), as
+    :func:`depth_units_of_image`: the PNG's uint16 millimetres for a 16UC1 source, float32 metres for 32FC1."""
     fmt = str(getattr(msg, "format", ""))
     if "compresseddepth" not in fmt.lower().replace(" ", ""):
         raise BagError(f"compressed image format {fmt!r} is not a depth image; expected '... compressedDepth'")
@@ -100,12 +127,15 @@ def depth_of_compressed(msg: Any) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             z = np.float32(qa) / (qf - np.float32(qb))
         z[(q == 0) | ~np.isfinite(z) | (z <= 0)] = np.nan
-        return z.astype(np.float32)
+        return z.astype(np.float32), 1.0
     if source in ("16UC1", "MONO16", ""):
-        z = q.astype(np.float32) * np.float32(0.001)
-        z[q == 0] = np.nan
-        return z
+        return q, 0.001
     raise BagError(f"compressedDepth source encoding {source!r} is not supported; expected 16UC1 or 32FC1")
+
+
+def depth_of_compressed(msg: Any) -> np.ndarray:
+    """A ``sensor_msgs/CompressedImage`` in ``compressedDepth`` form as (H, W) float32 metres, NaN = no return."""
+    return metres(*depth_units_of_compressed(msg))
 
 
 # --------------------------------------------------------------------------------------------- PNG
@@ -228,6 +258,9 @@ def encode_png16(img: np.ndarray) -> bytes:
 
 
 # --------------------------------------------------------------------------------------------- boxes
+MAX_BOX_SAMPLES = 1024  # a box of more pixels is read on a regular grid of about this many (see module doc)
+
+
 @dataclass(frozen=True)
 class DepthBoxes:
     """Per 2D box: ``ok`` (it had valid depth pixels), centre (N, 3) and size (N, 3) in the optical frame."""
@@ -235,6 +268,22 @@ class DepthBoxes:
     ok: np.ndarray
     centre_m: np.ndarray
     size_m: np.ndarray
+
+
+def _quantiles(z: np.ndarray, qs: tuple[float, ...]) -> list[float]:
+    """The ``qs`` percentiles of the 1-D array ``z`` (numpy's default linear interpolation), by one partition
+    of ``z`` in place."""
+    n = z.size
+    pos = [q / 100.0 * (n - 1) for q in qs]
+    kth = sorted({int(p) for p in pos} | {min(int(p) + 1, n - 1) for p in pos})
+    z.partition(kth)
+    out = []
+    for p in pos:
+        lo = int(p)
+        hi = min(lo + 1, n - 1)
+        a, b = float(z[lo]), float(z[hi])
+        out.append(a + (b - a) * (p - lo))
+    return out
 
 
 def box_points(
@@ -245,11 +294,18 @@ def box_points(
     central_fraction: float = 1.0,
     percentile: float = 20.0,
     min_extent_m: float = 0.05,
+    max_samples: int = MAX_BOX_SAMPLES,
+    unit_m: float = 1.0,
 ) -> DepthBoxes:
     """3D points and boxes of 2D boxes ``(N, 4)`` = (centre u, centre v, width, height) in pixels.
 
+    ``depth_m``: the depth image in units of ``unit_m`` metres (float metres with the default 1, or the
+    uint16 millimetres of a 16UC1 image with 0.001); 0, NaN, inf and negative values are no return.
+
     See the module doc for the statistic: the ``percentile`` of the valid depths in the middle
-    ``central_fraction`` of the box's width and height. A box with no valid depth there is not ``ok``.
+    ``central_fraction`` of the box's width and height, over at most about ``max_samples`` of its pixels
+    (every ``s``-th row and column, ``s = ceil(sqrt(pixels / max_samples))``). A box with no valid depth
+    there is not ``ok``.
     """
     n = len(boxes_px)
     ok = np.zeros(n, dtype=bool)
@@ -261,20 +317,28 @@ def box_points(
     b = np.asarray(boxes_px, dtype=float)
     half_w = 0.5 * central_fraction * np.maximum(b[:, 2], 1.0)
     half_h = 0.5 * central_fraction * np.maximum(b[:, 3], 1.0)
-    u0 = np.clip(np.ceil(b[:, 0] - half_w), 0, W - 1)
-    u1 = np.clip(np.floor(b[:, 0] + half_w), 0, W - 1)
-    v0 = np.clip(np.ceil(b[:, 1] - half_h), 0, H - 1)
-    v1 = np.clip(np.floor(b[:, 1] + half_h), 0, H - 1)
+    with np.errstate(invalid="ignore"):
+        u0 = np.clip(np.ceil(b[:, 0] - half_w), 0, W - 1)
+        u1 = np.clip(np.floor(b[:, 0] + half_w), 0, W - 1)
+        v0 = np.clip(np.ceil(b[:, 1] - half_h), 0, H - 1)
+        v1 = np.clip(np.floor(b[:, 1] + half_h), 0, H - 1)
     u0 = np.minimum(u0, u1)
     v0 = np.minimum(v0, v1)
     inside = np.isfinite(b).all(axis=1) & (b[:, 0] + half_w >= 0) & (b[:, 0] - half_w <= W - 1)
     inside &= (b[:, 1] + half_h >= 0) & (b[:, 1] - half_h <= H - 1)
     stats = np.full((n, 3), np.nan)  # q25, the depth percentile, q75
-    for i in np.flatnonzero(inside):  # one slice per box; the statistics are vectorised over its pixels
-        patch = depth_m[int(v0[i]) : int(v1[i]) + 1, int(u0[i]) : int(u1[i]) + 1]
-        z = patch[np.isfinite(patch)]
+    qs = (25.0, float(percentile), 75.0)
+    integer = depth_m.dtype.kind in "ui"
+    for i in np.flatnonzero(inside).tolist():  # one slice per box; the statistics are vectorised over its pixels
+        ua, ub, va, vb = int(u0[i]), int(u1[i]) + 1, int(v0[i]), int(v1[i]) + 1
+        area = (ub - ua) * (vb - va)
+        s = 1 if area <= max_samples else math.ceil(math.sqrt(area / max_samples))
+        patch = depth_m[va:vb:s, ua:ub:s]
+        # the valid depths, a copy (the partition below reorders it)
+        z = patch[patch > 0] if integer else patch[(patch > 0) & (patch < np.inf)]
         if z.size:
-            stats[i] = np.percentile(z, (25.0, percentile, 75.0))
+            stats[i] = _quantiles(z, qs)
+    stats *= unit_m
     ok = np.isfinite(stats[:, 1]) & (stats[:, 1] > 0)
     z = stats[:, 1]
     w_m = b[:, 2] * z / cam.fx

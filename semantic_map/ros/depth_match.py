@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import BagError
-from .depth import CameraIntrinsics, box_points, depth_of_compressed, depth_of_image
+from .depth import CameraIntrinsics, box_points, depth_units_of_compressed, depth_units_of_image
 from .detections import SensorDetection, best_hypothesis, sensor_box, stamp_ns
 from .msgdefs import COMPRESSED_IMAGE
 from .summary import DropReason, ReplayStats
@@ -81,17 +81,17 @@ class _Depth:
     frame: str
     msg: Any
     compressed: bool
-    depth_m: np.ndarray | None = None
+    depth: tuple[np.ndarray, float] | None = None  # pixels, metres per unit
     error: str | None = None
 
-    def decoded(self) -> np.ndarray | None:
-        if self.depth_m is None and self.error is None:
+    def decoded(self) -> tuple[np.ndarray, float] | None:
+        if self.depth is None and self.error is None:
             try:
-                self.depth_m = depth_of_compressed(self.msg) if self.compressed else depth_of_image(self.msg)
+                self.depth = depth_units_of_compressed(self.msg) if self.compressed else depth_units_of_image(self.msg)
             except BagError as exc:
                 self.error = str(exc)
             self.msg = None  # the decoded image replaces the message
-        return self.depth_m
+        return self.depth
 
 
 @dataclass
@@ -209,11 +209,12 @@ class DepthMatcher:
     def _place(self, w: _Waiting, d: _Depth) -> tuple[list[SensorDetection], int] | None:
         cam = self.camera
         assert cam is not None
-        depth = d.decoded()
-        if depth is None:
+        decoded = d.decoded()
+        if decoded is None:
             self._warn_once(DropReason.BAD_DEPTH_IMAGE, f"depth image at {d.stamp_ns / 1e9:.3f} s: {d.error}")
             self._drop(w, DropReason.BAD_DEPTH_IMAGE)
             return None
+        depth, unit_m = decoded
         if depth.shape != (cam.height, cam.width):
             self._warn_once(
                 DropReason.DEPTH_SIZE_MISMATCH,
@@ -223,7 +224,7 @@ class DepthMatcher:
             self._drop(w, DropReason.DEPTH_SIZE_MISMATCH)
             return None
         b = np.array([(x.u, x.v, x.width, x.height) for x in w.boxes], dtype=float)
-        placed = box_points(depth, cam, b)
+        placed = box_points(depth, cam, b, unit_m=unit_m)
         frame = d.frame or w.frame
         out: list[SensorDetection] = []
         for x, ok, c, s in zip(w.boxes, placed.ok.tolist(), placed.centre_m.tolist(), placed.size_m.tolist(),

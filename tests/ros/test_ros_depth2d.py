@@ -104,11 +104,27 @@ def test_back_projection_against_a_hand_computed_point():
 
 def test_depth_extent_is_the_interquartile_range_and_the_surface_a_low_percentile():
     z = np.tile(np.linspace(2.0, 2.4, W), (H, 1))  # a slanted surface
-    res = box_points(z, CAM, np.array([(31.5, 23.5, 40.0, 40.0)]))
+    res = box_points(z, CAM, np.array([(31.5, 23.5, 40.0, 40.0)]), max_samples=40 * 40)  # every pixel
     cols = z[0, 12:52]  # u in [11.5, 51.5] -> columns 12..51
     iqr = np.percentile(cols, 75) - np.percentile(cols, 25)
     assert res.size_m[0][2] == pytest.approx(iqr, rel=1e-9)
     assert res.centre_m[0][2] == pytest.approx(np.percentile(cols, 20) + iqr / 2, rel=1e-9)
+
+
+def test_a_big_box_is_read_on_a_regular_grid_of_its_pixels():
+    rng = np.random.default_rng(5)
+    z = 2.0 + rng.gamma(2.0, 0.1, (H, W))  # rough, skewed depths: every pixel different
+    z[rng.random((H, W)) < 0.1] = np.nan
+    box = np.array([(31.5, 23.5, 60.0, 44.0)])  # columns 2..61, rows 2..45: 2640 pixels
+    full = box_points(z, CAM, box, max_samples=10_000)
+    grid = box_points(z, CAM, box, max_samples=300)  # stride ceil(sqrt(2640 / 300)) = 3
+    pix = z[2:46:3, 2:62:3]
+    pix = pix[np.isfinite(pix)]
+    q25, q20, q75 = np.percentile(pix, (25, 20, 75))
+    assert grid.size_m[0][2] == pytest.approx(q75 - q25, rel=1e-9)
+    assert grid.centre_m[0][2] == pytest.approx(q20 + (q75 - q25) / 2, rel=1e-9)
+    assert not np.allclose(grid.centre_m, full.centre_m, rtol=0, atol=1e-9)  # it did sample
+    assert np.allclose(grid.centre_m, full.centre_m, rtol=0, atol=0.01)  # and the statistic barely moves
 
 
 def test_the_background_behind_an_object_does_not_pull_its_depth():
