@@ -5,11 +5,16 @@ lies within the label's gate radius (``MapParams.gate_m(L)``); otherwise it star
 detection with a box fuses into
   1. the boxed track of label L whose fused box it overlaps best, when that overlap score
      (:func:`~semantic_map.mapping.boxes.box_score`, the 3-D IoU) is at least ``MapParams.box_iou_threshold``;
-  2. else the nearest boxed track of label L near whose centre the detection box lies
+  2. else the boxed track of label L whose fused box holds the largest share of the smaller of the two
+     boxes (the intersection over the smaller volume), when that share is at least
+     ``MapParams.box_containment_threshold`` — a partial view of a big object inside its fused box. When
+     the detection is the smaller box, it counts as a sighting (count, scores, stamps) but moves neither
+     the fused position nor the fused box: the centre of a part is not the object's;
+  3. else the nearest boxed track of label L near whose centre the detection box lies
      (:func:`~semantic_map.mapping.boxes.near_centre`: within ``MapParams.box_position_tolerance_m`` plus
      half the touching distance along each of the fused box's axes — the object seen with position noise;
      what lets a box thinner than the noise fuse);
-  3. else the nearest boxless track of label L within the gate; else it starts a new track.
+  4. else the nearest boxless track of label L within the gate; else it starts a new track.
 So two same-label objects whose boxes do not overlap stay two at any distance, unless they are thin (at
 most twice the tolerance) along the axis that separates them and near each other; touching boxes (no
 overlap volume) stay two. Lookup
@@ -110,6 +115,7 @@ class InstanceFuser:
         self._min_weight = self.params.min_weight
         self._iou_min = self.params.box_iou_threshold
         self._tol_m = self.params.box_position_tolerance_m
+        self._contain_min = self.params.box_containment_threshold
         self._reach: dict[str, float] = {}  # label -> largest half diagonal of its boxed sightings
 
     def _label_index(self, label: str) -> SpatialHash:
@@ -138,12 +144,13 @@ class InstanceFuser:
         index = self._index.get(label)
         if index is None:
             index = self._label_index(label)
+        part = False  # a boxed detection inside the fused box and smaller: a partial view
         if box is None:
             tid = index.nearest(x, y, z)
         else:
             half = (0.5 * box.size_xyz_m[0], 0.5 * box.size_xyz_m[1], 0.5 * box.size_xyz_m[2])
             rot = quat_matrix(box.quat_xyzw)
-            tid = self._associate_box(label, index, box.center_xyz, half, rot)
+            tid, part = self._associate_box(label, index, box.center_xyz, half, rot)
         weighting = self._weighting
         if tid is None:
             track = Track(
@@ -163,7 +170,9 @@ class InstanceFuser:
             index.insert(track.id, x, y, z)
             return track, True
         track = self.tracks[tid]
-        if weighting is FusionWeighting.INVERSE_COVARIANCE:
+        if part:
+            pass  # a part says where the object is not wholly: its count and stamps only
+        elif weighting is FusionWeighting.INVERSE_COVARIANCE:
             self._fuse_information(track, x, y, z, covariance_m2)
         else:
             mw = self._min_weight
@@ -174,7 +183,7 @@ class InstanceFuser:
             track.y += k * (y - track.y)
             track.z += k * (z - track.z)
             track.weight = total
-        if box is not None:
+        if box is not None and not part:
             w = self._box_weight(score)
             if track.box is None:
                 track.box = BoxState.first(half, box.quat_xyzw, w)
@@ -205,10 +214,12 @@ class InstanceFuser:
     def _associate_box(
         self, label: str, index: SpatialHash, c: tuple[float, float, float], half: tuple[float, float, float],
         rot: list[float],
-    ) -> int | None:  # fmt: skip
-        """The boxed track of ``label`` the detection box overlaps best with a score >= the threshold
-        (smallest id on ties); else the nearest boxed track whose centre lies within the position tolerance
-        along every axis; else the nearest boxless track within the gate; else None."""
+    ) -> tuple[int | None, bool]:  # fmt: skip
+        """(track, whether the detection is a partial view of it): the boxed track of ``label`` the detection
+        box overlaps best with a score >= the threshold
+        (smallest id on ties); else the one holding the largest share (>= its threshold) of the smaller box;
+        else the nearest boxed track near whose centre it lies; else the nearest boxless track within the
+        gate; else None."""
         cx, cy, cz = c
         tol = self._tol_m
         reach = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]) + self._reach.get(label, 0.0)
@@ -222,6 +233,10 @@ class InstanceFuser:
         iou_min = best_score = self._iou_min
         close: int | None = None
         close_d2 = math.inf
+        contained: int | None = None
+        contained_part = False
+        contain_min = best_contain = self._contain_min
+        vd = 8.0 * half[0] * half[1] * half[2]
         tracks = self.tracks
         for tid in near:  # ids ascend: the smallest wins ties
             tb = tracks[tid].box
@@ -229,21 +244,35 @@ class InstanceFuser:
                 continue
             px, py, pz = index.position(tid)
             dx, dy, dz = cx - px, cy - py, cz - pz
-            sc = box_score(dx, dy, dz, half, rot, tb.half, tb.rot, best_score)
+            sc = box_score(dx, dy, dz, half, rot, tb.half, tb.rot)
             if sc > best_score or (best is None and sc >= iou_min):
                 best_score, best = sc, tid
-            elif best is None and near_centre(dx, dy, dz, half, rot, tb.half, tb.rot, tol):
+                continue
+            if best is not None:
+                continue
+            if sc > 0.0:
+                th = tb.half
+                vt = 8.0 * th[0] * th[1] * th[2]
+                inter = sc * (vd + vt) / (1.0 + sc)  # from IoU = I / (V_d + V_T - I)
+                smaller = vd if vd < vt else vt
+                share = inter / smaller if smaller > 0.0 else 0.0
+                if share > best_contain or (contained is None and share >= contain_min):
+                    best_contain, contained, contained_part = share, tid, vd < vt
+                    continue
+            if near_centre(dx, dy, dz, half, rot, tb.half, tb.rot, tol):
                 d2 = dx * dx + dy * dy + dz * dz
                 if d2 < close_d2:
                     close_d2, close = d2, tid
         if best is not None:
-            return best
+            return best, False
+        if contained is not None:
+            return contained, contained_part
         if close is not None:
-            return close
+            return close, False
         for _d2, tid in index.within(cx, cy, cz):
             if tracks[tid].box is None:
-                return tid
-        return None
+                return tid, False
+        return None, False
 
     def _fuse_information(self, track: Track, x: float, y: float, z: float, cov: tuple[float, ...] | None) -> None:
         info = track.information

@@ -86,6 +86,15 @@ class MapParams:
         best, 0.1 also keeps the drifting example walk's thin posters whole. Same-label boxes that do not
         overlap stay two unless both are thinner than twice this along the axis that separates them; 0
         makes overlap the only rule. Boxless detections use the gate radius instead.
+      box_containment_threshold = 0.6: else (before the centre rule) a boxed detection fuses into the
+        same-label object whose fused box holds the largest share of the smaller of the two boxes, when
+        that share is at least this: a partial view of a big object (a table's end, a bookcase's lower
+        half: a small box inside the big one, IoU far below ``box_iou_threshold``) stays that object; the
+        part counts as a sighting without moving the fused position or box. Touching neighbours jittered
+        by noise share a few percent; the shelves, chairs, bottles and monitor of
+        ``tools/eval_box_fusion.py`` count the same with and without this rule. On the small simulated
+        apartments of seeds 3, 5, 7 recorded as 2D boxes + depth: 191, 185, 201 map objects at 0.6 (the 3D
+        recordings 181, 180, 192); 197, 197, 203 at 1.0; 188, 181, 196 at 0.4.
     Clustering (seed 001, section III.B)
       join_radius_m = 1.5: a group is a candidate for an incoming object when its centroid (mean of its
         members' fused positions) lies within this distance of the object.
@@ -109,6 +118,7 @@ class MapParams:
     default_sigma_m: float = 0.05
     box_iou_threshold: float = 0.2
     box_position_tolerance_m: float = 0.1
+    box_containment_threshold: float = 0.6
     join_radius_m: float = 1.5
     vertical_weight: float = 1.0
     likely_threshold: float = 0.05
@@ -130,6 +140,12 @@ class MapParams:
         if not (math.isfinite(tol) and tol >= 0.0):
             raise InputError(f"MapParams.box_position_tolerance_m must be a finite number >= 0 m, got {tol!r}")
         object.__setattr__(self, "box_position_tolerance_m", tol)
+        share = float(self.box_containment_threshold)
+        if not (0.0 < share <= 1.0):
+            raise InputError(
+                f"MapParams.box_containment_threshold must lie in (0, 1], got {self.box_containment_threshold!r}"
+            )
+        object.__setattr__(self, "box_containment_threshold", share)
         vw = float(self.vertical_weight)
         if not (math.isfinite(vw) and vw >= 0.0):
             raise InputError(f"MapParams.vertical_weight must be a finite number >= 0, got {vw!r}")
@@ -163,6 +179,7 @@ class MapParams:
             "default_sigma_m": self.default_sigma_m,
             "box_iou_threshold": self.box_iou_threshold,
             "box_position_tolerance_m": self.box_position_tolerance_m,
+            "box_containment_threshold": self.box_containment_threshold,
             "join_radius_m": self.join_radius_m,
             "vertical_weight": self.vertical_weight,
             "likely_threshold": self.likely_threshold,

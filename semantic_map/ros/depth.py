@@ -19,8 +19,12 @@ minimum, so noise, specks and thin occluders covering under a fifth of the box d
 simulated small apartment of seed 3, the median of the box's central half gave 21 % more fused objects
 than the 3D recording of the same run, this statistic 7.5 %; on seed 5, 13 %.)
 That depth is the visible surface; the object's centre lies half its depth extent behind it. The depth
-extent is the inter-quartile range of the box's valid depths, clipped to ``[min_extent_m, max(width,
-height)]`` (an object is rarely deeper than it is wide). Width and height are
+extent is twice the inter-quartile range of the box's valid depths (the whole span of a uniform spread),
+clipped to ``[min_extent_m, max(width, height)]`` (an object is rarely deeper than it is wide). (The
+inter-quartile range itself made 2D boxes about 8 cm thinner than the 3D detector's boxes of the same views,
+and views from different sides then overlapped too little to fuse: 8.6 % more fused objects than the 3D
+recording on the small apartment of seed 3, 5.9 % with twice it; keeping only the depths no farther behind
+the surface than the box is wide, 8.1 %.) Width and height are
 the box's pixel size × depth / focal length. Pixel (u, v) looks along ``((u - cx)/fx, (v - cy)/fy, 1)``
 (the ROS convention: integer coordinates are pixel centres), so a point lands in the camera's optical
 frame (x right, y down, z forward). An in-image rotation ``theta`` of the 2D box becomes a rotation of
@@ -343,7 +347,7 @@ def box_points(
     z = stats[:, 1]
     w_m = b[:, 2] * z / cam.fx
     h_m = b[:, 3] * z / cam.fy
-    d_m = np.clip(stats[:, 2] - stats[:, 0], min_extent_m, np.maximum(np.maximum(w_m, h_m), min_extent_m))
+    d_m = np.clip(2.0 * (stats[:, 2] - stats[:, 0]), min_extent_m, np.maximum(np.maximum(w_m, h_m), min_extent_m))
     zc = z + d_m / 2  # the centre: on the ray through the box centre, half the depth extent behind the surface
     centre = np.stack([(b[:, 0] - cam.cx) * zc / cam.fx, (b[:, 1] - cam.cy) * zc / cam.fy, zc], axis=1)
     size = np.stack([w_m, h_m, d_m], axis=1)

@@ -171,9 +171,30 @@ def test_two_boxes_that_do_not_overlap_stay_two(ca, sa, cb, sb, ya, yb):
             assert len(f.tracks) == 2
 
 
+def test_partial_views_of_a_big_object_stay_that_object():
+    # a 2 m conference table seen whole, then its ends seen alone (a 0.3 x 0.6 x 0.5 m box 0.8 m from its
+    # centre: IoU 0.06, too far for the centre rule); a second table touching it end to end stays two
+    f = InstanceFuser()
+    table = (2.0, 1.0, 0.75)
+    for _ in range(5):
+        f.fuse("conference_table", 0.0, 0.0, 0.375, box=Box3D((0.0, 0.0, 0.375), table))
+        f.fuse("conference_table", 2.0, 0.0, 0.375, box=Box3D((2.0, 0.0, 0.375), table))
+    assert len(f.tracks) == 2
+    for x in (-0.8, 0.8, 1.2, 2.8):
+        f.fuse("conference_table", x, 0.1, 0.4, box=Box3D((x, 0.1, 0.4), (0.3, 0.6, 0.5)))
+    assert len(f.tracks) == 2
+    assert sorted(t.sightings for t in f.tracks.values()) == [7, 7]
+    for t, x in zip(sorted(f.tracks.values(), key=lambda t: t.x), (0.0, 2.0), strict=True):
+        # a part moves neither the fused position nor the fused box: they are the whole views'
+        assert t.position == pytest.approx((x, 0.0, 0.375)) and t.box is not None
+        assert t.box.half == pytest.approx([1.0, 0.5, 0.375])
+
+
 def test_box_params_are_validated():
     with pytest.raises(InputError, match="box_iou_threshold"):
         MapParams(box_iou_threshold=0.0)
+    with pytest.raises(InputError, match=r"box_containment_threshold must lie in \(0, 1\], got 1.5"):
+        MapParams(box_containment_threshold=1.5)
     with pytest.raises(InputError, match="box_position_tolerance_m"):
         MapParams(box_position_tolerance_m=-0.1)
 

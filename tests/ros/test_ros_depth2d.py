@@ -102,13 +102,14 @@ def test_back_projection_against_a_hand_computed_point():
     assert res.centre_m[1][2] == pytest.approx(4.0 + 0.025)  # the background box
 
 
-def test_depth_extent_is_the_interquartile_range_and_the_surface_a_low_percentile():
+def test_depth_extent_is_twice_the_interquartile_range_and_the_surface_a_low_percentile():
     z = np.tile(np.linspace(2.0, 2.4, W), (H, 1))  # a slanted surface
     res = box_points(z, CAM, np.array([(31.5, 23.5, 40.0, 40.0)]), max_samples=40 * 40)  # every pixel
     cols = z[0, 12:52]  # u in [11.5, 51.5] -> columns 12..51
-    iqr = np.percentile(cols, 75) - np.percentile(cols, 25)
-    assert res.size_m[0][2] == pytest.approx(iqr, rel=1e-9)
-    assert res.centre_m[0][2] == pytest.approx(np.percentile(cols, 20) + iqr / 2, rel=1e-9)
+    span = 2 * (np.percentile(cols, 75) - np.percentile(cols, 25))
+    assert span == pytest.approx(cols[-1] - cols[0], rel=0.03)  # a uniform spread: twice its IQR spans it
+    assert res.size_m[0][2] == pytest.approx(span, rel=1e-9)
+    assert res.centre_m[0][2] == pytest.approx(np.percentile(cols, 20) + span / 2, rel=1e-9)
 
 
 def test_a_big_box_is_read_on_a_regular_grid_of_its_pixels():
@@ -121,8 +122,8 @@ def test_a_big_box_is_read_on_a_regular_grid_of_its_pixels():
     pix = z[2:46:3, 2:62:3]
     pix = pix[np.isfinite(pix)]
     q25, q20, q75 = np.percentile(pix, (25, 20, 75))
-    assert grid.size_m[0][2] == pytest.approx(q75 - q25, rel=1e-9)
-    assert grid.centre_m[0][2] == pytest.approx(q20 + (q75 - q25) / 2, rel=1e-9)
+    assert grid.size_m[0][2] == pytest.approx(2 * (q75 - q25), rel=1e-9)
+    assert grid.centre_m[0][2] == pytest.approx(q20 + (q75 - q25), rel=1e-9)
     assert not np.allclose(grid.centre_m, full.centre_m, rtol=0, atol=1e-9)  # it did sample
     assert np.allclose(grid.centre_m, full.centre_m, rtol=0, atol=0.01)  # and the statistic barely moves
 
