@@ -7,7 +7,7 @@ smap = replay("run.mcap", label_map="coco80", min_score=0.3, stats=stats)
 for det in iter_detections("run.bag", map_frame="odom"):   # your own stack
     ...
 ```
-Keyword options are the fields of :class:`~semantic_map.ros.stream.ReplayOptions`.
+Keyword options are the fields of :class:`~semantic_map.ros.options.ReplayOptions`.
 """
 
 from __future__ import annotations

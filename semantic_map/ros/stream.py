@@ -21,114 +21,42 @@ The map frame: ``options.map_frame`` (default ``map``) must appear somewhere in 
 long after the bag); when it is the default and absent from the whole bag, ``odom`` is used with a warning.
 A first pass reads only the TF topics, and stops as soon as the frame is found. Detections that arrive
 before their transform is known wait and are dropped and counted as above.
+
+The options and the :class:`Pose` record live in :mod:`semantic_map.ros.options`, the choices made before the
+first message (detection topic, map frame, label map) in :mod:`semantic_map.ros.stream_setup`; both are
+importable from here as before.
 """
 
 from __future__ import annotations
 
 import contextlib
 import logging
-import math
 import struct
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import BagError, InputError
 from ..progress import Progress
 from ..records import Box3D, Detection
 from .depth_match import DepthMatcher
 from .detections import PositionSource, SensorBox, SensorDetection, detections_from_array
-from .label_map import LabelMap, likely_label_map, load_label_map, shipped_map_of_vision_info
-from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, VISION_INFO
+from .label_map import likely_label_map
+from .msgdefs import TF_MESSAGE, TF_MESSAGE_ROS1_OLD, VISION_INFO
+from .options import MAX_DURATION_S, Pose, ReplayOptions, resolve_options
 from .reader import BagReader
+from .stream_setup import choose_label_map, choose_map_frame, find_detection_topic, tf_frames
 from .summary import DropReason, ReplayStats
 from .tf_buffer import TfBuffer, TfStatus, Transform, normalise_frame, transforms_of
 from .topics2d import Inputs2D, find_inputs_2d
 
-__all__ = ["Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_options"]
+__all__ = ["MAX_DURATION_S", "Pose", "ReplayOptions", "iter_events", "open_stream", "resolve_options"]
 
 log = logging.getLogger("semantic_map.ros")
 
 TF_TYPES = (TF_MESSAGE, TF_MESSAGE_ROS1_OLD)
 UNMAPPED_WARNING_SHARE = 0.5  # warn when more than this share of the labelled detections is unmapped
-MAX_DURATION_S = 1e6  # no duration option may exceed this (about 11.6 days; nanoseconds stay far inside int64)
-
-
-@dataclass(frozen=True)
-class ReplayOptions:
-    """Every choice of a replay, with its default.
-
-    detections_topic: the Detection3DArray topic; None finds it by type (the one with most messages).
-    label_map: class ids -> vocabulary types: a LabelMap, a shipped name (``coco80``, ``coco80-index``,
-      ``vocabulary``) or a YAML/JSON file; None: the shipped map a ``vision_msgs/VisionInfo`` message of the
-      bag names (``database_location: semantic_map/label_maps/<name>``), else ``coco80``.
-    min_score: detections whose best hypothesis scores below this are dropped (``low_score``).
-    map_frame: the frame of the map; ``map`` falls back to ``odom`` (warning) when the bag has no ``map``.
-    base_frame: the robot frame whose origin makes the trajectory.
-    tf_wait_s: how long (bag time, after a detection message arrives) it may wait for its transform.
-    tf_cache_s: dynamic TF history kept per edge (tf2's default is 10 s).
-    pose_period_s: the trajectory is sampled every this many seconds of stamp time.
-    position_source: where a detection's position is read (box centre or hypothesis pose).
-    detections2d_topic: a ``vision_msgs/Detection2DArray`` topic to read instead of 3D detections; None:
-      found by type when the bag has no Detection3DArray topic.
-    depth_topic, camera_info_topic: the depth image (``sensor_msgs/Image`` or ``CompressedImage``) and
-      ``CameraInfo`` topics of 2D detections; None: found by type (see :mod:`semantic_map.ros.topics2d`).
-    depth_tolerance_s: a 2D detection takes the depth image nearest its stamp, at most this far.
-    """
-
-    detections_topic: str | None = None
-    label_map: LabelMap | str | Path | None = None
-    min_score: float = 0.0
-    map_frame: str = "map"
-    base_frame: str = "base_link"
-    tf_wait_s: float = 0.5
-    tf_cache_s: float = 10.0
-    pose_period_s: float = 0.2
-    position_source: PositionSource = PositionSource.AUTO
-    detections2d_topic: str | None = None
-    depth_topic: str | None = None
-    camera_info_topic: str | None = None
-    depth_tolerance_s: float = 0.05
-
-    def __post_init__(self) -> None:
-        tol = float(self.depth_tolerance_s)
-        if not (math.isfinite(tol) and 0 <= tol <= MAX_DURATION_S):
-            raise InputError(f"depth_tolerance_s must be a number of seconds in [0, {MAX_DURATION_S:g}], "
-                             f"got {self.depth_tolerance_s!r}")  # fmt: skip
-        object.__setattr__(self, "depth_tolerance_s", tol)
-        for name in ("tf_wait_s", "tf_cache_s", "pose_period_s"):
-            v = float(getattr(self, name))
-            if not (math.isfinite(v) and 0 < v <= MAX_DURATION_S):
-                raise InputError(
-                    f"{name} must be a positive number of seconds up to {MAX_DURATION_S:g}, got {getattr(self, name)!r}"
-                )
-            object.__setattr__(self, name, v)
-        ms = float(self.min_score)
-        if not (0.0 <= ms <= 1.0):
-            raise InputError(f"min_score must lie in [0, 1], got {self.min_score!r}")
-        object.__setattr__(self, "min_score", ms)
-        object.__setattr__(self, "position_source", PositionSource(self.position_source))
-        if not self.map_frame or not self.base_frame:
-            raise InputError("map_frame and base_frame must be non-empty frame names")
-
-
-def resolve_options(options: ReplayOptions | None, overrides: dict[str, Any]) -> ReplayOptions:
-    """``options`` (or the defaults) with keyword overrides; unknown keys raise InputError."""
-    base = options or ReplayOptions()
-    names = {f.name for f in fields(ReplayOptions)}
-    if bad := sorted(set(overrides) - names):
-        raise InputError(f"unknown replay option(s) {bad}; the options are {sorted(names)}")
-    return replace(base, **overrides) if overrides else base
-
-
-@dataclass(frozen=True, slots=True)
-class Pose:
-    """A robot pose sample: stamp (s) and the base frame's origin in the map frame (m)."""
-
-    stamp: float
-    position: tuple[float, float, float]
 
 
 @dataclass
@@ -138,79 +66,6 @@ class _Pending:
     deadline_ns: int
     items: list[tuple[str, tuple[float, float, float], float, SensorBox | None]]  # label, position, score, box
     looked_up: bool = False  # looked up since the last TF change
-
-
-def _find_detection_topic(bag: BagReader, wanted: str | None) -> str:
-    topics = bag.topics
-    if wanted is not None:
-        match = [t for t in topics if t.name == wanted]
-        if not match:
-            raise BagError(
-                f"bag {str(bag.path)!r} has no topic {wanted!r}; its topics are: {bag.describe_topics()}"
-            )
-        if match[0].msgtype != DETECTION3D_ARRAY:
-            raise BagError(
-                f"topic {wanted!r} carries {match[0].msgtype}, not {DETECTION3D_ARRAY}; "
-                f"the bag's topics are: {bag.describe_topics()}"
-            )
-        return wanted
-    found = [t for t in topics if t.msgtype == DETECTION3D_ARRAY]
-    if not found:
-        raise BagError(
-            f"bag {str(bag.path)!r} has no {DETECTION3D_ARRAY} topic; its topics are: {bag.describe_topics()}. "
-            "Record the detector's output, or name a topic with --detections"
-        )
-    found.sort(key=lambda t: (-t.count, t.name))
-    if len(found) > 1:
-        log.warning(
-            "several detection topics (%s); using %s (most messages) — choose with --detections",
-            ", ".join(t.name for t in found),
-            found[0].name,
-        )
-    return found[0].name
-
-
-def _tf_frames(bag: BagReader, tf_topics: list[str], wanted: str) -> set[str]:
-    """Frames named by the bag's TF messages, over the whole bag; stops early once ``wanted`` is seen."""
-    frames: set[str] = set()
-    if not tf_topics:
-        return frames
-    for conn, _log_ns, raw in bag.raw_messages(tf_topics):
-        fast = bag.fast_decoder(conn.msgtype)
-        transforms: list[Transform] | None = None
-        if fast is not None:
-            try:
-                transforms = fast(raw)
-            except (struct.error, ValueError, UnicodeDecodeError, IndexError):
-                transforms = None
-        if transforms is None:
-            msg = bag.deserialize(conn, raw)
-            if msg is None:
-                continue
-            transforms = transforms_of(msg)
-        for parent, child, *_ in transforms:
-            frames.add(normalise_frame(parent))
-            frames.add(normalise_frame(child))
-        if wanted in frames:
-            break
-    bag.undecodable.clear()  # the main pass counts them
-    return frames
-
-
-def _choose_map_frame(wanted: str, frames: set[str], has_tf: bool) -> str:
-    wanted = normalise_frame(wanted)
-    if not has_tf:
-        log.warning("the bag has no TF topics; only detections already in frame %r are used", wanted)
-        return wanted
-    if wanted in frames:
-        return wanted
-    if wanted == "map" and "odom" in frames:
-        log.warning("the bag's TF tree has no 'map' frame; using 'odom' as the map frame (drift is not corrected)")
-        return "odom"
-    raise BagError(
-        f"frame {wanted!r} is not in the bag's TF tree (frames seen: {', '.join(sorted(frames)) or 'none'}); "
-        "choose the map frame with --map-frame"
-    )
 
 
 def _map_quats(transform: Any, items: list[Any]) -> list[tuple[float, float, float, float]]:
@@ -230,39 +85,25 @@ def _map_quats(transform: Any, items: list[Any]) -> list[tuple[float, float, flo
     return [(a, b, c, d) for a, b, c, d in rot.as_quat().tolist()]
 
 
-def _choose_label_map(bag: BagReader, spec: LabelMap | str | Path | None, info_topics: list[str]) -> LabelMap:
-    """``spec`` when given; else the shipped map a ``vision_msgs/VisionInfo`` of the bag names in its
-    ``database_location`` (``semantic_map/label_maps/<name>``); else ``coco80``."""
-    if spec is not None:
-        return load_label_map(spec)
-    for m in bag.messages(info_topics):
-        name = shipped_map_of_vision_info(str(getattr(m.msg, "database_location", "")))
-        if name is not None:
-            log.info("label map %r, as the bag's %s names it", name, m.topic)
-            return load_label_map(name)
-        break
-    return load_label_map(None)
-
-
 class _Stream:
     def __init__(self, bag: BagReader, opts: ReplayOptions, stats: ReplayStats) -> None:
         self.bag = bag
         self.opts = opts
         self.stats = stats
         self.info_topics = [t.name for t in bag.topics if t.msgtype == VISION_INFO]
-        self.labels = _choose_label_map(bag, opts.label_map, self.info_topics)
+        self.labels = choose_label_map(bag, opts.label_map, self.info_topics)
         stats.label_map = self.labels.source
         self._label_cache: dict[str, str | None] = {}
         self._class_counts: Counter[str] = Counter()  # detections per class id that reached the label map
         self.depth2d: Inputs2D | None = find_inputs_2d(bag, opts)
         if self.depth2d is None:
-            self.det_topic = _find_detection_topic(bag, opts.detections_topic)
+            self.det_topic = find_detection_topic(bag, opts.detections_topic)
         else:
             self.det_topic = self.depth2d.detections
         self.tf_topics = [t.name for t in bag.topics if t.msgtype in TF_TYPES]
         self.static_topics = {t for t in self.tf_topics if t.rstrip("/").endswith("tf_static")}
-        frames = _tf_frames(bag, self.tf_topics, normalise_frame(opts.map_frame))
-        self.map_frame = _choose_map_frame(opts.map_frame, frames, bool(self.tf_topics))
+        frames = tf_frames(bag, self.tf_topics, normalise_frame(opts.map_frame))
+        self.map_frame = choose_map_frame(opts.map_frame, frames, bool(self.tf_topics))
         self.base_frame = normalise_frame(opts.base_frame)
         stats.detections_topic = self.det_topic
         stats.bag_messages = bag.message_count
