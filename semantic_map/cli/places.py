@@ -14,6 +14,12 @@ from ..vocabulary import VOCABULARY_NAMES
 from .paths import check_outputs
 
 DEFAULT_DATA = Path("datasets/places")
+# The home model's floor on a concept's rate in a room type in the unknown test (a share of its highest
+# rate in a known type): one stray group of another room's concept (a kitchen's lone sink) leaves a room
+# typed, a concept no known type holds (a bed when no bedroom trained) still makes it unknown. Typing keeps
+# the plain rates: floored, they favour the types of few groups (a real office of cabinets became a
+# corridor). See concepts/place_rule.py.
+HOME_UNKNOWN_STRAY_SHARE = 0.2
 
 
 def register(top: Any, groups: dict[str, Any]) -> None:
@@ -143,8 +149,11 @@ def _train(args: argparse.Namespace) -> int:
     params = _train_params(args)
     if vocab.name == "home":
         # many room types: the evidence the place layer meets, and the typical-room rule (unknown rooms)
+        # with its floors for stray groups of known concepts (a kitchen's lone sink, a living room's wardrobe)
         params = replace(params, place_evidence=args.place_evidence or "clustered",
                          place_rule=args.place_rule or "typical")
+        if params.place_rule == "typical":
+            params = replace(params, typical_unknown_stray_share=HOME_UNKNOWN_STRAY_SHARE)
     elif args.place_rule is not None:
         params = replace(params, place_rule=args.place_rule)
     # home: the distinctiveness-only concept layer is the default (the constraint's extra positive entries

@@ -211,7 +211,8 @@ def train_model_set(
         if params.place_rule == "typical":
             known = [p for p in train if p.place_type in place_model.classes_]
             Xp, yp = place_training_exemplars(known, concepts, params, vocab)
-            rule = TypicalPlaceRule.fit(place_model, Xp, yp, params.typical_quantile, params.typical_margin)
+            rule = TypicalPlaceRule.fit(place_model, Xp, yp, params.typical_quantile, params.typical_margin,
+                                        params.typical_stray_share, params.typical_unknown_stray_share)
         elif params.place_rule != "one_vs_rest":
             raise InputError(f"place_rule {params.place_rule!r} unknown; use 'one_vs_rest' or 'typical'")
         variants[name] = ModelBundle(concepts, place_model, name, vocab.digest, rule)

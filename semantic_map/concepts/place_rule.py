@@ -16,6 +16,17 @@ rule instead reads the place layer's positive tables P(o_c | type) as class-cond
   beyond the margin, so a bedroom's sleeping-space makes it atypical of every type but bedroom, while a room
   that merely holds a rarer mix of known concepts stays typed.
 
+Stray groups. A real room holds now and then a group of a concept typical of another room type (a kitchen's
+sink seen apart from its counter is a washing-space, a wardrobe stands in a living room, a bedroom holds a
+desk), more often than a few dozen training rooms of a type can show. With ``stray_share`` s > 0 the
+rate of concept c in type t is at least s times its highest rate over the known types, rate(c, t) ≥
+s · max_t' rate(c, t'): a concept some known type holds costs a room of another type about log s nats, not
+the ≈ −10 of a never-seen entry. ``unknown_stray_share`` is that floor in the typicality test alone: a
+room is unknown when it holds concepts no known type holds, or is far less typical than its training rooms
+overall, not for one stray group of a known kind. A concept that no known type holds (a bedroom's
+sleeping-space when no bedroom trained) has no rate anywhere to floor at and keeps its full cost. With
+both shares 0 the rule is the plain one above.
+
 Decision: CLASSIFIED with the best type, or NOT_CLASSIFIED; ``posterior`` holds the multi-class posteriors.
 
 A group the concept layer accepts as several concepts counts as its best one only (``multiple_evidence =
@@ -43,10 +54,19 @@ __all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood"]
 PLACE_RULES = ("one_vs_rest", "typical")
 
 
-def class_log_likelihood(model: ConceptModel, X: ArrayLike) -> NDArray[np.float64]:
-    """log P(x | class) per class from the positive tables, every feature (shape (..., n_classes))."""
+def _floored(table: NDArray[np.float64], stray_share: float) -> NDArray[np.float64]:
+    """``table`` (classes × features) with each entry raised to at least ``stray_share`` times the largest
+    entry of its feature over the classes."""
+    if stray_share <= 0.0:
+        return table
+    return np.maximum(table, stray_share * table.max(axis=0, keepdims=True))
+
+
+def class_log_likelihood(model: ConceptModel, X: ArrayLike, stray_share: float = 0.0) -> NDArray[np.float64]:
+    """log P(x | class) per class from the positive tables, every feature (shape (..., n_classes)); with
+    ``stray_share`` > 0 a concept's rate in a class is at least that share of its highest rate in any class."""
     k = np.asarray(X, dtype=np.float64)
-    p = np.clip(model.p_pos_, 1e-12, 1 - 1e-12)
+    p = np.clip(_floored(model.p_pos_, stray_share), 1e-12, 1 - 1e-12)
     mode = OccurrenceMode(model.occurrence_mode)
     if mode is OccurrenceMode.PRESENCE:
         present = (k > 0).astype(np.float64)
@@ -54,50 +74,63 @@ def class_log_likelihood(model: ConceptModel, X: ArrayLike) -> NDArray[np.float6
     if mode is OccurrenceMode.REPEAT:
         present = (k > 0).astype(np.float64)
         return k @ np.log(p).T + (1 - present) @ np.log1p(-p).T
-    rate = model.lam * model.x_pos_  # Poisson: k ~ Poisson(λx)
+    rate = model.lam * _floored(model.x_pos_, stray_share)  # Poisson: k ~ Poisson(λx)
     return k @ np.log(rate).T - rate.sum(axis=1) - gammaln(k + 1).sum(axis=-1, keepdims=True)
 
 
 @dataclass(frozen=True)
 class TypicalPlaceRule:
-    """See the module docstring. ``min_log_likelihood[type]``: below it, a room is typical of no type."""
+    """See the module docstring. ``min_log_likelihood[type]``: below it (the log-likelihood with the rates
+    floored at ``unknown_stray_share``), a room is typical of no type."""
 
     quantile: float
     margin: float
     min_log_likelihood: Mapping[str, float]
     multiple_evidence: str = "best"
+    stray_share: float = 0.0
+    unknown_stray_share: float = 0.0
 
     @classmethod
     def fit(cls, model: ConceptModel, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
-            margin: float = 3.0) -> TypicalPlaceRule:
+            margin: float = 3.0, stray_share: float = 0.0, unknown_stray_share: float = 0.0) -> TypicalPlaceRule:
         """Thresholds from the training rooms (``X`` the place layer's exemplars, ``y`` their types)."""
         if not (0.0 <= quantile < 1.0):
             raise InputError(f"the typical-room quantile must lie in [0, 1), got {quantile!r}")
         if not (margin >= 0.0 and math.isfinite(margin)):
             raise InputError(f"the typical-room margin must be a finite number of nats >= 0, got {margin!r}")
-        ll = class_log_likelihood(model, X)
+        for name, share in (("stray share", stray_share), ("unknown stray share", unknown_stray_share)):
+            if not (0.0 <= share < 1.0):
+                raise InputError(f"the typical-room {name} must lie in [0, 1), got {share!r}")
+        ll = class_log_likelihood(model, X, unknown_stray_share)
         out = {}
         for k, t in enumerate(model.classes_):
             rows = [i for i, label in enumerate(y) if label == t]
             out[t] = float(np.quantile(ll[rows, k], quantile)) - margin if rows else -math.inf
-        return cls(quantile, margin, out)
+        return cls(quantile, margin, out, stray_share=stray_share, unknown_stray_share=unknown_stray_share)
 
     def decide(self, model: ConceptModel, x: ArrayLike) -> Decision:
-        ll = class_log_likelihood(model, np.asarray(x, dtype=np.float64).reshape(1, -1))[0]
+        xs = np.asarray(x, dtype=np.float64).reshape(1, -1)
+        ll = class_log_likelihood(model, xs, self.stray_share)[0]
         log_prior = np.log(np.maximum(model.n_pos_, model.delta) / np.maximum(model.n_pos_, model.delta).sum())
         joint = ll + log_prior
         post = np.exp(joint - np.logaddexp.reduce(joint))
         best = int(np.argmax(joint))
         name = model.classes_[best]
         posterior = {c: float(v) for c, v in zip(model.classes_, post, strict=True)}
-        if ll[best] < self.min_log_likelihood.get(name, -math.inf):
+        typical = (ll[best] if self.unknown_stray_share == self.stray_share
+                   else class_log_likelihood(model, xs, self.unknown_stray_share)[0, best])
+        if typical < self.min_log_likelihood.get(name, -math.inf):
             return Decision(Outcome.NOT_CLASSIFIED, (), None, posterior)
         return Decision(Outcome.CLASSIFIED, (name,), name, posterior)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"rule": "typical", "quantile": self.quantile, "margin": self.margin,
-                "multiple_evidence": self.multiple_evidence,
-                "min_log_likelihood": {k: round(v, 6) for k, v in self.min_log_likelihood.items()}}
+        doc: dict[str, Any] = {"rule": "typical", "quantile": self.quantile, "margin": self.margin,
+                               "multiple_evidence": self.multiple_evidence}
+        if self.stray_share or self.unknown_stray_share:  # older files stay byte-identical
+            doc["stray_share"] = self.stray_share
+            doc["unknown_stray_share"] = self.unknown_stray_share
+        doc["min_log_likelihood"] = {k: round(v, 6) for k, v in self.min_log_likelihood.items()}
+        return doc
 
     @classmethod
     def from_dict(cls, doc: Mapping[str, Any]) -> TypicalPlaceRule:
@@ -105,4 +138,5 @@ class TypicalPlaceRule:
             raise ValueError(f"unknown place rule {doc.get('rule')!r}; expected 'typical'")
         return cls(float(doc["quantile"]), float(doc["margin"]),
                    {str(k): float(v) for k, v in doc["min_log_likelihood"].items()},
-                   str(doc.get("multiple_evidence", "best")))
+                   str(doc.get("multiple_evidence", "best")), float(doc.get("stray_share", 0.0)),
+                   float(doc.get("unknown_stray_share", 0.0)))

@@ -53,6 +53,9 @@ class TrainParams:
         or "typical" (the most likely type, none when the room is typical of no type; see place_rule.py).
     typical_quantile, typical_margin: the "typical" rule's threshold: this quantile of the training rooms'
         log-likelihoods under their own type, less this many nats.
+    typical_stray_share, typical_unknown_stray_share: the "typical" rule's floors on a concept's rate in a
+        type, as a share of its highest rate in any known type, in typing and in the unknown test (see
+        place_rule.py; 0: no floor).
     place_occurrence_mode: the occurrence mode of the place layer (None: ``occurrence_mode``); "presence"
         counts a concept once however many groups of it a room holds (a dining table broken into three
         groups is one dining-space).
@@ -84,6 +87,8 @@ class TrainParams:
     place_rule: str = "one_vs_rest"
     typical_quantile: float = 0.0
     typical_margin: float = 3.0
+    typical_stray_share: float = 0.0
+    typical_unknown_stray_share: float = 0.0
 
     def as_dict(self) -> dict[str, object]:
         d = asdict(self)
@@ -99,6 +104,9 @@ class TrainParams:
             del d["place_occurrence_mode"]
         if self.place_rule == "one_vs_rest":
             del d["place_rule"], d["typical_quantile"], d["typical_margin"]
+        if not (self.typical_stray_share or self.typical_unknown_stray_share):
+            d.pop("typical_stray_share", None)
+            d.pop("typical_unknown_stray_share", None)
         return d
 
 

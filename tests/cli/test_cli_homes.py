@@ -35,6 +35,8 @@ def test_train_without_bedrooms_then_bedrooms_are_unknown(homes, tmp_path):
         "office", "kitchen", "living_room", "bathroom", "dining_room", "corridor"]
     assert doc["provenance"]["parameters"]["place_types"][0] == "office"
     assert "bedroom" in " ".join(doc["provenance"]["data"]["places"])  # bedrooms still train the concepts
+    rule = doc["variants"]["distinctiveness"]["place_rule"]  # home data: the unknown test's stray floor
+    assert (rule["stray_share"], rule["unknown_stray_share"]) == (0.0, 0.2)
     out = tmp_path / "e.json"
     r = run("evaluate", "places", "--data", str(homes), "--models", str(model), "--json", str(out), "--quiet")
     assert r.returncode == 0, r.stderr

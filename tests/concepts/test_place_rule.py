@@ -46,12 +46,59 @@ def test_thresholds_are_the_training_rooms_minimum_less_the_margin():
     assert again.min_log_likelihood.keys() == rule.min_log_likelihood.keys() and again.margin == 2.0
 
 
+def _stray_model():
+    # 10 kitchens (one cooking group), 10 bathrooms (one washing group), 10 offices (one working group);
+    # no training room holds a sleeping group
+    features = ("cooking", "washing", "working", "sleeping")
+    X = [[1, 0, 0, 0]] * 10 + [[0, 1, 0, 0]] * 10 + [[0, 0, 1, 0]] * 10
+    y = ["kitchen"] * 10 + ["bathroom"] * 10 + ["office"] * 10
+    model = ConceptModel(kappa=0.05).fit(X, y, classes=("kitchen", "bathroom", "office"), feature_names=features)
+    return model, X, y
+
+
+def test_a_stray_group_of_a_known_concept_leaves_the_room_typed_only_with_the_unknown_floor():
+    model, X, y = _stray_model()
+    kitchen_with_a_sink = [1, 1, 0, 0]  # a kitchen's lone sink seen as a washing group
+    plain = TypicalPlaceRule.fit(model, X, y)
+    assert plain.decide(model, kitchen_with_a_sink).outcome is Outcome.NOT_CLASSIFIED
+    floored = TypicalPlaceRule.fit(model, X, y, unknown_stray_share=0.2)
+    d = floored.decide(model, kitchen_with_a_sink)
+    assert d.outcome is Outcome.CLASSIFIED and d.label in ("kitchen", "bathroom")
+    # a concept no known type holds has no rate to floor at: the room stays unknown
+    assert floored.decide(model, [1, 0, 0, 1]).outcome is Outcome.NOT_CLASSIFIED
+
+
+def test_the_stray_floor_is_a_share_of_the_concepts_highest_rate():
+    model, X, _ = _stray_model()
+    x = np.array([[0, 1, 0, 0]], dtype=np.float64)
+    rate = model.lam * model.x_pos_
+    floored = np.maximum(rate, 0.25 * rate.max(axis=0))
+    expected = x @ np.log(floored).T - floored.sum(axis=1)  # k = 0 or 1: log k! = 0
+    assert np.allclose(class_log_likelihood(model, x, 0.25), expected)
+    assert np.allclose(class_log_likelihood(model, x, 0.0), x @ np.log(rate).T - rate.sum(axis=1))
+
+
+def test_the_stray_shares_round_trip_and_old_files_read_as_none():
+    model, X, y = _stray_model()
+    rule = TypicalPlaceRule.fit(model, X, y, stray_share=0.05, unknown_stray_share=0.2)
+    doc = rule.to_dict()
+    again = TypicalPlaceRule.from_dict(doc)
+    assert (again.stray_share, again.unknown_stray_share) == (0.05, 0.2)
+    plain = TypicalPlaceRule.fit(model, X, y).to_dict()
+    assert "stray_share" not in plain and "unknown_stray_share" not in plain
+    assert TypicalPlaceRule.from_dict(plain).unknown_stray_share == 0.0
+
+
 def test_bad_rule_parameters_are_errors():
     model, X, y = _place_model()
     with pytest.raises(InputError, match=re.escape("quantile must lie in [0, 1), got 1.5")):
         TypicalPlaceRule.fit(model, X, y, quantile=1.5)
     with pytest.raises(InputError, match=re.escape("margin must be a finite number of nats >= 0, got -1")):
         TypicalPlaceRule.fit(model, X, y, margin=-1)
+    with pytest.raises(InputError, match=re.escape("unknown stray share must lie in [0, 1), got 1.0")):
+        TypicalPlaceRule.fit(model, X, y, unknown_stray_share=1.0)
+    with pytest.raises(InputError, match=re.escape("the typical-room stray share must lie in [0, 1), got -0.1")):
+        TypicalPlaceRule.fit(model, X, y, stray_share=-0.1)
 
 
 def test_the_home_model_leaves_a_room_of_no_known_kind_untyped():
