@@ -9,6 +9,9 @@ appear at the rates real rooms show them (a desk in a bedroom, a breakfast table
 room gets some clutter — portable objects of any room. ``datasets/homes/README.md`` sets the resulting mean
 counts per room type beside the inventories' (``tools/inventory_stats.py``).
 
+A curtain belongs to no group: window curtains hang in every room type and a detector's "shower curtain"
+is one more curtain (LVIS maps both to ``curtain``), so a curtain says nothing of what a room is for.
+
 Where the inventories and a detector differ, the tables follow what a camera sees: the 40 plates of an
 inventory kitchen are mostly stacked inside its cabinets, so a kitchen shows a few; a fridge and a dishwasher
 mostly stand in the cabinet run, as fitted kitchens have them.
@@ -226,13 +229,13 @@ ROOMS: dict[str, RoomSpec] = {
             ), need=("sink", "mirror")),
             _g("bathing-space", 0.7, (
                 ("shower", 0.65, 1, 1), ("bathtub", 0.4, 1, 1), ("towel", 0.4, 1, 2), ("towel_rack", 0.3, 1, 1),
-                ("bath_mat", 0.3, 1, 1), ("curtain", 0.3, 1, 1), ("soap_dispenser", 0.15, 1, 1),
+                ("bath_mat", 0.3, 1, 1), ("soap_dispenser", 0.15, 1, 1),
             ), need=("shower", "bathtub")),
         ),
         (
             ("towel_rack", 0.25, 1, 1), ("trash_can", 0.2, 1, 1), ("picture", 0.2, 1, 1), ("radiator", 0.2, 1, 1),
             ("pot_plant", 0.1, 1, 1), ("washing_machine", 0.1, 1, 1), ("laundry_basket", 0.1, 1, 1),
-            ("carpet", 0.2, 1, 1), ("hand_dryer", 0.1, 1, 1), ("basket", 0.05, 1, 1),
+            ("carpet", 0.2, 1, 1), ("hand_dryer", 0.1, 1, 1), ("basket", 0.05, 1, 1), ("curtain", 0.2, 1, 1),
         ),
         clutter_mean=0.5,
     ),
