@@ -85,7 +85,9 @@ def render_homes_readme(places: list[LabelledPlace], seed: int, command: str, in
         "the inventories show them (a desk in a fifth of the bedrooms, a breakfast table in a third of the "
         "kitchens), so the models are trained on rooms that vary as real ones do. A third of the rooms are labelled "
         "with generic names for cabinets and chairs (`cabinet`, `chair`), as detectors without the finer names "
-        "report them. Kitchens hold their cabinets in counter runs: wall cabinets above base cabinets.",
+        "report them. Kitchens hold their cabinets in counter runs: wall cabinets above base cabinets. Curtains "
+        "belong to no group, in bathrooms too: window curtains hang in every room type and a detector's shower "
+        "curtain is one more `curtain`, so a curtain says nothing of what a room is for.",
         "",
     ]
     return "\n".join(out)
