@@ -69,7 +69,7 @@ def test_a_stray_group_of_a_known_concept_leaves_the_room_typed_only_with_the_un
 
 
 def test_the_stray_floor_is_a_share_of_the_concepts_highest_rate():
-    model, X, _ = _stray_model()
+    model, _, _ = _stray_model()
     x = np.array([[0, 1, 0, 0]], dtype=np.float64)
     rate = model.lam * model.x_pos_
     floored = np.maximum(rate, 0.25 * rate.max(axis=0))
