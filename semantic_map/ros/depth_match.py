@@ -141,7 +141,13 @@ class DepthMatcher:
         return self._retry(log_ns)
 
     def on_detections(self, msg: Any, log_ns: int) -> list[tuple[list[SensorDetection], int]]:
-        boxes, no_hyp, t_ns, frame = boxes_from_array(msg)
+        return self.on_boxes(boxes_from_array(msg), log_ns)
+
+    def on_boxes(
+        self, decoded: tuple[list[Box2D], int, int, str], log_ns: int
+    ) -> list[tuple[list[SensorDetection], int]]:
+        """A Detection2DArray already decoded (what :func:`boxes_from_array` returns)."""
+        boxes, no_hyp, t_ns, frame = decoded
         if not boxes:
             return [([], no_hyp)]  # nothing to place: counted as the replay counts any array
         self.waiting.append(_Waiting(boxes, no_hyp, t_ns, frame, log_ns + self.wait_ns))

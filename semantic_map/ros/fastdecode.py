@@ -1,4 +1,5 @@
-"""Direct decoders for the two message types a replay reads in bulk: ``Detection3DArray`` and ``TFMessage``.
+"""Direct decoders for the message types a replay reads in bulk: ``Detection3DArray``, ``Detection2DArray``
+and ``TFMessage``.
 
 rosbags' generic deserialiser builds a Python object for every field (a covariance array per hypothesis, a
 header per detection ...). A replay needs a few fields, so for the layouts it knows — ROS 2 (Humble+, CDR
@@ -9,7 +10,9 @@ checks the decoders against rosbags on random messages.
 
 Outputs: ``decode_detections`` -> (list of :class:`~semantic_map.ros.detections.SensorDetection`,
 entries without hypotheses), the same as ``detections_from_array`` with ``PositionSource.AUTO``;
-``decode_tf`` -> list of (parent, child, stamp ns, translation, quat_xyzw).
+``decode_detections2d`` -> (list of :class:`~semantic_map.ros.depth_match.Box2D`, entries without hypotheses,
+stamp ns, frame id), the same as ``boxes_from_array``; ``decode_tf`` -> list of (parent, child, stamp ns,
+translation, quat_xyzw).
 """
 
 from __future__ import annotations
@@ -18,10 +21,19 @@ import struct
 from collections.abc import Callable
 from typing import Any
 
+from .depth_match import Box2D
 from .detections import SensorDetection, sensor_box
-from .msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, RosVersion, dependencies, shipped_typestore
+from .msgdefs import (
+    DETECTION2D_ARRAY,
+    DETECTION3D_ARRAY,
+    TF_MESSAGE,
+    TF_MESSAGE_ROS1_OLD,
+    RosVersion,
+    dependencies,
+    shipped_typestore,
+)
 
-__all__ = ["decode_detections", "decode_tf", "decoder_for", "layout_matches"]
+__all__ = ["decode_detections", "decode_detections2d", "decode_tf", "decoder_for", "layout_matches"]
 
 _U32 = struct.Struct("<I")
 _I32U32 = struct.Struct("<iI")
@@ -31,6 +43,9 @@ _F64x3 = struct.Struct("<3d")
 _F64x7 = struct.Struct("<7d")
 _I64F64 = struct.Struct("<qd")
 _F64x10 = struct.Struct("<10d")
+_F64x5 = struct.Struct("<5d")
+
+Boxes2D = tuple[list[Box2D], int, int, str]  # boxes, entries without hypotheses, stamp ns, frame id
 
 Transform = tuple[str, str, int, tuple[float, float, float], tuple[float, float, float, float]]
 
@@ -100,6 +115,37 @@ def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetectio
             position, box = best[2], None
         out.append(SensorDetection(best[0], best[1], position, d_frame or frame, d_stamp if d_stamp else stamp, box))
     return out, empty
+
+
+def _decode_detections2d_cdr(raw: bytes | memoryview) -> Boxes2D:
+    buf = memoryview(raw)[4:]
+    stamp, frame, pos = _cdr_header(buf, 0)
+    pos = (pos + 3) & ~3
+    (n_det,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    out: list[Box2D] = []
+    empty = 0
+    for _ in range(n_det):
+        _s, _f, pos = _cdr_header(buf, pos)
+        pos = (pos + 3) & ~3
+        (n_res,) = _U32.unpack_from(buf, pos)
+        pos += 4
+        best: tuple[str, float] | None = None
+        for _r in range(n_res):
+            cid, pos = _cdr_string(buf, pos)
+            pos = (pos + 7) & ~7
+            (score,) = _F64.unpack_from(buf, pos)
+            pos += 8 + 56 + 288  # score, pose (7 doubles), covariance (36 doubles)
+            if best is None or score > best[1] or (best[1] != best[1] and score == score):
+                best = (cid, score)
+        pos = (pos + 7) & ~7
+        u, v, theta, sx, sy = _F64x5.unpack_from(buf, pos)  # center.position.x/y, center.theta, size_x/y
+        _id, pos = _cdr_string(buf, pos + 40)
+        if best is None:
+            empty += 1
+            continue
+        out.append(Box2D(best[0], best[1], u, v, sx, sy, theta))
+    return out, empty, stamp, frame
 
 
 def _decode_tf_cdr(raw: bytes | memoryview) -> list[Transform]:
@@ -174,6 +220,41 @@ def _decode_detections_ros1(raw: bytes | memoryview) -> tuple[list[SensorDetecti
     return out, empty
 
 
+def _r1_skip_image(buf: memoryview, pos: int) -> int:
+    _s, _f, pos = _r1_header(buf, pos)
+    pos += 8  # height, width
+    (n,) = _U32.unpack_from(buf, pos)
+    pos += 4 + n + 1 + 4  # encoding, is_bigendian, step
+    (n_data,) = _U32.unpack_from(buf, pos)
+    return pos + 4 + n_data
+
+
+def _decode_detections2d_ros1(raw: bytes | memoryview) -> Boxes2D:
+    buf = memoryview(raw)
+    stamp, frame, pos = _r1_header(buf, 0)
+    (n_det,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    out: list[Box2D] = []
+    empty = 0
+    for _ in range(n_det):
+        _s, _f, pos = _r1_header(buf, pos)
+        (n_res,) = _U32.unpack_from(buf, pos)
+        pos += 4
+        best: tuple[str, float] | None = None
+        for _r in range(n_res):
+            cid, score = _I64F64.unpack_from(buf, pos)
+            pos += 16 + 56 + 288
+            if best is None or score > best[1] or (best[1] != best[1] and score == score):
+                best = (str(cid), score)
+        u, v, theta, sx, sy = _F64x5.unpack_from(buf, pos)  # geometry_msgs/Pose2D x, y, theta; size_x/y
+        pos = _r1_skip_image(buf, pos + 40)
+        if best is None:
+            empty += 1
+            continue
+        out.append(Box2D(best[0], best[1], u, v, sx, sy, theta))
+    return out, empty, stamp, frame
+
+
 def _decode_tf_ros1(raw: bytes | memoryview) -> list[Transform]:
     buf = memoryview(raw)
     (n,) = _U32.unpack_from(buf, 0)
@@ -197,6 +278,15 @@ def decode_detections(raw: bytes | memoryview, ros_version: RosVersion) -> tuple
     return _decode_detections_ros1(raw)
 
 
+def decode_detections2d(raw: bytes | memoryview, ros_version: RosVersion) -> Boxes2D:
+    """Boxes of a raw Detection2DArray of the shipped layout (ValueError/struct.error if malformed)."""
+    if ros_version == 2:
+        if bytes(raw[:2]) != b"\x00\x01":
+            raise ValueError("not little-endian CDR")
+        return _decode_detections2d_cdr(raw)
+    return _decode_detections2d_ros1(raw)
+
+
 def decode_tf(raw: bytes | memoryview, ros_version: RosVersion) -> list[Transform]:
     """Transforms of a raw TFMessage (tf2_msgs or ROS 1 tf) of the shipped layout."""
     if ros_version == 2:
@@ -210,6 +300,8 @@ def decoder_for(store: Any, msgtype: str, ros_version: RosVersion) -> Callable[[
     """The direct decoder of ``msgtype`` when the bag's layout of it is the shipped one, else None."""
     if msgtype == DETECTION3D_ARRAY and layout_matches(store, msgtype, ros_version):
         return lambda raw: decode_detections(raw, ros_version)
+    if msgtype == DETECTION2D_ARRAY and layout_matches(store, msgtype, ros_version):
+        return lambda raw: decode_detections2d(raw, ros_version)
     if msgtype in (TF_MESSAGE, TF_MESSAGE_ROS1_OLD) and layout_matches(store, msgtype, ros_version):
         return lambda raw: decode_tf(raw, ros_version)
     return None

@@ -273,6 +273,17 @@ class _Stream:
         """A 2D detection, depth image or CameraInfo message: what it makes ready goes into the queue."""
         inputs = self.depth2d
         assert inputs is not None
+        if conn.topic == inputs.detections:
+            fast = self.bag.fast_decoder(conn.msgtype)
+            if fast is not None:
+                try:
+                    boxes = fast(raw)
+                except (struct.error, ValueError, UnicodeDecodeError, IndexError):
+                    pass
+                else:
+                    for decoded in matcher.on_boxes(boxes, log_ns):
+                        self._queue(decoded, log_ns)
+                    return
         msg = self.bag.deserialize(conn, raw)
         if msg is None:
             matcher.expire(log_ns)

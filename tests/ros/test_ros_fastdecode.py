@@ -4,13 +4,21 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from semantic_map.ros.depth_match import Box2D, boxes_from_array
 from semantic_map.ros.detections import detections_from_array
-from semantic_map.ros.fastdecode import decode_detections, decode_tf, layout_matches
-from semantic_map.ros.msgdefs import DETECTION3D_ARRAY, TF_MESSAGE, TF_MESSAGE_ROS1_OLD, shipped_typestore
+from semantic_map.ros.fastdecode import decode_detections, decode_detections2d, decode_tf, decoder_for, layout_matches
+from semantic_map.ros.msgdefs import (
+    DETECTION2D_ARRAY,
+    DETECTION3D_ARRAY,
+    TF_MESSAGE,
+    TF_MESSAGE_ROS1_OLD,
+    shipped_typestore,
+)
 from semantic_map.ros.tf_buffer import transforms_of
 from semantic_map.ros.writer import make_header, make_message
 
@@ -68,8 +76,6 @@ def deserialise(store, ros, raw, msgtype):
 @settings(max_examples=25, deadline=None)
 @given(data=st.data())
 def test_detections_decode_like_rosbags(ros, data):
-    import numpy as np
-
     store = shipped_typestore(ros)
     msg = data.draw(detection_array(ros))
     if ros == 1:
@@ -116,3 +122,66 @@ def test_layouts_other_than_the_shipped_one_are_not_decoded_directly():
     assert layout_matches(shipped_typestore(1), TF_MESSAGE_ROS1_OLD, 1)
     with pytest.raises(ValueError, match="little-endian"):
         decode_detections(b"\x00\x00\x00\x00", 2)
+
+
+@st.composite
+def detection2d_array(draw, ros):
+    store = shipped_typestore(ros)
+    dets = []
+    for _ in range(draw(st.integers(0, 3))):
+        results = []
+        for _ in range(draw(st.integers(0, 3))):
+            if ros == 2:
+                inner = make_message(store, "vision_msgs/msg/ObjectHypothesis", class_id=draw(name), score=draw(f64))
+                h = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
+            else:
+                h = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose",
+                                 id=draw(st.integers(-(2**63), 2**63 - 1)), score=draw(f64))  # fmt: skip
+            h.pose.pose.position.x, h.pose.covariance[5] = draw(f64), 3.0
+            results.append(h)
+        d = make_message(store, "vision_msgs/msg/Detection2D", results=results,
+                         header=make_header(store, draw(st.sampled_from([0, 5_000_000_001])), draw(name)))  # fmt: skip
+        c = d.bbox.center
+        if ros == 2:
+            c.position.x, c.position.y, c.theta = draw(f64), draw(f64), draw(f64)
+            d.id = draw(name)
+        else:
+            c.x, c.y, c.theta = draw(f64), draw(f64), draw(f64)
+            img = d.source_img
+            img.height, img.encoding, img.step = 3, draw(name), 7
+            img.data = np.frombuffer(bytes(draw(st.binary(max_size=9))), dtype=np.uint8)
+        d.bbox.size_x, d.bbox.size_y = draw(f64), draw(f64)
+        dets.append(d)
+    return make_message(store, DETECTION2D_ARRAY, header=make_header(store, draw(stamp), draw(name)), detections=dets)
+
+
+@pytest.mark.parametrize("ros", [1, 2])
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_detections2d_decode_like_rosbags(ros, data):
+    store = shipped_typestore(ros)
+    raw = serialise(store, ros, data.draw(detection2d_array(ros)), DETECTION2D_ARRAY)
+    expect = boxes_from_array(deserialise(store, ros, raw, DETECTION2D_ARRAY))
+    got = decode_detections2d(raw, ros)
+    assert got[1:] == expect[1:] and len(got[0]) == len(expect[0])
+    for a, b in zip(got[0], expect[0], strict=True):
+        assert same(tuple(getattr(a, f) for f in Box2D.__slots__), tuple(getattr(b, f) for f in Box2D.__slots__))
+
+
+def test_detection2d_layouts_are_decoded_directly_only_when_shipped():
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    assert decoder_for(shipped_typestore(2), DETECTION2D_ARRAY, 2) is not None
+    assert decoder_for(shipped_typestore(1), DETECTION2D_ARRAY, 1) is not None
+    foxy = get_typestore(Stores.ROS2_FOXY)  # vision_msgs 3.x: geometry_msgs/Pose2D centre, no ObjectHypothesis
+    foxy.register(get_types_from_msg("string id\nfloat64 score\ngeometry_msgs/PoseWithCovariance pose",
+                                     "vision_msgs/msg/ObjectHypothesisWithPose"))  # fmt: skip
+    foxy.register(get_types_from_msg("geometry_msgs/Pose2D center\nfloat64 size_x\nfloat64 size_y",
+                                     "vision_msgs/msg/BoundingBox2D"))  # fmt: skip
+    foxy.register(get_types_from_msg("std_msgs/Header header\nObjectHypothesisWithPose[] results\nBoundingBox2D bbox\n"
+                                     "sensor_msgs/Image source_img\nbool is_tracking\nstring tracking_id",
+                                     "vision_msgs/msg/Detection2D"))  # fmt: skip
+    foxy.register(get_types_from_msg("std_msgs/Header header\nDetection2D[] detections", DETECTION2D_ARRAY))
+    assert decoder_for(foxy, DETECTION2D_ARRAY, 2) is None
+    with pytest.raises(ValueError, match="little-endian"):
+        decode_detections2d(b"\x00\x00\x00\x00", 2)
