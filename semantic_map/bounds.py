@@ -51,6 +51,12 @@ def _to_float(value: Any, name: str, what: str) -> float:
 
 def position_m(value: Any, name: str = "position") -> tuple[float, float, float]:
     """Three finite coordinates in metres, each within ±MAX_ABS_COORDINATE_M."""
+    if type(value) is tuple and len(value) == 3:  # the common case, without the per-coordinate calls below
+        x, y, z = value
+        bound = MAX_ABS_COORDINATE_M
+        if (type(x) is float and type(y) is float and type(z) is float
+                and -bound <= x <= bound and -bound <= y <= bound and -bound <= z <= bound):  # fmt: skip
+            return value  # NaN fails every comparison, so it takes the checks below
     try:
         items = value if type(value) is tuple else tuple(value)
     except TypeError as exc:

@@ -333,8 +333,9 @@ def box_points(
     stats = np.full((n, 3), np.nan)  # q25, the depth percentile, q75
     qs = (25.0, float(percentile), 75.0)
     integer = depth_m.dtype.kind in "ui"
+    u0l, u1l, v0l, v1l = u0.tolist(), u1.tolist(), v0.tolist(), v1.tolist()  # Python floats: cheap to index
     for i in np.flatnonzero(inside).tolist():  # one slice per box; the statistics are vectorised over its pixels
-        ua, ub, va, vb = int(u0[i]), int(u1[i]) + 1, int(v0[i]), int(v1[i]) + 1
+        ua, ub, va, vb = int(u0l[i]), int(u1l[i]) + 1, int(v0l[i]), int(v1l[i]) + 1
         area = (ub - ua) * (vb - va)
         s = 1 if area <= max_samples else math.ceil(math.sqrt(area / max_samples))
         patch = depth_m[va:vb:s, ua:ub:s]
