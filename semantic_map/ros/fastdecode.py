@@ -81,6 +81,24 @@ def _cdr_header(buf: memoryview, pos: int) -> tuple[int, str, int]:
     return sec * 1_000_000_000 + nsec, frame, pos
 
 
+def _cdr_best_result(buf: memoryview, pos: int) -> tuple[tuple[str, float, tuple[float, float, float]] | None, int]:
+    """The highest-scoring ObjectHypothesisWithPose of the ``results`` sequence at ``pos`` (a NaN score loses to
+    any number; None for no results) and the position after the sequence."""
+    pos = (pos + 3) & ~3
+    (n_res,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    best: tuple[str, float, tuple[float, float, float]] | None = None
+    for _r in range(n_res):
+        cid, pos = _cdr_string(buf, pos)
+        pos = (pos + 7) & ~7
+        (score,) = _F64.unpack_from(buf, pos)
+        px, py, pz = _F64x3.unpack_from(buf, pos + 8)
+        pos += 8 + 56 + 288  # score, pose (7 doubles), covariance (36 doubles)
+        if best is None or score > best[1] or (best[1] != best[1] and score == score):
+            best = (cid, score, (px, py, pz))
+    return best, pos
+
+
 def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetection], int]:
     buf = memoryview(raw)[4:]  # offsets are relative to the end of the encapsulation header
     stamp, frame, pos = _cdr_header(buf, 0)
@@ -91,18 +109,7 @@ def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetectio
     empty = 0
     for _ in range(n_det):
         d_stamp, d_frame, pos = _cdr_header(buf, pos)
-        pos = (pos + 3) & ~3
-        (n_res,) = _U32.unpack_from(buf, pos)
-        pos += 4
-        best: tuple[str, float, tuple[float, float, float]] | None = None
-        for _r in range(n_res):
-            cid, pos = _cdr_string(buf, pos)
-            pos = (pos + 7) & ~7
-            (score,) = _F64.unpack_from(buf, pos)
-            px, py, pz = _F64x3.unpack_from(buf, pos + 8)
-            pos += 8 + 56 + 288  # score, pose (7 doubles), covariance (36 doubles)
-            if best is None or score > best[1] or (best[1] != best[1] and score == score):
-                best = (cid, score, (px, py, pz))
+        best, pos = _cdr_best_result(buf, pos)
         pos = (pos + 7) & ~7
         bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
         _id, pos = _cdr_string(buf, pos + 80)
@@ -127,17 +134,7 @@ def _decode_detections2d_cdr(raw: bytes | memoryview) -> Boxes2D:
     empty = 0
     for _ in range(n_det):
         _s, _f, pos = _cdr_header(buf, pos)
-        pos = (pos + 3) & ~3
-        (n_res,) = _U32.unpack_from(buf, pos)
-        pos += 4
-        best: tuple[str, float] | None = None
-        for _r in range(n_res):
-            cid, pos = _cdr_string(buf, pos)
-            pos = (pos + 7) & ~7
-            (score,) = _F64.unpack_from(buf, pos)
-            pos += 8 + 56 + 288  # score, pose (7 doubles), covariance (36 doubles)
-            if best is None or score > best[1] or (best[1] != best[1] and score == score):
-                best = (cid, score)
+        best, pos = _cdr_best_result(buf, pos)
         pos = (pos + 7) & ~7
         u, v, theta, sx, sy = _F64x5.unpack_from(buf, pos)  # center.position.x/y, center.theta, size_x/y
         _id, pos = _cdr_string(buf, pos + 40)
@@ -189,6 +186,20 @@ def _r1_skip_pointcloud2(buf: memoryview, pos: int) -> int:
     return pos + 4 + n_data + 1  # data, is_dense
 
 
+def _r1_best_result(buf: memoryview, pos: int) -> tuple[tuple[str, float, tuple[float, float, float]] | None, int]:
+    """ROS 1's :func:`_cdr_best_result`: ids are int64 there."""
+    (n_res,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    best: tuple[str, float, tuple[float, float, float]] | None = None
+    for _r in range(n_res):
+        cid, score = _I64F64.unpack_from(buf, pos)
+        px, py, pz = _F64x3.unpack_from(buf, pos + 16)
+        pos += 16 + 56 + 288  # id, score, pose (7 doubles), covariance (36 doubles)
+        if best is None or score > best[1] or (best[1] != best[1] and score == score):
+            best = (str(cid), score, (px, py, pz))
+    return best, pos
+
+
 def _decode_detections_ros1(raw: bytes | memoryview) -> tuple[list[SensorDetection], int]:
     buf = memoryview(raw)
     stamp, frame, pos = _r1_header(buf, 0)
@@ -198,15 +209,7 @@ def _decode_detections_ros1(raw: bytes | memoryview) -> tuple[list[SensorDetecti
     empty = 0
     for _ in range(n_det):
         d_stamp, d_frame, pos = _r1_header(buf, pos)
-        (n_res,) = _U32.unpack_from(buf, pos)
-        pos += 4
-        best: tuple[str, float, tuple[float, float, float]] | None = None
-        for _r in range(n_res):
-            cid, score = _I64F64.unpack_from(buf, pos)
-            px, py, pz = _F64x3.unpack_from(buf, pos + 16)
-            pos += 16 + 56 + 288
-            if best is None or score > best[1] or (best[1] != best[1] and score == score):
-                best = (str(cid), score, (px, py, pz))
+        best, pos = _r1_best_result(buf, pos)
         bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
         pos = _r1_skip_pointcloud2(buf, pos + 80)
         if best is None:
@@ -238,14 +241,7 @@ def _decode_detections2d_ros1(raw: bytes | memoryview) -> Boxes2D:
     empty = 0
     for _ in range(n_det):
         _s, _f, pos = _r1_header(buf, pos)
-        (n_res,) = _U32.unpack_from(buf, pos)
-        pos += 4
-        best: tuple[str, float] | None = None
-        for _r in range(n_res):
-            cid, score = _I64F64.unpack_from(buf, pos)
-            pos += 16 + 56 + 288
-            if best is None or score > best[1] or (best[1] != best[1] and score == score):
-                best = (str(cid), score)
+        best, pos = _r1_best_result(buf, pos)
         u, v, theta, sx, sy = _F64x5.unpack_from(buf, pos)  # geometry_msgs/Pose2D x, y, theta; size_x/y
         pos = _r1_skip_image(buf, pos + 40)
         if best is None:
