@@ -37,11 +37,11 @@ from ...tabletop_data.percepts import PerceivedScene
 from ...vocabulary import load_tabletop_vocabulary
 from .camera import DepthCamera
 from .generate import scene_seed
-from .layout import SceneConfig, Slot, fits, place_slots
+from .layout import SceneConfig, Slot
 from .objects import ObjectSpec, adjectives_of, build_catalogue
 from .queries import scene_queries
 from .relations import true_axes
-from .scenes import _free_slots, realistic_scene_config
+from .scenes import _free_slots, realistic_scene_config, settled_world
 from .trials import measure_interaction, spatial_vector
 from .world import TabletopWorld
 
@@ -162,21 +162,11 @@ def build_robot_scene(
     workspace, a designed stack fell, an object is hidden by more than ``max_hidden_fraction``)."""
     cfg = regime.scene
     rng = rng if rng is not None else np.random.default_rng([seed, 0x6E, attempt])
-    placements = place_slots(specs, slots, rng, cfg)
-    if placements is None or not fits(placements, slots, cfg):
+    world = settled_world(specs, slots, rng, cfg)
+    if world is None:
         return None
-    world = TabletopWorld(placements, cfg.trial.world)
-    world.settle(cfg.settle_s)
     ids = [s.id for s in specs]
     by_id = {s.id: s for s in specs}
-    (x0, x1), (y0, y1) = cfg.trial.world.workspace_x_m, cfg.trial.world.workspace_y_m
-    for oid in ids:
-        c = world.centre(oid)
-        if not (x0 < c[0] < x1 and y0 < c[1] < y1):
-            return None
-    for k, slot in enumerate(slots):
-        if slot.on is not None and true_axes(world, ids[k], ids[slot.on], cfg.relations)[Axis.VERTICAL] != "on":
-            return None
     camera = DepthCamera(world, cfg.trial.noise)
     try:
         frame = camera.render(np.random.default_rng([seed, 0xF0, attempt]))

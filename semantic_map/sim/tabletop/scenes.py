@@ -63,18 +63,11 @@ CANONICAL_SCENES: tuple[tuple[Slot, ...], ...] = (
 )
 
 
-def build_scene(
-    scene_id: str,
-    specs: Sequence[ObjectSpec],
-    slots: Sequence[Slot],
-    seed: int,
-    attempt: int,
-    canonical: bool,
-    config: SceneConfig | None = None,
-) -> Scene | None:
-    """Settle, check and measure one layout; None when it is not acceptable (see the module docstring)."""
-    cfg = config or SceneConfig()
-    rng = np.random.default_rng([seed, 0x5C, attempt])
+def settled_world(
+    specs: Sequence[ObjectSpec], slots: Sequence[Slot], rng: np.random.Generator, cfg: SceneConfig
+) -> TabletopWorld | None:
+    """Place ``specs`` in ``slots`` and let the world settle; None when the layout does not fit, an object left
+    the workspace or a designed stack fell."""
     placements = place_slots(specs, slots, rng, cfg)
     if placements is None or not fits(placements, slots, cfg):
         return None
@@ -89,6 +82,25 @@ def build_scene(
     for k, slot in enumerate(slots):
         if slot.on is not None and true_axes(world, ids[k], ids[slot.on], cfg.relations)[Axis.VERTICAL] != "on":
             return None
+    return world
+
+
+def build_scene(
+    scene_id: str,
+    specs: Sequence[ObjectSpec],
+    slots: Sequence[Slot],
+    seed: int,
+    attempt: int,
+    canonical: bool,
+    config: SceneConfig | None = None,
+) -> Scene | None:
+    """Settle, check and measure one layout; None when it is not acceptable (see the module docstring)."""
+    cfg = config or SceneConfig()
+    rng = np.random.default_rng([seed, 0x5C, attempt])
+    world = settled_world(specs, slots, rng, cfg)
+    if world is None:
+        return None
+    ids = [s.id for s in specs]
     if cfg.require_clearance:
         for a in range(len(ids)):
             for b in range(a + 1, len(ids)):
