@@ -18,8 +18,9 @@ Importing this package does not import mujoco; the world, camera and recording m
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from ..._lazy import attach
 from .evaluate import ApartmentScores, MatchParams, RoomScore, evaluate_apartment, match_objects, replay_run, score_map
 from .floorplan import CORRIDOR, Apartment, SimDoor, SimFixture, SimObject, SimRoom, generate_apartment
 from .params import (
@@ -71,16 +72,4 @@ __all__ = [
     "write_truth",
 ]
 
-_LAZY = {
-    "SimulationRun": "simulate", "SimulationSettings": "simulate", "simulate_apartment": "simulate",
-    "DEMO_SEED": "demo", "run_apartment_demo": "demo",
-}  # fmt: skip
-
-
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'semantic_map.sim.apartment' has no attribute {name!r}")
-    import importlib
-
-    return getattr(importlib.import_module(f".{module}", __name__), name)
+__getattr__, __dir__ = attach(__name__, __file__)  # the TYPE_CHECKING names, imported on first use
