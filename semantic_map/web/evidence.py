@@ -274,19 +274,27 @@ class ConceptDetectors:
             kwargs["blocks"] = [b.tolist() for b in blocks]
         return ConceptDetector(**kwargs)
 
+    def fit_entity_detectors(self, records: Sequence[Any]) -> ConceptDetectors:
+        """(Re)fit the noun and adjective detectors on ``records``: anything with ``entity``, ``noun`` and
+        ``adjective_labels`` (training objects, and percepts of them as a robot sees them)."""
+        voc = self.vocabulary
+        _, ent_blocks, _, _ = self._columns()
+        entity = self._entity(np.stack([np.asarray(r.entity, dtype=np.float64) for r in records]))
+        nouns = np.array([[r.noun == n for n in voc.nouns] for r in records])
+        adjectives = [a for pair in voc.adjective_pairs for a in pair]
+        adj = np.array([[a in r.adjective_labels for a in adjectives] for r in records])
+        self.nouns_ = self._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
+        self.adjectives_ = self._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
+        return self
+
     def fit(self, objects: Sequence[Any], formations: Sequence[Any]) -> ConceptDetectors:
         """``objects``: training :class:`~semantic_map.tabletop_data.TabletopObject` records; ``formations``:
         :class:`~semantic_map.tabletop_data.Formation` records among them."""
         voc = self.vocabulary
         if not objects or not formations:
             raise ModelError("detectors need training objects and formations; the training split is empty")
-        self.entity_columns_, ent_blocks, self.spatial_columns_, spa_blocks = self._columns()
-        entity = self._entity(np.stack([np.asarray(o.entity, dtype=np.float64) for o in objects]))
-        nouns = np.array([[o.noun == n for n in voc.nouns] for o in objects])
-        adjectives = [a for pair in voc.adjective_pairs for a in pair]
-        adj = np.array([[a in o.adjective_labels for a in adjectives] for o in objects])
-        self.nouns_ = self._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
-        self.adjectives_ = self._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
+        self.entity_columns_, _, self.spatial_columns_, spa_blocks = self._columns()
+        self.fit_entity_detectors(objects)
         # verbs: every effect of the training set; a verb's prototype from the applications of its own
         # behaviour that had its effect, the calibration from every effect the rule reads as the verb's
         effects = np.stack([np.asarray(o.effects[v], dtype=np.float64) for o in objects for v in voc.verbs])

@@ -83,17 +83,8 @@ def refit_on_percepts(
     calibration percepts (in place; returns the model)."""
     if not percepts:
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
-    det = model.detectors
-    voc = det.vocabulary
     train = [o for o in training_objects if getattr(o, "split", "train") == "train"]
-    records: list[Any] = [*train, *percepts]
-    _, ent_blocks, _, _ = det._columns()
-    entity = det._entity(np.stack([np.asarray(r.entity, dtype=np.float64) for r in records]))
-    nouns = np.array([[r.noun == n for n in voc.nouns] for r in records])
-    adjectives = [a for pair in voc.adjective_pairs for a in pair]
-    adj = np.array([[a in r.adjective_labels for a in adjectives] for r in records])
-    det.nouns_ = det._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
-    det.adjectives_ = det._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
+    model.detectors.fit_entity_detectors([*train, *percepts])
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
     return model
 
