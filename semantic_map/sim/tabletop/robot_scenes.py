@@ -41,7 +41,7 @@ from .layout import SceneConfig, Slot
 from .objects import ObjectSpec, adjectives_of, build_catalogue
 from .queries import scene_queries
 from .relations import true_axes
-from .scenes import _free_slots, realistic_scene_config, settled_world
+from .scenes import free_slots, realistic_scene_config, settled_world
 from .trials import measure_interaction, spatial_vector
 from .world import TabletopWorld
 
@@ -145,7 +145,7 @@ def _attempt(
     rng = np.random.default_rng([seed, 0x6E, attempt])
     n = int(rng.integers(regime.min_objects, min(regime.max_objects, len(pool)) + 1))
     specs = [pool[int(k)] for k in rng.choice(len(pool), size=n, replace=False)]
-    slots = _free_slots(specs, rng, regime.scene)
+    slots = free_slots(specs, rng, regime.scene)
     return build_robot_scene(scene_id, specs, slots, seed, attempt, regime, rng)
 
 

@@ -205,7 +205,7 @@ def _stack_slots(specs: Sequence[ObjectSpec], slots: list[Slot], rng: np.random.
             slots[t] = Slot(specs[t].noun, None, b)
 
 
-def _free_slots(specs: Sequence[ObjectSpec], rng: np.random.Generator, cfg: SceneConfig) -> list[Slot]:
+def free_slots(specs: Sequence[ObjectSpec], rng: np.random.Generator, cfg: SceneConfig) -> list[Slot]:
     slots = []
     for k, s in enumerate(specs):
         touch = int(rng.integers(k)) if k and rng.random() < cfg.touch_probability else None
@@ -250,7 +250,7 @@ def random_scene(
         pick = rng.choice(len(test_objects), size=n, replace=False)
         specs = [test_objects[int(k)] for k in pick]
         if cfg.layout is Layout.FREE:
-            slots = _free_slots(specs, rng, cfg)
+            slots = free_slots(specs, rng, cfg)
         else:
             chosen = rng.choice(cells, size=n, replace=False)
             slots = [
