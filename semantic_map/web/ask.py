@@ -104,8 +104,8 @@ def object_concept_beliefs(
 
     Adjectives: the interpretation's belief of each of the ten (an antonym pair sums to 1). Verbs ("can be
     knocked down"): the web's per-object verb beliefs, from the applied behaviour's effect where one was
-    applied and read out from the noun and adjective beliefs elsewhere. An interpretation without them (built
-    by hand, or by an older model) falls back on the web's noun -> verb knowledge, ``sum_n P(N = n) P(verb | n)``
+    applied and read out from the noun and adjective beliefs elsewhere. A scene graph without verb variables
+    falls back on the web's noun -> verb knowledge, ``sum_n P(N = n) P(verb | n)``
     with ``P(verb | n)`` the share of the training objects of noun n the verb is active for.
     """
     voc = load_tabletop_vocabulary()
@@ -116,13 +116,7 @@ def object_concept_beliefs(
         verb_given_noun = None
     out = []
     for reading in interpretation.objects:
-        beliefs: dict[str, float] = {}
-        if reading.adjective_probabilities:
-            beliefs |= {a: float(p) for a, p in reading.adjective_probabilities.items()}
-        else:
-            for pair, active, b in zip(voc.adjective_pairs, reading.adjectives, reading.adjective_beliefs, strict=True):
-                other = pair[1] if active == pair[0] else pair[0]
-                beliefs[active], beliefs[other] = float(b), 1.0 - float(b)
+        beliefs = {a: float(p) for a, p in reading.adjective_probabilities.items()}
         if reading.verb_beliefs:
             beliefs |= {v: float(p) for v, p in reading.verb_beliefs.items()}
         elif verb_given_noun is not None:
