@@ -1,7 +1,8 @@
-"""One trajectory, one TF message builder, one yaw-to-quaternion: a second copy of any fails here.
+"""One trajectory, one TF message builder, one detection builder, one yaw-to-quaternion: a second copy of
+any fails here.
 
 Scans the package and tools/ for the signs of a copy: a class named ``*Trajectory``, a
-``TransformStamped`` or ``TFMessage`` built by hand, a half-angle sine or cosine (how a yaw becomes a
+``TransformStamped`` or ``TFMessage`` built by hand, a ``Detection3D`` or object hypothesis built by hand, a half-angle sine or cosine (how a yaw becomes a
 quaternion by hand), or scipy asked for a rotation about z directly.
 """
 
@@ -20,11 +21,13 @@ TF_BUILT = re.compile(
     r"TransformStamped[\"']|TF_MESSAGE\s*,\s*transforms\s*=|tf2_msgs/msg/TFMessage[\"']\s*,\s*transforms"
 )
 HALF_ANGLE = re.compile(r"\b(?:sin|cos)\(\s*[^()]*(?:\([^()]*\))?[^()]*/\s*2(?:\.0)?\s*\)|\b(?:sin|cos)\(\s*0?\.5\s*\*")
+DETECTION_BUILT = re.compile(r"[\"']vision_msgs/msg/(?:Detection3D|ObjectHypothesisWithPose)[\"']")
 SCIPY_YAW = re.compile(r"from_euler\(\s*[\"'][zZ][\"']")
 
 THE_ONE = {
     "trajectory": {"semantic_map/sim/mobile_base.py"},
     "tf builder": {"semantic_map/ros/writer.py"},
+    "detection builder": {"semantic_map/ros/msgs3d.py"},
     "half angle": {
         "semantic_map/rotations.py",  # its docstring states w = cos(a / 2)
         "semantic_map/sim/tabletop/formations.py",  # a tilt about a horizontal axis, not a yaw
@@ -47,6 +50,7 @@ def _offenders(pattern: re.Pattern[str], sources: list[tuple[str, str]], allowed
     [
         ("trajectory", TRAJECTORY, (PACKAGE, ROOT / "tools")),
         ("tf builder", TF_BUILT, (PACKAGE, ROOT / "tools")),
+        ("detection builder", DETECTION_BUILT, (PACKAGE, ROOT / "tools")),
         ("half angle", HALF_ANGLE, (PACKAGE, ROOT / "tools")),
         ("scipy yaw", SCIPY_YAW, (PACKAGE,)),
     ],
@@ -54,7 +58,7 @@ def _offenders(pattern: re.Pattern[str], sources: list[tuple[str, str]], allowed
 def test_one_source(what: str, pattern: re.Pattern[str], roots: tuple[Path, ...]) -> None:
     bad = _offenders(pattern, _sources(*roots), THE_ONE[what])
     assert not bad, (f"a second {what} appeared; use the one in {sorted(THE_ONE[what])[0]} "
-                     f"(semantic_map.rotations / sim.mobile_base / ros.writer.make_transform): {bad}")  # fmt: skip
+                     f"(semantic_map.rotations / sim.mobile_base / ros.writer.make_transform / ros.msgs3d): {bad}")  # fmt: skip
 
 
 def test_the_ones_exist_and_the_patterns_catch_copies() -> None:
@@ -62,6 +66,8 @@ def test_the_ones_exist_and_the_patterns_catch_copies() -> None:
     src = dict(_sources(PACKAGE))
     assert TRAJECTORY.search(src["semantic_map/sim/mobile_base.py"])
     assert TF_BUILT.search(src["semantic_map/ros/writer.py"])
+    assert DETECTION_BUILT.search(src["semantic_map/ros/msgs3d.py"])
+    assert DETECTION_BUILT.search('make_message(st, "vision_msgs/msg/Detection3D", header=h, results=[hyp])')
     assert SCIPY_YAW.search('Rotation.from_euler("z", yaw)')
     copies = [
         "    return (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))",

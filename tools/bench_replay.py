@@ -113,6 +113,7 @@ def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d")
         TF_MESSAGE,
     )
     from semantic_map.ros.msgs2d import DepthEncoding, camera_info_msg, depth_msg, detection2d_array_msg
+    from semantic_map.ros.msgs3d import detection3d_msg
     from semantic_map.ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
     from semantic_map.sim.mobile_base import planar_transform
     from semantic_map.sim.walk import CameraModel, WalkParams, camera_transform, odom_drift
@@ -181,18 +182,9 @@ def make_bag(path: Path, length_s: float, seed: int = 0, detections: str = "3d")
                 T_map_opt = T_map_base.compose(T_base_opt)
                 near = np.argsort(np.abs(objects[:, 0] - x), kind="stable")[:SEEN]
                 p_opt = T_map_opt.inverse().apply(objects[near]) + rng.normal(0, 0.02, (SEEN, 3))
-                dets = []
-                for i, p in zip(near, p_opt, strict=True):
-                    if w.ros_version == 1:  # Noetic: int64 ids of the vocabulary label map
-                        hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", id=ids[labels[i]], score=0.9)
-                    else:
-                        inner = make_message(st, "vision_msgs/msg/ObjectHypothesis", class_id=labels[i], score=0.9)
-                        hyp = make_message(st, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
-                    d = make_message(st, "vision_msgs/msg/Detection3D",
-                                     header=make_header(st, stamp, "camera_optical_frame"), results=[hyp])  # fmt: skip
-                    d.bbox.center.position.x, d.bbox.center.position.y, d.bbox.center.position.z = (float(v) for v in p)
-                    d.bbox.size.x = d.bbox.size.y = d.bbox.size.z = 0.3
-                    dets.append(d)
+                cids = [ids[labels[i]] if w.ros_version == 1 else labels[i] for i in near]
+                dets = [detection3d_msg(st, stamp, "camera_optical_frame", c, 0.9, p, (0.3, 0.3, 0.3))
+                        for c, p in zip(cids, p_opt, strict=True)]  # fmt: skip
                 arr = make_message(st, DETECTION3D_ARRAY, header=make_header(st, stamp, "camera_optical_frame"),
                                    detections=dets)  # fmt: skip
                 w.write(c_det, log_ns, arr)

@@ -15,6 +15,7 @@ import numpy as np
 
 from .depth import COMPRESSED_DEPTH_HEADER, CameraIntrinsics, encode_png16
 from .msgdefs import CAMERA_INFO, COMPRESSED_IMAGE, DETECTION2D_ARRAY, IMAGE
+from .msgs3d import hypothesis_msg
 from .writer import make_header, make_message
 
 __all__ = ["DepthEncoding", "camera_info_msg", "depth_msg", "depth_msgtype", "detection2d_array_msg"]
@@ -66,15 +67,9 @@ def detection2d_array_msg(
 ) -> Any:
     """A Detection2DArray of boxes ``(class id, score, centre u, centre v, width, height)`` in pixels; the
     class id is a string in ROS 2 layouts and an int in ROS 1's."""
-    ros1 = "hypothesis" not in {f for f, _ in store.fielddefs["vision_msgs/msg/ObjectHypothesisWithPose"][1]}
     dets = []
     for cid, score, u, v, w, h in boxes:
-        if ros1:
-            hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", id=int(cid), score=float(score))
-        else:
-            inner = make_message(store, "vision_msgs/msg/ObjectHypothesis", class_id=str(cid), score=float(score))
-            hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
-        hyp.pose.pose.orientation.w = 1.0
+        hyp = hypothesis_msg(store, cid, score)
         det = make_message(store, "vision_msgs/msg/Detection2D", header=make_header(store, stamp_ns, frame),
                            results=[hyp])  # fmt: skip
         c = det.bbox.center

@@ -38,6 +38,7 @@ import numpy as np
 from ...errors import InputError
 from ...ros.label_map import VISION_INFO_PREFIX, VISION_INFO_TOPIC, vocabulary_ids
 from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
+from ...ros.msgs3d import detection3d_msg
 from ...ros.tf_buffer import RigidTransform
 from ...ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
 from ..mobile_base import Trajectory, camera_mount, planar_transform
@@ -123,21 +124,8 @@ class _Odometry:
 
 
 def _detection_msg(store: Any, ros1: bool, ids: dict[str, int], stamp_ns: int, det: SimDetection) -> Any:
-    frame = FRAMES["optical"]
-    if ros1:
-        hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", id=ids.get(det.label, UNKNOWN_CLASS_ID),
-                           score=det.score)  # fmt: skip
-    else:
-        inner = make_message(store, "vision_msgs/msg/ObjectHypothesis", class_id=det.label, score=det.score)
-        hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
-    p = hyp.pose.pose
-    p.position.x, p.position.y, p.position.z = det.position_m
-    p.orientation.w = 1.0
-    msg = make_message(store, "vision_msgs/msg/Detection3D", header=make_header(store, stamp_ns, frame), results=[hyp])
-    msg.bbox.center.position.x, msg.bbox.center.position.y, msg.bbox.center.position.z = det.position_m
-    msg.bbox.center.orientation.w = 1.0
-    msg.bbox.size.x, msg.bbox.size.y, msg.bbox.size.z = det.size_m
-    return msg
+    cid: str | int = ids.get(det.label, UNKNOWN_CLASS_ID) if ros1 else det.label
+    return detection3d_msg(store, stamp_ns, FRAMES["optical"], cid, det.score, det.position_m, det.size_m)
 
 
 def _pointcloud_msg(store: Any, stamp_ns: int, frame: Frame, stride: int) -> Any:

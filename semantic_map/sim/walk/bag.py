@@ -25,6 +25,7 @@ import numpy as np
 
 from ...ros.label_map import VISION_INFO_PREFIX, VISION_INFO_TOPIC, vocabulary_ids
 from ...ros.msgdefs import DETECTION3D_ARRAY, POINTCLOUD2, TF_MESSAGE, VISION_INFO
+from ...ros.msgs3d import detection3d_msg
 from ...ros.writer import BagWriter, make_header, make_message, make_tf_message, make_transform
 from ..mobile_base import planar_transform
 from .scene import CameraModel, Scene, WalkParams, camera_transform, odom_drift, scene_targets, see, walk_trajectory
@@ -49,20 +50,8 @@ class WalkRecord:
 
 def _detection(store: Any, ros1: bool, ids: dict[str, int], stamp_ns: int, frame: str, label: str,
                pos: tuple[float, float, float], score: float, size: np.ndarray) -> Any:  # fmt: skip
-    if ros1:
-        cid = ids.get(label, CLUTTER_CLASS[1])
-        hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", id=cid, score=score)
-    else:
-        inner = make_message(store, "vision_msgs/msg/ObjectHypothesis", class_id=label, score=score)
-        hyp = make_message(store, "vision_msgs/msg/ObjectHypothesisWithPose", hypothesis=inner)
-    p = hyp.pose.pose
-    p.position.x, p.position.y, p.position.z = pos
-    p.orientation.w = 1.0
-    det = make_message(store, "vision_msgs/msg/Detection3D", header=make_header(store, stamp_ns, frame), results=[hyp])
-    det.bbox.center.position.x, det.bbox.center.position.y, det.bbox.center.position.z = pos
-    det.bbox.center.orientation.w = 1.0
-    det.bbox.size.x, det.bbox.size.y, det.bbox.size.z = (float(v) for v in size)
-    return det
+    cid: str | int = ids.get(label, CLUTTER_CLASS[1]) if ros1 else label
+    return detection3d_msg(store, stamp_ns, frame, cid, score, pos, size)
 
 
 def _pointcloud(store: Any, stamp_ns: int, frame: str, n: int, rng: np.random.Generator) -> Any:
