@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: message
   custom_data: null
   duration:
-    nanoseconds: 99741000002
+    nanoseconds: 90441500000
   files:
   - duration:
-      nanoseconds: 99741000002
-    message_count: 6985
+      nanoseconds: 90441500000
+    message_count: 6335
     path: office_kitchen_sqlite3.db3
     starting_time:
       nanoseconds_since_epoch: 1699999999999000000
-  message_count: 6985
+  message_count: 6335
   relative_file_paths:
   - office_kitchen_sqlite3.db3
   ros_distro: rosbags
@@ -42,7 +42,7 @@ rosbag2_bagfile_information:
       type: tf2_msgs/msg/TFMessage
       type_description_hash: 
         RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
-  - message_count: 5985
+  - message_count: 5428
     topic_metadata:
       name: /tf
       offered_qos_profiles: []
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
       type: tf2_msgs/msg/TFMessage
       type_description_hash: 
         RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
-  - message_count: 998
+  - message_count: 905
     topic_metadata:
       name: /detections
       offered_qos_profiles: []
