@@ -79,3 +79,21 @@ def test_every_form_replays_right_with_the_default_label_map(name):
     assert st.label_map == "vocabulary"
     assert [p.type for p in smap.places] == ["office", "kitchen"]
     assert json.dumps(map_document(smap), sort_keys=True) == replayed(BAGS / name)[0]
+
+
+def test_the_committed_scene_is_what_the_tool_builds_today():
+    """The bags' scene (rooms, objects) is the one ``tools/make_example_bags.py`` picks from the current layout
+    model: a layout change that would make the command write other bags fails here, not silently."""
+    import importlib.util
+
+    tool_py = BAGS.parents[1] / "tools" / "make_example_bags.py"
+    spec = importlib.util.spec_from_file_location("make_example_bags", tool_py)
+    assert spec is not None and spec.loader is not None
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    truth = json.loads((BAGS / "office_kitchen_truth.json").read_text())
+    scene, info = tool.build_scene(truth["walk"]["seed"], 1.0)  # the command of datasets/bags/README.md: defaults
+    assert info["office_id"] == truth["layout"]["office_id"] and info["kitchen_id"] == truth["layout"]["kitchen_id"]
+    built = [(o.label, [round(float(v), 6) for v in o.position]) for o in scene.objects]
+    committed = [(o["label"], [round(float(v), 6) for v in o["position"]]) for o in truth["objects"]]
+    assert built == committed
