@@ -70,7 +70,8 @@ def main(argv: list[str] | None = None) -> int:
             for i, g in clusterer.assignments().items():
                 members[g].append(labels[i])
             gd = [bundle.concepts.decide(bundle.concepts.counts(ls)) for ls in members.values()]
-            counts = place_concept_counts(gd, bundle.places.feature_names_, params)
+            counts = place_concept_counts(gd, bundle.places.feature_names_, params, members.values(),
+                                          getattr(rule, "telling", None))
             truth.append(room.place_type)
             decisions.append(bundle.decide_place(counts))
         confusion = confusion_matrix(truth, decisions, bundle.places.classes_)

@@ -152,7 +152,7 @@ def _train(args: argparse.Namespace) -> int:
         # many room types: the evidence the place layer meets, and the typical-room rule (unknown rooms)
         # with its floors for stray groups of known concepts (a kitchen's lone sink, a living room's wardrobe)
         params = replace(params, place_evidence=args.place_evidence or "clustered",
-                         place_rule=args.place_rule or "typical")
+                         place_rule=args.place_rule or "typical", place_telling_evidence=True)
         if params.place_rule == "typical":
             params = replace(params, typical_unknown_stray_share=HOME_UNKNOWN_STRAY_SHARE)
     elif args.place_rule is not None:

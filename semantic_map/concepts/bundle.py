@@ -29,7 +29,7 @@ from ..vocabulary import PlacesVocabulary, load_places_vocabulary, vocabulary_fo
 from .model import ConceptModel, Decision
 from .model_checks import check_model_doc
 from .place_rule import TypicalPlaceRule
-from .training import TrainParams, group_exemplars, place_training_exemplars, train_layers
+from .training import TrainParams, evidence_types, group_exemplars, place_training_exemplars, train_layers
 
 __all__ = [
     "MODELS_FORMAT",
@@ -212,7 +212,8 @@ def train_model_set(
             known = [p for p in train if p.place_type in place_model.classes_]
             Xp, yp = place_training_exemplars(known, concepts, params, vocab)
             rule = TypicalPlaceRule.fit(place_model, Xp, yp, params.typical_quantile, params.typical_margin,
-                                        params.typical_stray_share, params.typical_unknown_stray_share)
+                                        params.typical_stray_share, params.typical_unknown_stray_share,
+                                        evidence_types(params, vocab))
         elif params.place_rule != "one_vs_rest":
             raise InputError(f"place_rule {params.place_rule!r} unknown; use 'one_vs_rest' or 'typical'")
         variants[name] = ModelBundle(concepts, place_model, name, vocab.digest, rule)

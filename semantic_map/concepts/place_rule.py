@@ -32,13 +32,23 @@ Decision: CLASSIFIED with the best type, or NOT_CLASSIFIED; ``posterior`` holds 
 A group the concept layer accepts as several concepts counts as its best one only (``multiple_evidence =
 "best"``), in training and at inference alike: a sofa with cushions that is also an acceptable sleeping-space
 is a lounge, not a lounge and a bed.
+
+Telling evidence. A group's concept is evidence of the room through the rooms the concept is at home in.
+When every member of a group also belongs to concepts of other rooms (five knives grouped apart from their
+table: counter-run or dining-space; a bowl of fruit with bottles; a pile of cushions: lounge or
+sleeping-space), the concept layer's choice between them rests on small differences of rates, and the room
+evidence with it. With ``telling`` (concept -> its telling types, :func:`telling_types`) a group counts
+toward a concept only if it holds a telling type of it — a core type of the concept (a counter, a cabinet,
+a sofa), or a type whose every concept is at home in the same rooms as this one (a notebook is work-space
+or meeting-space, an office's either way) — in training and at inference alike (the evidence is counted by
+``semantic_map.mapping.place_concept_counts``). Empty: every accepted group counts.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -47,11 +57,25 @@ from scipy.special import gammaln
 
 from ..errors import InputError
 from ..records import Outcome
+from ..vocabulary import PlacesVocabulary
 from .model import ConceptModel, Decision, OccurrenceMode
 
-__all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood"]
+__all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood", "telling_types"]
 
 PLACE_RULES = ("one_vs_rest", "typical")
+
+
+def telling_types(vocab: PlacesVocabulary) -> dict[str, tuple[str, ...]]:
+    """Per concept, the member types that tell its rooms: its core types, and the optional ones every
+    concept of which (core or optional member) has the same rooms (``concept_places``) as this one."""
+    owners: dict[str, set[str]] = {}
+    for c in vocab.concepts:
+        for t in (*vocab.core[c], *vocab.optional[c]):
+            owners.setdefault(t, set()).add(c)
+    rooms = {c: frozenset(vocab.concept_places.get(c) or (vocab.concept_place[c],)) for c in vocab.concepts}
+    return {c: tuple(t for t in (*vocab.core[c], *vocab.optional[c])
+                     if t in vocab.core[c] or all(rooms[o] == rooms[c] for o in owners[t]))
+            for c in vocab.concepts}
 
 
 def _floored(table: NDArray[np.float64], stray_share: float) -> NDArray[np.float64]:
@@ -89,11 +113,14 @@ class TypicalPlaceRule:
     multiple_evidence: str = "best"
     stray_share: float = 0.0
     unknown_stray_share: float = 0.0
+    telling: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # see "Telling evidence" above
 
     @classmethod
     def fit(cls, model: ConceptModel, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
-            margin: float = 3.0, stray_share: float = 0.0, unknown_stray_share: float = 0.0) -> TypicalPlaceRule:
-        """Thresholds from the training rooms (``X`` the place layer's exemplars, ``y`` their types)."""
+            margin: float = 3.0, stray_share: float = 0.0, unknown_stray_share: float = 0.0,
+            telling: Mapping[str, Sequence[str]] | None = None) -> TypicalPlaceRule:
+        """Thresholds from the training rooms (``X`` the place layer's exemplars — counted with ``telling``
+        evidence if given — and ``y`` their types)."""
         if not (0.0 <= quantile < 1.0):
             raise InputError(f"the typical-room quantile must lie in [0, 1), got {quantile!r}")
         if not (margin >= 0.0 and math.isfinite(margin)):
@@ -106,7 +133,8 @@ class TypicalPlaceRule:
         for k, t in enumerate(model.classes_):
             rows = [i for i, label in enumerate(y) if label == t]
             out[t] = float(np.quantile(ll[rows, k], quantile)) - margin if rows else -math.inf
-        return cls(quantile, margin, out, stray_share=stray_share, unknown_stray_share=unknown_stray_share)
+        return cls(quantile, margin, out, stray_share=stray_share, unknown_stray_share=unknown_stray_share,
+                   telling={c: tuple(ts) for c, ts in sorted((telling or {}).items())})
 
     def decide(self, model: ConceptModel, x: ArrayLike) -> Decision:
         xs = np.asarray(x, dtype=np.float64).reshape(1, -1)
@@ -129,6 +157,8 @@ class TypicalPlaceRule:
         if self.stray_share or self.unknown_stray_share:  # older files stay byte-identical
             doc["stray_share"] = self.stray_share
             doc["unknown_stray_share"] = self.unknown_stray_share
+        if self.telling:
+            doc["telling_types"] = {c: list(ts) for c, ts in self.telling.items()}
         doc["min_log_likelihood"] = {k: round(v, 6) for k, v in self.min_log_likelihood.items()}
         return doc
 
@@ -139,4 +169,5 @@ class TypicalPlaceRule:
         return cls(float(doc["quantile"]), float(doc["margin"]),
                    {str(k): float(v) for k, v in doc["min_log_likelihood"].items()},
                    str(doc.get("multiple_evidence", "best")), float(doc.get("stray_share", 0.0)),
-                   float(doc.get("unknown_stray_share", 0.0)))
+                   float(doc.get("unknown_stray_share", 0.0)),
+                   {str(c): tuple(str(t) for t in ts) for c, ts in doc.get("telling_types", {}).items()})

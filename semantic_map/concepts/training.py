@@ -9,7 +9,7 @@ its features the counts of its true groups per concept.
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -20,6 +20,7 @@ from ..records import LabelledPlace, ObjectId, id_order_key
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary
 from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA
 from .model import ConceptModel, OccurrenceMode
+from .place_rule import telling_types
 from .selection import ConstraintPositives
 
 __all__ = [
@@ -63,6 +64,10 @@ class TrainParams:
         the paper's IV.A) or "clustered" (the concepts the trained concept layer gives the groups the
         incremental clusterer makes of its objects — the evidence the place layer meets at inference, so it
         learns that a living room's stray cushion pile can look like a sleeping-space).
+    place_telling_evidence: a group counts toward a concept only if it holds one of the concept's telling
+        object types (a core type, or one whose every concept is at home in the same rooms; see
+        place_rule.telling_types): in the "clustered" exemplars and, through the typical rule's
+        ``telling``, at inference.
     place_types: the place types the place layer learns (None: every type of the vocabulary). Rooms of the
         other types train no place type — they are neither positive nor negative exemplars, so the model
         knows nothing of them, as of a room type it has never met — while their groups still train the
@@ -83,6 +88,7 @@ class TrainParams:
     splits: tuple[str, ...] = ("train",)
     place_types: tuple[str, ...] | None = None
     place_evidence: str = "true"
+    place_telling_evidence: bool = False
     place_occurrence_mode: str | None = None
     place_rule: str = "one_vs_rest"
     typical_quantile: float = 0.0
@@ -100,6 +106,8 @@ class TrainParams:
             d["place_types"] = list(self.place_types)
         if self.place_evidence == "true":
             del d["place_evidence"]
+        if not self.place_telling_evidence:
+            del d["place_telling_evidence"]
         if self.place_occurrence_mode is None:
             del d["place_occurrence_mode"]
         if self.place_rule == "one_vs_rest":
@@ -158,11 +166,13 @@ def place_exemplars(
 
 
 def clustered_place_exemplars(
-    places: Sequence[LabelledPlace], concepts: ConceptModel, multiple_evidence: str = "each"
+    places: Sequence[LabelledPlace], concepts: ConceptModel, multiple_evidence: str = "each",
+    telling: Mapping[str, Sequence[str]] | None = None,
 ) -> tuple[NDArray[np.float64], list[str | None]]:
     """Count matrix (places × concepts) of the concepts ``concepts`` gives the groups the incremental
     clusterer makes of each place's objects (fed in their recorded order), and each place's type; a group
-    of several accepted concepts counts as ``multiple_evidence`` says (see MultipleEvidence)."""
+    of several accepted concepts counts as ``multiple_evidence`` says (see MultipleEvidence), and with
+    ``telling`` (concept -> types) a group counts toward a concept only if it holds one of its types."""
     from ..mapping import IncrementalClusterer, MapParams, place_concept_counts
 
     params = MapParams(multiple_evidence=multiple_evidence)  # type: ignore[arg-type]
@@ -176,7 +186,7 @@ def clustered_place_exemplars(
         for k, obj in enumerate(place.objects):
             members[assignments[k]].append(obj.label)
         decisions = [concepts.decide(concepts.counts(labels)) for labels in members.values()]
-        rows.append(place_concept_counts(decisions, concepts.classes_, params))
+        rows.append(place_concept_counts(decisions, concepts.classes_, params, members.values(), telling))
     return np.vstack(rows), [p.place_type for p in places]
 
 
@@ -223,12 +233,19 @@ def train_layers(
     return concepts, place_model
 
 
+def evidence_types(params: TrainParams, vocab: PlacesVocabulary) -> dict[str, tuple[str, ...]] | None:
+    """The telling types place evidence requires (``params.place_telling_evidence``; see
+    :func:`~.place_rule.telling_types`), or None."""
+    return telling_types(vocab) if params.place_telling_evidence else None
+
+
 def place_training_exemplars(
     train: Sequence[LabelledPlace], concepts: ConceptModel, params: TrainParams, vocab: PlacesVocabulary
 ) -> tuple[NDArray[np.float64], list[str | None]]:
     """The place layer's exemplars of the training places ``train`` (per ``params.place_evidence``)."""
     if params.place_evidence == "clustered":
-        return clustered_place_exemplars(train, concepts, "best" if params.place_rule == "typical" else "each")
+        return clustered_place_exemplars(train, concepts, "best" if params.place_rule == "typical" else "each",
+                                         evidence_types(params, vocab))
     if params.place_evidence == "true":
         return place_exemplars(train, vocab)
     raise InputError(f"place_evidence {params.place_evidence!r} unknown; use 'true' or 'clustered'")

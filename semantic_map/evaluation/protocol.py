@@ -117,7 +117,8 @@ def evaluate_place(
         group_decisions[variant] = decisions
         rule = getattr(bundle, "place_rule", None)
         evidence = params if rule is None else replace(params, multiple_evidence=rule.multiple_evidence)
-        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, evidence)
+        counts = place_concept_counts(decisions.values(), bundle.places.feature_names_, evidence,
+                                      members.values(), getattr(rule, "telling", None))
         place_decisions[variant] = bundle.decide_place(counts)
         concept_cases[variant] = {o.id: concept_case(decisions[assignment[o.id]], o.concept) for o in place.objects}
     return PlaceResult(

@@ -266,7 +266,8 @@ class SemanticMap:
             for pid in self.place_ids():
                 gids = sorted(self._clusterer.place_groups(pid))
                 decisions = [self._clusterer.decide(g) for g in gids]
-                out.append(classify_place(pid, gids, decisions, model, mode, rule))
+                members = [set(self._clusterer.state(g).labels) for g in gids]
+                out.append(classify_place(pid, gids, decisions, model, mode, rule, members))
             self._places = tuple(out)
         return self._places
 
