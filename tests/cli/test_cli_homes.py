@@ -37,6 +37,9 @@ def test_train_without_bedrooms_then_bedrooms_are_unknown(homes, tmp_path):
     assert "bedroom" in " ".join(doc["provenance"]["data"]["places"])  # bedrooms still train the concepts
     rule = doc["variants"]["distinctiveness"]["place_rule"]  # home data: the unknown test's stray floor
     assert (rule["stray_share"], rule["unknown_stray_share"]) == (0.0, 0.2)
+    # and telling evidence: a counter-run needs a counter or a cabinet, not knives alone
+    assert doc["provenance"]["parameters"]["place_telling_evidence"] is True
+    assert "countertop" in rule["telling_types"]["counter-run"] and "knife" not in rule["telling_types"]["counter-run"]
     out = tmp_path / "e.json"
     r = run("evaluate", "places", "--data", str(homes), "--models", str(model), "--json", str(out), "--quiet")
     assert r.returncode == 0, r.stderr

@@ -6,9 +6,10 @@ import pytest
 
 from semantic_map import Detection, SemanticMap
 from semantic_map.concepts import ConceptModel, load_model_set
-from semantic_map.concepts.place_rule import TypicalPlaceRule, class_log_likelihood
+from semantic_map.concepts.place_rule import TypicalPlaceRule, class_log_likelihood, telling_types
 from semantic_map.errors import InputError
 from semantic_map.records import Outcome
+from semantic_map.vocabulary import PlacesVocabulary, load_home_vocabulary
 
 FEATURES = ("cooking", "working", "sleeping")
 
@@ -117,3 +118,65 @@ def test_the_home_model_types_a_bedroom():
     for label, xy in (("bed", (1, 1)), ("pillow", (1.2, 1)), ("nightstand", (1.8, 1.1)), ("lamp", (1.8, 1.2))):
         smap.add(Detection(label=label, position=(*xy, 0.4)))
     assert smap.places[0].type == "bedroom"
+
+
+def _vocabulary():
+    # two kitchen concepts and one of dining rooms and kitchens; "knife" is a member of all three, "pan" of
+    # both kitchen concepts, "fork" of the dining concept only
+    return PlacesVocabulary(
+        object_types=("counter", "stove", "table", "knife", "pan", "fork"),
+        concepts=("counter-run", "cooking", "dining"),
+        place_types=("kitchen", "dining_room"),
+        concept_place={"counter-run": "kitchen", "cooking": "kitchen", "dining": "dining_room"},
+        core={"counter-run": ("counter",), "cooking": ("stove",), "dining": ("table",)},
+        optional={"counter-run": ("knife", "pan"), "cooking": ("pan", "knife"), "dining": ("knife", "fork")},
+        free_standing=(),
+        digest="test",
+        concept_places={"counter-run": ("kitchen",), "cooking": ("kitchen",), "dining": ("dining_room", "kitchen")},
+    )
+
+
+def test_telling_types_are_the_core_and_the_members_whose_every_concept_has_the_same_rooms():
+    told = telling_types(_vocabulary())
+    # a pan is a counter-run's or a cooking-space's, a kitchen's either way; a knife may be a dining room's
+    assert told == {"counter-run": ("counter", "pan"), "cooking": ("stove", "pan"), "dining": ("table", "fork")}
+
+
+def test_home_telling_types_leave_out_knives_fruit_and_cushions():
+    told = telling_types(load_home_vocabulary())
+    assert {"countertop", "base_cabinet", "wall_cabinet", "fridge"} <= set(told["counter-run"])
+    assert not {"knife", "fruit", "bottle", "mug"} & set(told["counter-run"])
+    assert "pillow" not in told["lounge"] and "pillow" not in told["sleeping-space"]
+    assert {"sofa", "armchair", "coffee_table"} <= set(told["lounge"])
+    assert "notebook" in told["work-space"]  # work-space or meeting-space: an office's either way
+    assert "drinking_glass" not in told["meeting-space"]  # or a dining-space's
+
+
+def test_telling_types_round_trip_and_a_rule_without_them_writes_none():
+    model, X, y = _place_model()
+    rule = TypicalPlaceRule.fit(model, X, y, telling={"working": ("desk",), "cooking": ("stove", "oven")})
+    doc = rule.to_dict()
+    assert doc["telling_types"] == {"cooking": ["stove", "oven"], "working": ["desk"]}
+    assert TypicalPlaceRule.from_dict(doc).telling == {"cooking": ("stove", "oven"), "working": ("desk",)}
+    plain = TypicalPlaceRule.fit(model, X, y).to_dict()
+    assert "telling_types" not in plain and TypicalPlaceRule.from_dict(plain).telling == {}
+
+
+def test_the_home_model_counts_no_counter_run_of_knives_alone():
+    ms = load_model_set("home")
+    bundle = ms.bundle()
+    rule = bundle.place_rule
+    assert rule is not None and rule.telling == telling_types(ms.vocabulary)
+    smap = SemanticMap(models="home")
+    for label, xy in (("dining_table", (0, 0)), ("chair", (0.6, 0)), ("chair", (-0.6, 0)), ("chair", (0, 0.6))):
+        smap.add(Detection(label=label, position=(*xy, 0.4)))
+    for i in range(4):  # four knives on a sideboard 4 m from the table
+        smap.add(Detection(label="knife", position=(4.0 + 0.5 * (i % 2), 0.5 * (i // 2), 0.9)))
+    assert sorted(g.concept or "" for g in smap.groups) == ["counter-run", "dining-space"]
+    (place,) = smap.places
+    names = bundle.places.feature_names_
+    dining_only = np.array([1.0 if n == "dining-space" else 0.0 for n in names])
+    with_knives = dining_only + np.array([1.0 if n == "counter-run" else 0.0 for n in names])
+    expect = rule.decide(bundle.places, dining_only)
+    assert place.type == expect.label and dict(place.posterior) == pytest.approx(expect.posterior)
+    assert rule.decide(bundle.places, with_knives).posterior != pytest.approx(expect.posterior)

@@ -3,6 +3,7 @@ import pytest
 from mapping_models import CONCEPTS, bundle, place_model
 
 from semantic_map.concepts import Decision
+from semantic_map.errors import InputError
 from semantic_map.mapping import (
     MapParams,
     MultipleEvidence,
@@ -60,3 +61,29 @@ def test_semantic_map_place_type_follows_its_groups():
     expect = models.places.decide(place_evidence(decisions, models.places))
     assert place.type == expect.label == "office" and place.outcome is Outcome.CLASSIFIED
     assert place.groups == tuple(g.id for g in smap.groups)
+
+
+# telling evidence: work is told by a desk or a monitor, meet by a chair, mugs by a mug
+TELLING = {"work": ("desk", "monitor"), "meet": ("chair",), "mugs": ("mug",)}
+
+
+@pytest.mark.parametrize(
+    ("mode", "expect"),
+    # by hand: group 1 is a work-space of a desk (counts), group 2 one of a pen and a plant (no telling
+    # type: nothing), group 3 a MULTIPLE meet/mugs of a mug only (meet untold: EACH and BEST count mugs)
+    [(MultipleEvidence.EACH, [1, 0, 1]), (MultipleEvidence.BEST, [1, 0, 1]), (MultipleEvidence.NONE, [1, 0, 0])],
+)
+def test_a_group_without_a_telling_type_of_its_concept_is_no_evidence(mode, expect):
+    members = [["desk", "pen"], ["pen", "plant"], ["mug", "plant"], []]
+    params = MapParams(multiple_evidence=mode)
+    counts = place_concept_counts(GROUPS, CONCEPTS, params, members, TELLING)
+    assert list(counts) == expect
+    # without telling types the same groups count as before
+    assert list(place_concept_counts(GROUPS, CONCEPTS, params, members)) == list(place_evidence(GROUPS, MODEL, mode))
+
+
+def test_telling_evidence_needs_one_member_list_per_group():
+    with pytest.raises(InputError, match="telling evidence needs each group's member types; pass members="):
+        place_concept_counts(GROUPS, CONCEPTS, None, None, TELLING)
+    with pytest.raises(InputError, match="4 group decisions but 2 member lists"):
+        place_concept_counts(GROUPS, CONCEPTS, None, [["desk"], ["mug"]], TELLING)
