@@ -2,8 +2,9 @@
 any fails here.
 
 Scans the package and tools/ for the signs of a copy: a class named ``*Trajectory``, a
-``TransformStamped`` or ``TFMessage`` built by hand, a ``Detection3D`` or object hypothesis built by hand, a half-angle sine or cosine (how a yaw becomes a
-quaternion by hand), or scipy asked for a rotation about z directly.
+``TransformStamped`` or ``TFMessage`` built by hand, a ``Detection3D`` or object hypothesis built by hand,
+a half-angle sine or cosine (how a yaw becomes a quaternion by hand), or scipy asked for a rotation about z
+directly.
 """
 
 from __future__ import annotations
@@ -58,7 +59,8 @@ def _offenders(pattern: re.Pattern[str], sources: list[tuple[str, str]], allowed
 def test_one_source(what: str, pattern: re.Pattern[str], roots: tuple[Path, ...]) -> None:
     bad = _offenders(pattern, _sources(*roots), THE_ONE[what])
     assert not bad, (f"a second {what} appeared; use the one in {sorted(THE_ONE[what])[0]} "
-                     f"(semantic_map.rotations / sim.mobile_base / ros.writer.make_transform / ros.msgs3d): {bad}")  # fmt: skip
+                     "(semantic_map.rotations / sim.mobile_base / ros.writer.make_transform / ros.msgs3d): "
+                     f"{bad}")  # fmt: skip
 
 
 def test_the_ones_exist_and_the_patterns_catch_copies() -> None:
