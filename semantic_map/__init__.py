@@ -21,6 +21,7 @@ from ._version import __version__
 if TYPE_CHECKING:  # the one list of public names; at run time they are imported on first use
     from .concepts import (
         ConceptModel,
+        ConceptTables,
         ConstraintPositives,
         Decision,
         ModelBundle,
@@ -75,6 +76,7 @@ __all__ = [
     "BagError",
     "Box3D",
     "ConceptModel",
+    "ConceptTables",
     "ConstraintPositives",
     "DataFormatError",
     "Decision",

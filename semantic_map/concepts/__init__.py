@@ -20,9 +20,10 @@ if TYPE_CHECKING:  # the public names, imported on first use (see semantic_map._
         train_model_set,
     )
     from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, OccurrenceMode, likelihood, smoothed_ratio
-    from .model import ConceptModel, Decision, NotFittedModelError
+    from .model import ConceptModel, NotFittedModelError
     from .place_rule import PLACE_RULES, TypicalPlaceRule
     from .selection import ConstraintPositives, constrain, constraint_candidates, distinctive
+    from .tables import HYPERPARAMETERS, ConceptTables, Decision
     from .training import (
         TrainParams,
         clustered_place_exemplars,
@@ -38,12 +39,14 @@ __getattr__, __dir__ = attach(__name__, __file__)
 __all__ = [
     "DEFAULT_DELTA",
     "DEFAULT_LAMBDA",
+    "HYPERPARAMETERS",
     "KAPPA_GRID",
     "MODELS_FORMAT",
     "PLACE_RULES",
     "SHIPPED_MODELS",
     "VARIANTS",
     "ConceptModel",
+    "ConceptTables",
     "ConstraintPositives",
     "Decision",
     "KappaSearch",

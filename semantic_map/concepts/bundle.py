@@ -6,7 +6,7 @@ File format ``semantic_map.models/1`` (JSON)::
      "provenance": {"command", "data": {"digest", "places": [...], "n_group_exemplars"}, "parameters"},
      "variants": {"constrained": {"concepts": <model>, "places": <model>}, "distinctiveness": {...}}}
 
-where <model> is :meth:`ConceptModel.to_dict` (hyperparameters and sufficient statistics).
+where <model> is :meth:`ConceptTables.to_dict` (hyperparameters and sufficient statistics).
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ from ..errors import DataFormatError, InputError, ModelError
 from ..jsonio import loads, read_text_file
 from ..records import LabelledPlace
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary, vocabulary_for_digest
-from .model import ConceptModel, Decision
 from .model_checks import check_model_doc
 from .place_rule import TypicalPlaceRule
+from .tables import HYPERPARAMETERS, ConceptTables, Decision
 from .training import TrainParams, group_exemplars, place_training_exemplars, train_layers
 
 __all__ = [
@@ -55,8 +55,8 @@ SHIPPED_MODELS = {"office_kitchen": "office_kitchen.json", "home": "home.json"}
 class ModelBundle:
     """One variant: the concept layer (object types -> concepts) and the place layer (concepts -> types)."""
 
-    concepts: ConceptModel
-    places: ConceptModel
+    concepts: ConceptTables  # a ConceptModel when trained here, plain tables when loaded from a file
+    places: ConceptTables
     variant: str
     vocabulary_digest: str
     place_rule: TypicalPlaceRule | None = None  # None: the paper's one-vs-rest rule
@@ -143,7 +143,7 @@ class ModelSet:
             raise DataFormatError(source, "provenance", f"expected a JSON object, got {provenance!r}")
         if not isinstance(doc["variants"], dict) or not doc["variants"]:
             raise DataFormatError(source, "variants", "expected a JSON object of variant name -> layers")
-        known = set(ConceptModel().get_params())
+        known = set(HYPERPARAMETERS)
         variants: dict[str, ModelBundle] = {}
         for name, layers in doc["variants"].items():
             if not isinstance(layers, dict):
@@ -158,7 +158,7 @@ class ModelSet:
                     raise DataFormatError(source, where, "missing")
                 check_model_doc(layers[layer], source, where, known)
                 try:
-                    model = ConceptModel.from_dict(layers[layer])
+                    model = ConceptTables.from_dict(layers[layer])
                 except InputError as exc:  # a hyperparameter out of its range
                     raise DataFormatError(source, f"{where}.hyperparameters", str(exc)) from exc
                 except (KeyError, TypeError) as exc:

@@ -47,7 +47,8 @@ from scipy.special import gammaln
 
 from ..errors import InputError
 from ..records import Outcome
-from .model import ConceptModel, Decision, OccurrenceMode
+from .likelihood import OccurrenceMode
+from .tables import ConceptTables, Decision
 
 __all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood"]
 
@@ -62,7 +63,7 @@ def _floored(table: NDArray[np.float64], stray_share: float) -> NDArray[np.float
     return np.maximum(table, stray_share * table.max(axis=0, keepdims=True))
 
 
-def class_log_likelihood(model: ConceptModel, X: ArrayLike, stray_share: float = 0.0) -> NDArray[np.float64]:
+def class_log_likelihood(model: ConceptTables, X: ArrayLike, stray_share: float = 0.0) -> NDArray[np.float64]:
     """log P(x | class) per class from the positive tables, every feature (shape (..., n_classes)); with
     ``stray_share`` > 0 a concept's rate in a class is at least that share of its highest rate in any class."""
     k = np.asarray(X, dtype=np.float64)
@@ -91,7 +92,7 @@ class TypicalPlaceRule:
     unknown_stray_share: float = 0.0
 
     @classmethod
-    def fit(cls, model: ConceptModel, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
+    def fit(cls, model: ConceptTables, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
             margin: float = 3.0, stray_share: float = 0.0, unknown_stray_share: float = 0.0) -> TypicalPlaceRule:
         """Thresholds from the training rooms (``X`` the place layer's exemplars, ``y`` their types)."""
         if not (0.0 <= quantile < 1.0):
@@ -108,7 +109,7 @@ class TypicalPlaceRule:
             out[t] = float(np.quantile(ll[rows, k], quantile)) - margin if rows else -math.inf
         return cls(quantile, margin, out, stray_share=stray_share, unknown_stray_share=unknown_stray_share)
 
-    def decide(self, model: ConceptModel, x: ArrayLike) -> Decision:
+    def decide(self, model: ConceptTables, x: ArrayLike) -> Decision:
         xs = np.asarray(x, dtype=np.float64).reshape(1, -1)
         ll = class_log_likelihood(model, xs, self.stray_share)[0]
         log_prior = np.log(np.maximum(model.n_pos_, model.delta) / np.maximum(model.n_pos_, model.delta).sum())

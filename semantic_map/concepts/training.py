@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,9 +19,12 @@ from numpy.typing import NDArray
 from ..errors import InputError
 from ..records import LabelledPlace, ObjectId, id_order_key
 from ..vocabulary import PlacesVocabulary, load_places_vocabulary
-from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA
-from .model import ConceptModel, OccurrenceMode
+from .likelihood import DEFAULT_DELTA, DEFAULT_LAMBDA, OccurrenceMode
 from .selection import ConstraintPositives
+from .tables import ConceptTables
+
+if TYPE_CHECKING:
+    from .model import ConceptModel
 
 __all__ = [
     "TrainParams",
@@ -158,7 +162,7 @@ def place_exemplars(
 
 
 def clustered_place_exemplars(
-    places: Sequence[LabelledPlace], concepts: ConceptModel, multiple_evidence: str = "each"
+    places: Sequence[LabelledPlace], concepts: ConceptTables, multiple_evidence: str = "each"
 ) -> tuple[NDArray[np.float64], list[str | None]]:
     """Count matrix (places × concepts) of the concepts ``concepts`` gives the groups the incremental
     clusterer makes of each place's objects (fed in their recorded order), and each place's type; a group
@@ -188,6 +192,8 @@ def train_layers(
     vocab: PlacesVocabulary | None = None,
 ) -> tuple[ConceptModel, ConceptModel]:
     """Fit the concept layer and the place layer of one variant on the places of ``params.splits``."""
+    from .model import ConceptModel  # scikit-learn's estimator: only fitting needs it
+
     vocab = vocab or load_places_vocabulary()
     train = [p for p in places if p.split in params.splits]
     if not train:
@@ -224,7 +230,7 @@ def train_layers(
 
 
 def place_training_exemplars(
-    train: Sequence[LabelledPlace], concepts: ConceptModel, params: TrainParams, vocab: PlacesVocabulary
+    train: Sequence[LabelledPlace], concepts: ConceptTables, params: TrainParams, vocab: PlacesVocabulary
 ) -> tuple[NDArray[np.float64], list[str | None]]:
     """The place layer's exemplars of the training places ``train`` (per ``params.place_evidence``)."""
     if params.place_evidence == "clustered":

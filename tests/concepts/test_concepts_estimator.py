@@ -4,11 +4,11 @@ import warnings
 
 import numpy as np
 import pytest
-from sklearn.base import clone
+from sklearn.base import BaseEstimator, clone
 from sklearn.exceptions import NotFittedError
 from sklearn.model_selection import GridSearchCV, GroupKFold, cross_val_score
 
-from semantic_map.concepts import ConceptModel
+from semantic_map.concepts import HYPERPARAMETERS, ConceptModel, ConceptTables
 from semantic_map.errors import InputError, ModelError
 from semantic_map.records import Outcome
 
@@ -158,3 +158,24 @@ def test_sklearn_check_estimator():
     assert not failed
     xfailed = {r["check_name"] for r in results if r["status"] == "xfail"}
     assert xfailed <= set(EXPECTED_FAILED_CHECKS)
+
+
+def test_a_model_file_layer_loads_as_plain_tables_with_the_estimators_inference():
+    """Loading builds ConceptTables (no scikit-learn); its hyperparameters are the estimator's constructor
+    parameters without the vocabularies, and it answers exactly as the fitted estimator does."""
+    X, y, _ = synthetic_places()
+    model = ConceptModel(kappa=0.2, prior=0.3, acceptance=0.6, occurrence_mode="repeat",
+                         classes=CLASSES, feature_names=FEATURES).fit(X, y)  # fmt: skip
+    assert set(model.get_params()) - {"classes", "feature_names"} == set(HYPERPARAMETERS)
+    tables = ConceptTables.from_dict(model.to_dict())
+    assert type(tables) is ConceptTables and not isinstance(tables, BaseEstimator)
+    expected = {k: v for k, v in model.get_params().items() if k in HYPERPARAMETERS}
+    assert tables.hyperparameters() == model.hyperparameters() == expected
+    assert expected["occurrence_mode"] == "repeat" and expected["kappa"] == 0.2
+    np.testing.assert_array_equal(tables.log_posterior(X), model.log_posterior(X))
+    assert [tables.decide(x) for x in X] == [model.decide(x) for x in X]
+    again = ConceptModel.from_dict(tables.to_dict())
+    assert isinstance(again, ConceptModel) and again.hyperparameters() == expected
+    assert again.classes_ == CLASSES and again.feature_names_ == FEATURES
+    with pytest.raises(ModelError, match="this ConceptTables is not fitted"):
+        ConceptTables().posterior(X)

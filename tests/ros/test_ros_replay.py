@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 import logging
 import math
+import subprocess
+import sys
 from collections import Counter
 
 import numpy as np
@@ -254,3 +256,19 @@ def test_map_frame_that_appears_late_is_preferred_to_odom(tmp_path):
     with pytest.raises(BagError, match=r"frame 'world' is not in the bag's TF tree \(frames seen: base_link, "
                                        r"camera, map, odom\)"):  # fmt: skip
         run(path, map_frame="world")
+
+
+def test_replaying_with_the_shipped_models_imports_no_scikit_learn(tiny_bags):
+    """A saved model is plain tables at inference: loading both shipped files and replaying a bag with one
+    (its rooms typed by it) leaves scikit-learn unimported — a user's replay does not pay its import."""
+    paths, _ = tiny_bags
+    code = (
+        "import sys\n"
+        "from semantic_map.concepts import SHIPPED_MODELS, load_model_set\n"
+        "from semantic_map.ros import replay\n"
+        "sets = [load_model_set(name) for name in SHIPPED_MODELS]\n"
+        f"smap = replay({str(paths['mcap'])!r}, models=sets[0].bundle(), label_map='vocabulary')\n"
+        "print([p.type for p in smap.places], sorted({m.split('.')[0] for m in sys.modules} & {'sklearn'}))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.strip().splitlines()[-1] == "['office', 'kitchen'] []", out.stdout + out.stderr
