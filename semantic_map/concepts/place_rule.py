@@ -43,7 +43,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import gammaln
 
 from ..errors import InputError
 from ..records import Outcome
@@ -75,6 +74,8 @@ def class_log_likelihood(model: ConceptTables, X: ArrayLike, stray_share: float 
     if mode is OccurrenceMode.REPEAT:
         present = (k > 0).astype(np.float64)
         return k @ np.log(p).T + (1 - present) @ np.log1p(-p).T
+    from scipy.special import gammaln  # here: a replay whose model has no typical rule never imports it
+
     rate = model.lam * _floored(model.x_pos_, stray_share)  # Poisson: k ~ Poisson(λx)
     return k @ np.log(rate).T - rate.sum(axis=1) - gammaln(k + 1).sum(axis=-1, keepdims=True)
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import math
 import struct
 from collections import Counter
 from collections.abc import Iterator
@@ -70,19 +71,19 @@ class _Pending:
 
 def _map_quats(transform: Any, items: list[Any]) -> list[tuple[float, float, float, float]]:
     """The map-frame orientations (quat_xyzw) of the items' boxes, in order: the TF rotation times the box's
-    sensor-frame orientation; an unset (zero or non-finite) box orientation counts as the identity."""
-    import numpy as np
-    from scipy.spatial.transform import Rotation
-
-    qs = [it[3][1] for it in items if it[3] is not None]
-    if not qs:
-        return []
-    q = np.array(qs, dtype=float)
-    norm = np.linalg.norm(q, axis=1)
-    bad = ~(np.isfinite(norm) & (norm > 1e-9))
-    q[bad] = (0.0, 0.0, 0.0, 1.0)
-    rot = Rotation.from_quat(transform.quat_xyzw) * Rotation.from_quat(q)
-    return [(a, b, c, d) for a, b, c, d in rot.as_quat().tolist()]
+    (normalised) sensor-frame orientation; an unset (zero or non-finite) box orientation counts as the
+    identity."""
+    out = []
+    for it in items:
+        if it[3] is None:
+            continue
+        x, y, z, w = it[3][1]
+        n = math.sqrt(x * x + y * y + z * z + w * w)
+        if math.isfinite(n) and n > 1e-9:
+            out.append(transform.rotate_quat((x / n, y / n, z / n, w / n)))
+        else:
+            out.append(transform.quat_xyzw)
+    return out
 
 
 class _Stream:

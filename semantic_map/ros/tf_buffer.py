@@ -89,6 +89,10 @@ class RigidTransform:
         t = (rt[0] + self.translation_m[0], rt[1] + self.translation_m[1], rt[2] + self.translation_m[2])
         return RigidTransform(t, _qmul(self.quat_xyzw, other.quat_xyzw))
 
+    def rotate_quat(self, quat_xyzw: Quat) -> Quat:
+        """An orientation given in the source frame (a unit ``quat_xyzw``), in the target frame."""
+        return _qmul(self.quat_xyzw, quat_xyzw)
+
     def inverse(self) -> RigidTransform:
         qi = _qconj(self.quat_xyzw)
         t = _qrot(qi, self.translation_m)

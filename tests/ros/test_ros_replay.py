@@ -258,9 +258,10 @@ def test_map_frame_that_appears_late_is_preferred_to_odom(tmp_path):
         run(path, map_frame="world")
 
 
-def test_replaying_with_the_shipped_models_imports_no_scikit_learn(tiny_bags):
+def test_replaying_with_the_shipped_models_imports_neither_scikit_learn_nor_scipy(tiny_bags):
     """A saved model is plain tables at inference: loading both shipped files and replaying a bag with one
-    (its rooms typed by it) leaves scikit-learn unimported — a user's replay does not pay its import."""
+    (its rooms typed by it) leaves scikit-learn unimported — a user's replay does not pay its import (about
+    2 s) — and scipy too (its first import costs about half a second; the replay needs none of it)."""
     paths, _ = tiny_bags
     code = (
         "import sys\n"
@@ -268,7 +269,7 @@ def test_replaying_with_the_shipped_models_imports_no_scikit_learn(tiny_bags):
         "from semantic_map.ros import replay\n"
         "sets = [load_model_set(name) for name in SHIPPED_MODELS]\n"
         f"smap = replay({str(paths['mcap'])!r}, models=sets[0].bundle(), label_map='vocabulary')\n"
-        "print([p.type for p in smap.places], sorted({m.split('.')[0] for m in sys.modules} & {'sklearn'}))\n"
+        "print([p.type for p in smap.places], sorted({m.split('.')[0] for m in sys.modules} & {'sklearn', 'scipy'}))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
     assert out.stdout.strip().splitlines()[-1] == "['office', 'kitchen'] []", out.stdout + out.stderr

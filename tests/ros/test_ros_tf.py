@@ -139,3 +139,16 @@ def test_lookup_equals_brute_force_matrix_chain(parents, poses, a, b):
     back = tf.lookup(f"f{b}", f"f{a}", 5)
     assert back.transform is not None
     assert np.allclose(matrix(back.transform) @ matrix(res.transform), np.eye(4), atol=1e-9)
+
+
+def test_rotate_quat_is_the_rotation_of_the_transform_times_the_orientation():
+    """Oracle: rotation matrices — R(rotate_quat(q)) = R_transform R(q)."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        a, b = rng.normal(size=4), rng.normal(size=4)
+        a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+        tr = RigidTransform((0.3, -1.0, 2.0), tuple(a.tolist()))
+        q = tr.rotate_quat(tuple(b.tolist()))
+        expected = tr.rotation_matrix @ RigidTransform((0.0, 0.0, 0.0), tuple(b.tolist())).rotation_matrix
+        np.testing.assert_allclose(RigidTransform((0.0, 0.0, 0.0), q).rotation_matrix, expected, atol=1e-12)
+        assert math.isclose(float(np.linalg.norm(q)), 1.0, abs_tol=1e-12)
