@@ -133,7 +133,12 @@ class DepthMatcher:
 
     def on_depth(self, msg: Any, log_ns: int) -> list[tuple[list[SensorDetection], int]]:
         h = msg.header
-        self.window.append(_Depth(stamp_ns(h.stamp), str(h.frame_id), msg, self.compressed))
+        return self.on_image(stamp_ns(h.stamp), str(h.frame_id), msg, log_ns)
+
+    def on_image(self, t_ns: int, frame: str, msg: Any, log_ns: int) -> list[tuple[list[SensorDetection], int]]:
+        """A depth image of stamp ``t_ns`` in ``frame``: ``msg`` has the message's pixel fields (the message
+        itself, or :class:`~semantic_map.ros.fastdecode.ImageFields`)."""
+        self.window.append(_Depth(t_ns, frame, msg, self.compressed))
         newest = max(d.stamp_ns for d in self.window)
         horizon = newest - self.tol_ns - self.wait_ns
         while self.window and (len(self.window) > MAX_DEPTH_IMAGES or self.window[0].stamp_ns < horizon):

@@ -1,5 +1,5 @@
-"""Direct decoders for the message types a replay reads in bulk: ``Detection3DArray``, ``Detection2DArray``
-and ``TFMessage``.
+"""Direct decoders for the message types a replay reads in bulk: ``Detection3DArray``, ``Detection2DArray``,
+``TFMessage`` and the depth camera's ``sensor_msgs/Image``.
 
 rosbags' generic deserialiser builds a Python object for every field (a covariance array per hypothesis, a
 header per detection ...). A replay needs a few fields, so for the layouts it knows — ROS 2 (Humble+, CDR
@@ -12,13 +12,16 @@ Outputs: ``decode_detections`` -> (list of :class:`~semantic_map.ros.detections.
 entries without hypotheses), the same as ``detections_from_array`` with ``PositionSource.AUTO``;
 ``decode_detections2d`` -> (list of :class:`~semantic_map.ros.depth_match.Box2D`, entries without hypotheses,
 stamp ns, frame id), the same as ``boxes_from_array``; ``decode_tf`` -> list of (parent, child, stamp ns,
-translation, quat_xyzw).
+translation, quat_xyzw); ``decode_image`` -> (stamp ns, frame id, :class:`ImageFields`), the fields
+:func:`~semantic_map.ros.depth.depth_units_of_image` reads, ``data`` a view of the raw bytes (rosbags copies
+the pixels, about 0.6 MB a 640x480 depth image).
 """
 
 from __future__ import annotations
 
 import struct
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 from .depth_match import Box2D
@@ -26,6 +29,7 @@ from .detections import SensorDetection, sensor_box
 from .msgdefs import (
     DETECTION2D_ARRAY,
     DETECTION3D_ARRAY,
+    IMAGE,
     TF_MESSAGE,
     TF_MESSAGE_ROS1_OLD,
     RosVersion,
@@ -33,10 +37,12 @@ from .msgdefs import (
     shipped_typestore,
 )
 
-__all__ = ["decode_detections", "decode_detections2d", "decode_tf", "decoder_for", "layout_matches"]
+__all__ = ["ImageFields", "decode_detections", "decode_detections2d", "decode_image", "decode_tf", "decoder_for",
+           "layout_matches"]
 
 _U32 = struct.Struct("<I")
 _I32U32 = struct.Struct("<iI")
+_U32U32 = struct.Struct("<II")
 _U32U32U32 = struct.Struct("<III")
 _F64 = struct.Struct("<d")
 _F64x3 = struct.Struct("<3d")
@@ -48,6 +54,21 @@ _F64x5 = struct.Struct("<5d")
 Boxes2D = tuple[list[Box2D], int, int, str]  # boxes, entries without hypotheses, stamp ns, frame id
 
 Transform = tuple[str, str, int, tuple[float, float, float], tuple[float, float, float, float]]
+
+
+@dataclass(frozen=True, slots=True)
+class ImageFields:
+    """The pixel fields of a ``sensor_msgs/Image``; ``data`` is a view of the message's bytes."""
+
+    height: int
+    width: int
+    encoding: str
+    is_bigendian: int
+    step: int
+    data: memoryview
+
+
+Image = tuple[int, str, ImageFields]  # stamp ns, frame id, pixels
 
 
 def _canon(fielddefs: dict[str, Any], name: str) -> list[tuple[str, Any]]:
@@ -160,6 +181,21 @@ def _decode_tf_cdr(raw: bytes | memoryview) -> list[Transform]:
     return out
 
 
+def _decode_image_cdr(raw: bytes | memoryview) -> Image:
+    buf = memoryview(raw)[4:]
+    stamp, frame, pos = _cdr_header(buf, 0)
+    pos = (pos + 3) & ~3
+    height, width = _U32U32.unpack_from(buf, pos)
+    encoding, pos = _cdr_string(buf, pos + 8)
+    big = buf[pos]
+    pos = (pos + 1 + 3) & ~3
+    step, n = _U32U32.unpack_from(buf, pos)
+    pos += 8
+    if pos + n > len(buf):
+        raise ValueError(f"image data of {n} bytes runs past the message's {len(buf)}")
+    return stamp, frame, ImageFields(height, width, encoding, big, step, buf[pos : pos + n])
+
+
 # ------------------------------------------------------------------------------------------- ROS 1
 def _r1_string(buf: memoryview, pos: int) -> tuple[str, int]:
     (n,) = _U32.unpack_from(buf, pos)
@@ -251,6 +287,19 @@ def _decode_detections2d_ros1(raw: bytes | memoryview) -> Boxes2D:
     return out, empty, stamp, frame
 
 
+def _decode_image_ros1(raw: bytes | memoryview) -> Image:
+    buf = memoryview(raw)
+    stamp, frame, pos = _r1_header(buf, 0)
+    height, width = _U32U32.unpack_from(buf, pos)
+    encoding, pos = _r1_string(buf, pos + 8)
+    big = buf[pos]
+    step, n = _U32U32.unpack_from(buf, pos + 1)
+    pos += 9
+    if pos + n > len(buf):
+        raise ValueError(f"image data of {n} bytes runs past the message's {len(buf)}")
+    return stamp, frame, ImageFields(height, width, encoding, big, step, buf[pos : pos + n])
+
+
 def _decode_tf_ros1(raw: bytes | memoryview) -> list[Transform]:
     buf = memoryview(raw)
     (n,) = _U32.unpack_from(buf, 0)
@@ -292,6 +341,15 @@ def decode_tf(raw: bytes | memoryview, ros_version: RosVersion) -> list[Transfor
     return _decode_tf_ros1(raw)
 
 
+def decode_image(raw: bytes | memoryview, ros_version: RosVersion) -> Image:
+    """Stamp, frame and pixel fields of a raw ``sensor_msgs/Image`` of the shipped layout."""
+    if ros_version == 2:
+        if bytes(raw[:2]) != b"\x00\x01":
+            raise ValueError("not little-endian CDR")
+        return _decode_image_cdr(raw)
+    return _decode_image_ros1(raw)
+
+
 def decoder_for(store: Any, msgtype: str, ros_version: RosVersion) -> Callable[[bytes | memoryview], Any] | None:
     """The direct decoder of ``msgtype`` when the bag's layout of it is the shipped one, else None."""
     if msgtype == DETECTION3D_ARRAY and layout_matches(store, msgtype, ros_version):
@@ -300,4 +358,6 @@ def decoder_for(store: Any, msgtype: str, ros_version: RosVersion) -> Callable[[
         return lambda raw: decode_detections2d(raw, ros_version)
     if msgtype in (TF_MESSAGE, TF_MESSAGE_ROS1_OLD) and layout_matches(store, msgtype, ros_version):
         return lambda raw: decode_tf(raw, ros_version)
+    if msgtype == IMAGE and layout_matches(store, msgtype, ros_version):
+        return lambda raw: decode_image(raw, ros_version)
     return None

@@ -274,17 +274,21 @@ class _Stream:
         """A 2D detection, depth image or CameraInfo message: what it makes ready goes into the queue."""
         inputs = self.depth2d
         assert inputs is not None
-        if conn.topic == inputs.detections:
-            fast = self.bag.fast_decoder(conn.msgtype)
-            if fast is not None:
-                try:
-                    boxes = fast(raw)
-                except (struct.error, ValueError, UnicodeDecodeError, IndexError):
-                    pass
+        fast = self.bag.fast_decoder(conn.msgtype) if conn.topic != inputs.camera_info else None
+        if fast is not None:  # the detections, or an uncompressed depth image
+            try:
+                fields = fast(raw)
+            except (struct.error, ValueError, UnicodeDecodeError, IndexError):
+                pass
+            else:
+                if conn.topic == inputs.detections:
+                    ready = matcher.on_boxes(fields, log_ns)
                 else:
-                    for decoded in matcher.on_boxes(boxes, log_ns):
-                        self._queue(decoded, log_ns)
-                    return
+                    t_ns, frame, pixels = fields
+                    ready = matcher.on_image(t_ns, frame, pixels, log_ns)
+                for decoded in ready:
+                    self._queue(decoded, log_ns)
+                return
         msg = self.bag.deserialize(conn, raw)
         if msg is None:
             matcher.expire(log_ns)

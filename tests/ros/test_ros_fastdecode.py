@@ -3,18 +3,29 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from semantic_map.errors import BagError
+from semantic_map.ros.depth import depth_units_of_image
 from semantic_map.ros.depth_match import Box2D, boxes_from_array
-from semantic_map.ros.detections import detections_from_array
-from semantic_map.ros.fastdecode import decode_detections, decode_detections2d, decode_tf, decoder_for, layout_matches
+from semantic_map.ros.detections import detections_from_array, stamp_ns
+from semantic_map.ros.fastdecode import (
+    decode_detections,
+    decode_detections2d,
+    decode_image,
+    decode_tf,
+    decoder_for,
+    layout_matches,
+)
 from semantic_map.ros.msgdefs import (
     DETECTION2D_ARRAY,
     DETECTION3D_ARRAY,
+    IMAGE,
     TF_MESSAGE,
     TF_MESSAGE_ROS1_OLD,
     shipped_typestore,
@@ -185,3 +196,46 @@ def test_detection2d_layouts_are_decoded_directly_only_when_shipped():
     assert decoder_for(foxy, DETECTION2D_ARRAY, 2) is None
     with pytest.raises(ValueError, match="little-endian"):
         decode_detections2d(b"\x00\x00\x00\x00", 2)
+
+
+@pytest.mark.parametrize("ros", [1, 2])
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_images_decode_like_rosbags_and_give_the_same_depth_pixels(ros, data):
+    store = shipped_typestore(ros)
+    h, w = data.draw(st.integers(0, 4)), data.draw(st.integers(0, 5))
+    encoding = data.draw(st.sampled_from(["16UC1", "32FC1", "mono16", data.draw(name)]))
+    itemsize = 4 if encoding == "32FC1" else 2
+    step = w * itemsize + data.draw(st.sampled_from([0, 0, 3, 4]))  # padded rows, whole pixels or not
+    pixels = bytes(data.draw(st.binary(min_size=h * step, max_size=h * step)))
+    msg = make_message(store, IMAGE, header=make_header(store, data.draw(stamp), data.draw(name)), height=h,
+                       width=w, encoding=encoding, is_bigendian=data.draw(st.sampled_from([0, 1])), step=step,
+                       data=np.frombuffer(pixels, dtype=np.uint8))  # fmt: skip
+    raw = serialise(store, ros, msg, IMAGE)
+    expect = deserialise(store, ros, raw, IMAGE)
+    t_ns, frame, got = decode_image(raw, ros)
+    assert (t_ns, frame) == (stamp_ns(expect.header.stamp), expect.header.frame_id)
+    assert (got.height, got.width, got.encoding, got.is_bigendian, got.step) == (
+        expect.height, expect.width, expect.encoding, expect.is_bigendian, expect.step)  # fmt: skip
+    assert bytes(got.data) == bytes(expect.data) == pixels
+    try:
+        want = depth_units_of_image(expect)
+    except BagError as exc:
+        with pytest.raises(BagError, match=re.escape(str(exc))):
+            depth_units_of_image(got)
+    else:
+        have = depth_units_of_image(got)
+        assert have[1] == want[1] and have[0].dtype == want[0].dtype
+        np.testing.assert_array_equal(have[0], want[0])
+
+
+def test_image_layouts_are_decoded_directly_and_a_short_message_is_refused():
+    assert decoder_for(shipped_typestore(2), IMAGE, 2) is not None
+    assert decoder_for(shipped_typestore(1), IMAGE, 1) is not None
+    store = shipped_typestore(2)
+    msg = make_message(store, IMAGE, header=make_header(store, 0, "cam"), height=1, width=2, encoding="16UC1",
+                       step=4, data=np.arange(4, dtype=np.uint8))  # fmt: skip
+    raw = serialise(store, 2, msg, IMAGE)
+    assert bytes(decode_image(raw, 2)[2].data) == bytes([0, 1, 2, 3])
+    with pytest.raises(ValueError, match="image data of 4 bytes runs past"):
+        decode_image(raw[:-2], 2)
