@@ -57,9 +57,18 @@ class Box3D:
     def __post_init__(self) -> None:
         object.__setattr__(self, "center_xyz", _vec3(self.center_xyz, "box center_xyz"))
         size = _vec3(self.size_xyz_m, "box size_xyz_m")
-        if not all(v > 0.0 for v in size):
+        if not (size[0] > 0.0 and size[1] > 0.0 and size[2] > 0.0):
             raise InputError(f"box size_xyz_m must be three edge lengths > 0 m, got {size!r}")
         object.__setattr__(self, "size_xyz_m", size)
+        q0 = self.quat_xyzw
+        if type(q0) is tuple and len(q0) == 4:  # the common case (a replay makes one box a detection)
+            x, y, z, w = q0
+            if type(x) is float and type(y) is float and type(z) is float and type(w) is float:
+                n = math.sqrt(x * x + y * y + z * z + w * w)
+                if math.isfinite(n) and n > 1e-9:
+                    sign = -1.0 if w < 0.0 else 1.0
+                    object.__setattr__(self, "quat_xyzw", (sign * x / n, sign * y / n, sign * z / n, sign * w / n))
+                    return
         try:
             q = tuple(float(v) for v in self.quat_xyzw)
         except (TypeError, ValueError) as exc:
