@@ -38,7 +38,6 @@ thousands. The three percentiles come from one partition of the sampled valid de
 
 from __future__ import annotations
 
-import math
 import struct
 import zlib
 from dataclasses import dataclass
@@ -274,20 +273,17 @@ class DepthBoxes:
     size_m: np.ndarray
 
 
-def _quantiles(z: np.ndarray, qs: tuple[float, ...]) -> list[float]:
-    """The ``qs`` percentiles of the 1-D array ``z`` (numpy's default linear interpolation), by one partition
-    of ``z`` in place."""
-    n = z.size
-    pos = [q / 100.0 * (n - 1) for q in qs]
-    kth = sorted({int(p) for p in pos} | {min(int(p) + 1, n - 1) for p in pos})
-    z.partition(kth)
-    out = []
-    for p in pos:
-        lo = int(p)
-        hi = min(lo + 1, n - 1)
-        a, b = float(z[lo]), float(z[hi])
-        out.append(a + (b - a) * (p - lo))
-    return out
+def _quantiles(z: np.ndarray, fractions: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The percentiles ``100 * fractions`` of the 1-D array ``z`` (numpy's default linear interpolation), by
+    one partition of ``z`` in place."""
+    last = z.size - 1
+    f0, f1, f2 = fractions
+    p0, p1, p2 = f0 * last, f1 * last, f2 * last
+    lo0, lo1, lo2 = int(p0), int(p1), int(p2)
+    hi0, hi1, hi2 = min(lo0 + 1, last), min(lo1 + 1, last), min(lo2 + 1, last)
+    z.partition((lo0, hi0, lo1, hi1, lo2, hi2))  # the order statistics at these ranks, whatever their order
+    a0, b0, a1, b1, a2, b2 = float(z[lo0]), float(z[hi0]), float(z[lo1]), float(z[hi1]), float(z[lo2]), float(z[hi2])
+    return a0 + (b0 - a0) * (p0 - lo0), a1 + (b1 - a1) * (p1 - lo1), a2 + (b2 - a2) * (p2 - lo2)
 
 
 def box_points(
@@ -331,18 +327,26 @@ def box_points(
     inside = np.isfinite(b).all(axis=1) & (b[:, 0] + half_w >= 0) & (b[:, 0] - half_w <= W - 1)
     inside &= (b[:, 1] + half_h >= 0) & (b[:, 1] - half_h <= H - 1)
     stats = np.full((n, 3), np.nan)  # q25, the depth percentile, q75
-    qs = (25.0, float(percentile), 75.0)
+    fractions = (25.0 / 100.0, float(percentile) / 100.0, 75.0 / 100.0)
     integer = depth_m.dtype.kind in "ui"
-    u0l, u1l, v0l, v1l = u0.tolist(), u1.tolist(), v0.tolist(), v1.tolist()  # Python floats: cheap to index
-    for i in np.flatnonzero(inside).tolist():  # one slice per box; the statistics are vectorised over its pixels
-        ua, ub, va, vb = int(u0l[i]), int(u1l[i]) + 1, int(v0l[i]), int(v1l[i]) + 1
-        area = (ub - ua) * (vb - va)
-        s = 1 if area <= max_samples else math.ceil(math.sqrt(area / max_samples))
-        patch = depth_m[va:vb:s, ua:ub:s]
-        # the valid depths, a copy (the partition below reorders it)
+    idx = np.flatnonzero(inside)
+    col0, row0 = u0[idx].astype(np.int64), v0[idx].astype(np.int64)
+    col1, row1 = u1[idx].astype(np.int64) + 1, v1[idx].astype(np.int64) + 1  # past the last
+    area = (col1 - col0) * (row1 - row0)
+    step = np.where(area <= max_samples, 1, np.ceil(np.sqrt(area / max_samples))).astype(np.int64)
+    done: list[int] = []
+    rows: list[tuple[float, float, float]] = []
+    # one slice per box (Python ints: cheap to index); the statistics are vectorised over its pixels
+    for i, ca, cb, ra, rb, s in zip(idx.tolist(), col0.tolist(), col1.tolist(), row0.tolist(), row1.tolist(),
+                                    step.tolist(), strict=True):  # fmt: skip
+        patch = depth_m[ra:rb:s, ca:cb:s]
+        # the valid depths, a copy (the partition reorders it)
         z = patch[patch > 0] if integer else patch[(patch > 0) & (patch < np.inf)]
         if z.size:
-            stats[i] = _quantiles(z, qs)
+            done.append(i)
+            rows.append(_quantiles(z, fractions))
+    if done:
+        stats[done] = rows
     stats *= unit_m
     ok = np.isfinite(stats[:, 1]) & (stats[:, 1] > 0)
     z = stats[:, 1]
