@@ -53,12 +53,12 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import gammaln
 
 from ..errors import InputError
 from ..records import Outcome
 from ..vocabulary import PlacesVocabulary
-from .model import ConceptModel, Decision, OccurrenceMode
+from .likelihood import OccurrenceMode
+from .tables import ConceptTables, Decision
 
 __all__ = ["PLACE_RULES", "TypicalPlaceRule", "class_log_likelihood", "telling_types"]
 
@@ -86,7 +86,7 @@ def _floored(table: NDArray[np.float64], stray_share: float) -> NDArray[np.float
     return np.maximum(table, stray_share * table.max(axis=0, keepdims=True))
 
 
-def class_log_likelihood(model: ConceptModel, X: ArrayLike, stray_share: float = 0.0) -> NDArray[np.float64]:
+def class_log_likelihood(model: ConceptTables, X: ArrayLike, stray_share: float = 0.0) -> NDArray[np.float64]:
     """log P(x | class) per class from the positive tables, every feature (shape (..., n_classes)); with
     ``stray_share`` > 0 a concept's rate in a class is at least that share of its highest rate in any class."""
     k = np.asarray(X, dtype=np.float64)
@@ -98,6 +98,8 @@ def class_log_likelihood(model: ConceptModel, X: ArrayLike, stray_share: float =
     if mode is OccurrenceMode.REPEAT:
         present = (k > 0).astype(np.float64)
         return k @ np.log(p).T + (1 - present) @ np.log1p(-p).T
+    from scipy.special import gammaln  # here: a replay whose model has no typical rule never imports it
+
     rate = model.lam * _floored(model.x_pos_, stray_share)  # Poisson: k ~ Poisson(λx)
     return k @ np.log(rate).T - rate.sum(axis=1) - gammaln(k + 1).sum(axis=-1, keepdims=True)
 
@@ -116,7 +118,7 @@ class TypicalPlaceRule:
     telling: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # see "Telling evidence" above
 
     @classmethod
-    def fit(cls, model: ConceptModel, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
+    def fit(cls, model: ConceptTables, X: ArrayLike, y: Sequence[str | None], quantile: float = 0.0,
             margin: float = 3.0, stray_share: float = 0.0, unknown_stray_share: float = 0.0,
             telling: Mapping[str, Sequence[str]] | None = None) -> TypicalPlaceRule:
         """Thresholds from the training rooms (``X`` the place layer's exemplars — counted with ``telling``
@@ -136,7 +138,7 @@ class TypicalPlaceRule:
         return cls(quantile, margin, out, stray_share=stray_share, unknown_stray_share=unknown_stray_share,
                    telling={c: tuple(ts) for c, ts in sorted((telling or {}).items())})
 
-    def decide(self, model: ConceptModel, x: ArrayLike) -> Decision:
+    def decide(self, model: ConceptTables, x: ArrayLike) -> Decision:
         xs = np.asarray(x, dtype=np.float64).reshape(1, -1)
         ll = class_log_likelihood(model, xs, self.stray_share)[0]
         log_prior = np.log(np.maximum(model.n_pos_, model.delta) / np.maximum(model.n_pos_, model.delta).sum())
