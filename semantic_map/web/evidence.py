@@ -29,6 +29,7 @@ from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .calibration import ConceptDetector
 from .factor_graph import FloatArray
 from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading_invariant
+from .logistic_detector import LogisticDetector
 from .scene_evidence import SceneEvidence, SceneUnaries, effects_array
 from .training_labels import AXES, FormationLabels, designed_axes
 from .verb_effects import VerbEffectRule
@@ -76,9 +77,17 @@ IntArray = npt.NDArray[np.intp]
 #: probable noun. Development seeds 100-109 (realistic, 663 objects), with ``azimuth="none"``: nouns 645 -> 650
 #: (web) and 647 -> 652 (prototypes alone), queries 2907 -> 2921 and 2907 -> 2923 of 3000; the clean regime
 #: (seeds 100-104) 324 -> 325 of 325.
+#: Nouns are told apart by a discriminative classifier (``"classifier": "logistic"``,
+#: :class:`~semantic_map.web.logistic_detector.LogisticDetector`: multinomial logistic regression on z-scored
+#: features), not by prototype distances: in the robot regime the prototypes of objects measured alone miss
+#: unseen instances seen in clutter (a cylinder seen from above called a box, a tall box a cup). Development
+#: seeds 101-106 (robot regime, 280 hosted objects, 265 in a percept of their own), nouns of the objects in a
+#: percept of their own: 255 (prototypes, shared law) -> 265 (logistic, C = 1). A family dict without
+#: ``"classifier"`` is the prototype detector (the options above, e.g. ``{"normalisation": "two_sigma", "clip":
+#: 0.75, "shared_calibration": True}``, the former noun default).
 FAMILY_DEFAULTS: dict[str, dict[str, Any]] = {
-    "nouns": {"normalisation": "two_sigma", "clip": 0.75, "shared_calibration": True},
-    "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
+    "nouns": {"classifier": "logistic", "C": 1.0},
+    "adjectives": {"classifier": "logistic", "C": 1.0},
     "verbs": {"normalisation": "two_sigma", "clip": 0.75},
     "relations": {
         "normalisation": "minmax",
@@ -268,8 +277,26 @@ class ConceptDetectors:
             known[np.ix_(stacked, horizontal)] = False
         return proto, truth, known
 
+    def _entity_detector(self, family: str, blocks: list[IntArray]) -> ConceptDetector | LogisticDetector:
+        """The noun or adjective detector: the family's ``"classifier"`` (``"prototypes"``, default, or
+        ``"logistic"``: mutually exclusive concepts only)."""
+        options = self.families.get(family, {})
+        classifier = options.get("classifier", "prototypes")
+        if classifier == "logistic":
+            pairs = [[2 * k, 2 * k + 1] for k in range(len(self.vocabulary.adjective_pairs))]
+            groups = pairs if family == "adjectives" else None  # the nouns are one exclusive group
+            return LogisticDetector(groups, **{k: v for k, v in options.items() if k != "classifier"})
+        if classifier != "prototypes":
+            raise InputError(
+                f"detector family {family!r}: classifier must be 'prototypes' or 'logistic', got {classifier!r}"
+            )
+        return self._detector(family, blocks)
+
     def _detector(self, family: str, blocks: list[IntArray]) -> ConceptDetector:
-        kwargs = {**self.detector, **self.families.get(family, {})}
+        options = {k: v for k, v in self.families.get(family, {}).items() if k != "classifier"}
+        if self.families.get(family, {}).get("classifier", "prototypes") != "prototypes":
+            raise InputError(f"detector family {family!r} has only the prototype detector; drop its 'classifier'")
+        kwargs = {**self.detector, **options}
         if kwargs.pop("balance_blocks", self.balance_blocks):
             kwargs["blocks"] = [b.tolist() for b in blocks]
         return ConceptDetector(**kwargs)
@@ -283,8 +310,8 @@ class ConceptDetectors:
         nouns = np.array([[r.noun == n for n in voc.nouns] for r in records])
         adjectives = [a for pair in voc.adjective_pairs for a in pair]
         adj = np.array([[a in r.adjective_labels for a in adjectives] for r in records])
-        self.nouns_ = self._detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
-        self.adjectives_ = self._detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
+        self.nouns_ = self._entity_detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
+        self.adjectives_ = self._entity_detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
         return self
 
     def fit(self, objects: Sequence[Any], formations: Sequence[Any]) -> ConceptDetectors:
@@ -332,11 +359,16 @@ class ConceptDetectors:
         n = evidence.n_objects
         entity = self._entity(evidence.entity)
         lp, lq = self.nouns_.log_proba(entity)
-        noun = lp + (lq.sum(axis=1, keepdims=True) - lq) if self.noun_unary == "odds" else lp
+        # a classifier over the exclusive nouns gives P(noun) itself; binary evidences combine as products
+        odds = self.noun_unary == "odds" and not getattr(self.nouns_, "exclusive", False)
+        noun = lp + (lq.sum(axis=1, keepdims=True) - lq) if odds else lp
         ap, aq = self.adjectives_.log_proba(entity)
         k = len(voc.adjective_pairs)
         ap, aq = ap.reshape(n, k, 2), aq.reshape(n, k, 2)
-        adjective = np.stack([ap[:, :, 0] + aq[:, :, 1], ap[:, :, 1] + aq[:, :, 0]], axis=2)
+        if getattr(self.adjectives_, "exclusive", False):  # P(adjective) of its pair: its antonym's complement
+            adjective = np.stack([ap[:, :, 0], ap[:, :, 1]], axis=2)
+        else:
+            adjective = np.stack([ap[:, :, 0] + aq[:, :, 1], ap[:, :, 1] + aq[:, :, 0]], axis=2)
         flat = evidence.pair_features.reshape(n * n, -1)[:, self.spatial_columns_]
         rp, rq = self.relations_.log_proba(flat)
         rp, rq = rp.reshape(n, n, -1), rq.reshape(n, n, -1)

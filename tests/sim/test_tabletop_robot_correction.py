@@ -2,7 +2,8 @@
 prototypes alone call a cup, is a box with the web ("a box supports": the training formations' counts).
 
 The scene is the first of seed 40009 in the robot regime (8 fresh objects, segmented by DBSCAN with the stack
-split), generated here; the model is the committed dataset's, without the robot calibration percepts.
+split), generated here; the model is the committed dataset's, without the robot calibration percepts, with the
+prototype noun and adjective detectors (the discriminative default names this box right alone).
 """
 
 from __future__ import annotations
@@ -11,7 +12,15 @@ import pytest
 
 from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes
 from semantic_map.tabletop_data import default_dataset_dir, load_tabletop_dataset
-from semantic_map.web import TabletopWebModel
+from semantic_map.web import ConceptDetectors, TabletopWebModel
+from semantic_map.web.evidence import FAMILY_DEFAULTS
+
+#: the prototype detectors for nouns (one shared calibration law) and adjectives
+PROTOTYPE_FAMILIES = {
+    **FAMILY_DEFAULTS,
+    "nouns": {"normalisation": "two_sigma", "clip": 0.75, "shared_calibration": True},
+    "adjectives": {"normalisation": "two_sigma", "clip": 0.75},
+}
 
 DATA = default_dataset_dir()
 
@@ -19,7 +28,8 @@ DATA = default_dataset_dir()
 @pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
 def test_the_web_names_a_supporting_box_the_prototypes_call_a_cup() -> None:
     (scene,), _ = generate_robot_scenes(40009, 1, queries_per_scene=0)
-    model = TabletopWebModel.from_dataset(load_tabletop_dataset(DATA))
+    detectors = ConceptDetectors(families=PROTOTYPE_FAMILIES)
+    model = TabletopWebModel.from_dataset(load_tabletop_dataset(DATA), detectors=detectors)
     web, alone = model.interpret(scene.percepts, use_web=True), model.interpret(scene.percepts, use_web=False)
     hosts = scene.hosts()
     fixed = [

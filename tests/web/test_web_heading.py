@@ -108,8 +108,8 @@ def test_default_drops_the_azimuth_columns(dataset) -> None:  # type: ignore[no-
 
 
 def test_shared_noun_law_keeps_the_nearest_prototype_most_probable(dataset) -> None:  # type: ignore[no-untyped-def]
-    """Objects far from every prototype (a badly seen one in clutter): under the default shared law the noun
-    unary ranks the nouns by prototype distance; one law per noun need not."""
+    """Objects far from every prototype (a badly seen one in clutter): under the prototype noun detector's shared
+    law the noun unary ranks the nouns by prototype distance; one law per noun need not."""
     rng = np.random.default_rng(7)
     objs = [o for o in dataset.objects if o.split == "test"]
     x = np.stack([np.asarray(o.entity, dtype=np.float64) for o in objs])
@@ -122,7 +122,7 @@ def test_shared_noun_law_keeps_the_nearest_prototype_most_probable(dataset) -> N
         fam = {
             "nouns": {"normalisation": "two_sigma", "clip": 0.75, "shared_calibration": shared},
         }
-        det = _fit(dataset, families=fam) if not shared else _fit(dataset)
+        det = _fit(dataset, families=fam)  # the prototype noun detector, shared law or one per noun
         noun = det.unaries(ev).noun
         dist = det.nouns_.distances(det._entity(x))
         disagree.append(int((noun.argmax(axis=1) != dist.argmin(axis=1)).sum()))
