@@ -35,7 +35,12 @@ committed dataset and development seeds < 1000):
   relations (``stacked_negatives=False``; the exclusion clique says stacked pairs are "neither" there);
   relations nearly unpenalised (``l2=1e-6``: their training distances are separable; it also has the lowest
   nested out-of-fold log loss, 0.028 against 0.037 / 0.068 / 0.145 for 1e-4 / 1e-3 / 1e-2). Exclusive concepts
-  combine as products of binary evidences.
+  of the prototype detectors combine as products of binary evidences.
+- nouns and adjectives are not told apart by prototypes but by a discriminative classifier
+  (``LogisticDetector``: multinomial logistic regression on z-scored features winsorised at 4 sd, C = 1, one
+  per exclusive group — the six nouns, each antonym pair), whose class probabilities are the unaries: the
+  prototypes of objects measured alone miss unseen instances seen in clutter (``ConceptDetectors(families=...)``
+  without ``"classifier"`` gives the prototype detectors back).
 - clique tables are smoothed log rate ratios against chance (``smoothing=0.5``), chance for a relation
   being a noun's share among the training objects (``relation_reference="objects"``), kept only where
   the count departs from chance by 3 Poisson sd (``significance_z=3``); "neither" carries no clique.
@@ -73,6 +78,7 @@ from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation
 from .language import parse_query, query_text, table_v_pattern
 from .lbp import BPResult, LoopyBP, Method
+from .logistic_detector import LogisticDetector
 from .prototypes import FeatureScaler, Normalisation, Prototype, PrototypeSet
 from .queries import Match, QueryAnswer, QueryEngine, WebQuery
 from .question import AnswerKind, Asked, Description, Question, QuestionRelation
@@ -100,6 +106,7 @@ __all__ = [
     "FormationLabels",
     "HybridMRF",
     "LogisticCalibrator",
+    "LogisticDetector",
     "LoopyBP",
     "Match",
     "Method",

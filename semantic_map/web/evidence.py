@@ -1,10 +1,13 @@
 """The data term of the concept web: trained concept detectors turn a scene's features into unary factors.
 
-Four detector families (:class:`~semantic_map.web.calibration.ConceptDetector`, prototypes + calibrated
-distances): nouns and adjectives on the entity vector (91), verbs on the effect vector (66), spatial
-relations on the 135-vector of an ordered pair. Each detector gives per concept a calibrated ``P(member)``;
-the unary of a variable that groups mutually exclusive concepts is the product of the binary evidences
-restricted to the consistent configurations:
+Four detector families: nouns and adjectives on the entity vector (91), verbs on the effect vector (66), spatial
+relations on the 135-vector of an ordered pair. Each detector gives per concept a calibrated ``P(member)``.
+Nouns and adjectives are read by a discriminative classifier by default
+(:class:`~semantic_map.web.logistic_detector.LogisticDetector`, one multinomial logistic regression per
+exclusive group): its probabilities sum to one over the nouns and within each antonym pair, and the unary is
+their log. Verbs and relations (and nouns and adjectives when asked) use prototypes + calibrated distances
+(:class:`~semantic_map.web.calibration.ConceptDetector`); the unary of a variable that groups mutually
+exclusive concepts is then the product of the binary evidences restricted to the consistent configurations:
 
 - noun ``N_i`` (6 states): ``log P(c) + sum_{c' != c} log(1 - P(c'))``, i.e. up to a constant the log-odds
   (``noun_unary="odds"``, default), or ``log P(c)`` (``"proba"``);
