@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .convexity import ConvexSplit, split_concave
 from .pointcloud import (
     CameraIntrinsics,
     PerceptionConfig,
@@ -111,6 +112,33 @@ def _split_stacks(
     return out
 
 
+def _split_concave_parts(
+    parts: dict[int, np.ndarray], pts: np.ndarray, cam: np.ndarray, cfg: PerceptionConfig, convexity: ConvexSplit
+) -> dict[int, np.ndarray]:
+    from scipy.spatial import cKDTree
+
+    out: dict[int, np.ndarray] = {}
+    extra = max(parts, default=-1) + 1
+    for label, idx in parts.items():
+        p = _capped_voxels(pts[idx], cfg)
+        pieces = split_concave(p, estimate_normals(p, cam, cfg), convexity) if len(p) >= 6 else np.zeros(len(p))
+        if pieces.max(initial=0) == 0:
+            out[label] = idx
+            continue
+        _, nearest = cKDTree(p).query(pts[idx], k=1)  # every point takes its nearest voxel's piece
+        level = pieces[np.asarray(nearest)]
+        for k in range(int(pieces.max()) + 1):
+            part = idx[level == k]
+            if len(part) < cfg.min_segment_points:
+                continue
+            if k == 0:
+                out[label] = part
+            else:
+                out[extra] = part
+                extra += 1
+    return out
+
+
 @dataclass(frozen=True)
 class FramePerception:
     """What one depth frame yields: the table plane, segments and their visual features; ``pixels[label]``
@@ -130,6 +158,7 @@ def perceive_frame(
     config: PerceptionConfig | None = None,
     only: set[int] | None = None,
     stacks: StackSplit | None = None,
+    convexity: ConvexSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -137,7 +166,9 @@ def perceive_frame(
     used where objects touch (stacks). Without it, segments are DBSCAN clusters (labels 0, 1, ...).
     ``only`` restricts feature extraction to these labels. ``stacks`` (DBSCAN segments only) splits a
     segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
-    get new labels after the DBSCAN ones.
+    get new labels after the DBSCAN ones. ``convexity`` (DBSCAN segments only, after ``stacks``) splits a
+    segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
+    its pieces, too, get new labels.
     """
     cfg = config or PerceptionConfig()
     fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
@@ -152,6 +183,8 @@ def perceive_frame(
     cam = T_robot_from_optical[:3, 3]
     if stacks is not None and instance_labels is None:
         parts = _split_stacks(parts, pts, cam, cfg, stacks)
+    if convexity is not None and instance_labels is None:
+        parts = _split_concave_parts(parts, pts, cam, cfg, convexity)
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

@@ -3,8 +3,10 @@
 Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-regime scene
 
 - is **segmented by the perception pipeline itself**: plane removal and DBSCAN, the path the training objects
-  are seen through (:func:`semantic_map.perception.visual.perceive_frame` without instance masks). Touching
-  objects, stacks and balls in cups may merge into one segment, a partly hidden object may fall into two;
+  are seen through (:func:`semantic_map.perception.visual.perceive_frame` without instance masks), then the
+  stack split (``stacks``) and the concave-boundary split (``convexity``,
+  :func:`semantic_map.perception.convexity.split_concave`). Touching objects, stacks and balls in cups the
+  splits miss stay one segment, a partly hidden object may fall into two;
   every segment is a percept (:class:`semantic_map.tabletop_data.percepts.PerceivedScene`), scored against
   the true objects by point-ownership majority (:mod:`semantic_map.web.percept_scoring`);
 - **keeps partly occluded objects**: a layout is redrawn only when some object is hidden by more than
@@ -30,6 +32,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...errors import InputError, SimulationError
+from ...perception.convexity import ConvexSplit
 from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
 from ...tabletop_data import Axis, FrozenMap, Query, Scene, SceneObject, ScenePair
@@ -68,6 +71,7 @@ class RobotRegime:
     max_objects: int = 20
     max_hidden_fraction: float = 0.5
     stacks: StackSplit | None = field(default_factory=StackSplit)
+    convexity: ConvexSplit | None = field(default_factory=ConvexSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -176,7 +180,13 @@ def build_robot_scene(
     if min(visible.values()) < 1.0 - regime.max_hidden_fraction:
         return None
     seen = perceive_frame(
-        frame.depth_m, frame.intrinsics, frame.T_robot_from_optical, None, cfg.trial.perception, stacks=regime.stacks
+        frame.depth_m,
+        frame.intrinsics,
+        frame.T_robot_from_optical,
+        None,
+        cfg.trial.perception,
+        stacks=regime.stacks,
+        convexity=regime.convexity,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []

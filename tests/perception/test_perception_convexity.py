@@ -1,0 +1,191 @@
+"""Concave-boundary splitting: touching objects and a ball in a cup come apart, single objects stay whole.
+
+The clouds are the surfaces a Kinect at the robot's head sees (points whose outward normal faces the camera),
+with depth noise along the viewing ray (1.5 mm x depth², Kinect v1), voxel-downsampled and with normals
+estimated as the pipeline does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from semantic_map.errors import InputError
+from semantic_map.perception.convexity import ConvexSplit, split_concave
+from semantic_map.perception.pointcloud import PerceptionConfig, estimate_normals, voxel_downsample
+
+CAMERA = np.array([0.0, 0.0, 1.60])
+TABLE_Z = 0.75
+DENSITY = 1.5e6  # sampled points per m², about 5 per Kinect pixel at 1.2 m
+PIXEL_RAD = np.radians(57.0) / 640  # the Kinect v1's angle per pixel
+
+Surface = tuple[np.ndarray, np.ndarray]  # points, outward normals
+
+
+def _box(cx: float, cy: float, lx: float, ly: float, h: float, z0: float = TABLE_Z) -> list[Surface]:
+    out = []
+    rng = np.random.default_rng(0)
+    for axis, sign in ((0, 1), (0, -1), (1, 1), (1, -1), (2, 1)):
+        if axis == 2:
+            n = int(DENSITY * lx * ly)
+            p = np.stack([rng.uniform(-lx / 2, lx / 2, n), rng.uniform(-ly / 2, ly / 2, n), np.full(n, h)], axis=1)
+        else:
+            span = ly if axis == 0 else lx
+            n = int(DENSITY * span * h)
+            t, z = rng.uniform(-span / 2, span / 2, n), rng.uniform(0, h, n)
+            off = sign * (lx if axis == 0 else ly) / 2
+            p = np.stack([np.full(n, off), t, z] if axis == 0 else [t, np.full(n, off), z], axis=1)
+        normal = np.zeros(3)
+        normal[axis] = sign
+        out.append((p + np.array([cx, cy, z0]), np.tile(normal, (len(p), 1))))
+    return out
+
+
+def _disc(cx: float, cy: float, r: float, z: float, up: bool = True) -> Surface:
+    rng = np.random.default_rng(1)
+    n = int(DENSITY * np.pi * r * r)
+    a, s = rng.uniform(0, 2 * np.pi, n), r * np.sqrt(rng.uniform(0, 1, n))
+    p = np.stack([cx + s * np.cos(a), cy + s * np.sin(a), np.full(n, z)], axis=1)
+    return p, np.tile([0.0, 0.0, 1.0 if up else -1.0], (n, 1))
+
+
+def _tube(cx: float, cy: float, r: float, z0: float, z1: float, outward: bool = True) -> Surface:
+    rng = np.random.default_rng(2)
+    n = int(DENSITY * 2 * np.pi * r * (z1 - z0))
+    a, z = rng.uniform(0, 2 * np.pi, n), rng.uniform(z0, z1, n)
+    radial = np.stack([np.cos(a), np.sin(a), np.zeros(n)], axis=1)
+    p = np.stack([cx + r * np.cos(a), cy + r * np.sin(a), z], axis=1)
+    return p, radial if outward else -radial
+
+
+def _ball(cx: float, cy: float, r: float, z_bottom: float) -> Surface:
+    rng = np.random.default_rng(3)
+    n = int(DENSITY * 4 * np.pi * r * r)
+    v = rng.standard_normal((n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return np.array([cx, cy, z_bottom + r]) + r * v, v
+
+
+def _cup(cx: float, cy: float, r: float, h: float, wall: float = 0.006, base: float = 0.012) -> list[Surface]:
+    z0 = TABLE_Z
+    return [
+        _tube(cx, cy, r, z0, z0 + h),  # outer wall
+        _tube(cx, cy, r - wall, z0 + base, z0 + h, outward=False),  # inner wall
+        _disc(cx, cy, r - wall, z0 + base),  # floor
+        _rim(cx, cy, r - wall, r, z0 + h),
+    ]
+
+
+def _rim(cx: float, cy: float, r_in: float, r_out: float, z: float) -> Surface:
+    rng = np.random.default_rng(4)
+    n = int(DENSITY * np.pi * (r_out**2 - r_in**2))
+    a, s = rng.uniform(0, 2 * np.pi, n), np.sqrt(rng.uniform(r_in**2, r_out**2, n))
+    return np.stack([cx + s * np.cos(a), cy + s * np.sin(a), np.full(n, z)], axis=1), np.tile([0.0, 0.0, 1.0], (n, 1))
+
+
+# a tool lying on the table: a thin handle along -x, a taller head at +x
+_TOOL = _box(0.61, 0.0, 0.09, 0.018, 0.018) + _box(0.675, 0.0, 0.04, 0.05, 0.05)
+
+
+def _seen(surfaces: list[Surface], seed: int = 7) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(voxel cloud, normals, surface index per voxel): the nearest point of each Kinect pixel (a z-buffer over
+    the front-facing points), Kinect depth noise along the ray, the pipeline's voxel size and normals."""
+    rng = np.random.default_rng(seed)
+    pts = np.concatenate([p for p, _ in surfaces])
+    nrm = np.concatenate([n for _, n in surfaces])
+    who = np.concatenate([np.full(len(p), k) for k, (p, _) in enumerate(surfaces)])
+    facing = np.einsum("ij,ij->i", CAMERA - pts, nrm) > 0
+    pts, who = pts[facing], who[facing]
+    ray = pts - CAMERA
+    depth = np.linalg.norm(ray, axis=1)
+    pixel = np.floor(np.stack([np.arctan2(ray[:, 1], ray[:, 0]), np.arcsin(ray[:, 2] / depth)], axis=1) / PIXEL_RAD)
+    order = np.lexsort((depth, pixel[:, 1], pixel[:, 0]))
+    _, first = np.unique(pixel[order], axis=0, return_index=True)
+    keep = order[first]  # the nearest point along each pixel's ray
+    cloud, who, depth = pts[keep], who[keep], depth[keep, None]
+    cloud = cloud + (cloud - CAMERA) / depth * rng.normal(0.0, 0.0015, (len(cloud), 1)) * depth**2
+    cfg = PerceptionConfig()
+    vox = voxel_downsample(cloud, cfg.voxel_m)
+    from scipy.spatial import cKDTree
+
+    _, near = cKDTree(cloud).query(vox, k=1)
+    return vox, estimate_normals(vox, CAMERA, cfg), who[np.asarray(near)]
+
+
+def _purity(pieces: np.ndarray, owner: np.ndarray) -> float:
+    """Share of points whose piece is the majority piece of their object."""
+    ok = 0
+    for o in np.unique(owner):
+        ok += int(np.bincount(pieces[owner == o]).max())
+    return ok / len(owner)
+
+
+def _grouped(*objects: list[Surface]) -> tuple[list[Surface], list[int]]:
+    surfaces: list[Surface] = []
+    group: list[int] = []
+    for k, obj in enumerate(objects):
+        surfaces += obj
+        group += [k] * len(obj)
+    return surfaces, group
+
+
+def test_a_ball_in_a_cup_splits_into_two_pieces() -> None:
+    surfaces, group = _grouped(_cup(0.65, 0.0, 0.04, 0.06), [_ball(0.65, 0.0, 0.0325, TABLE_Z + 0.012)])
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1
+    cup, ball = (np.bincount(pieces[owner == k], minlength=2) / np.sum(owner == k) for k in (0, 1))
+    assert cup.argmax() != ball.argmax()
+    # the ball's piece is the ball (and the sliver of cup floor around it); the cup's is its walls and rim
+    assert ball.max() > 0.8 and cup.max() > 0.7
+
+
+def test_two_touching_boxes_of_different_heights_split_into_two_pieces() -> None:
+    surfaces, group = _grouped(_box(0.68, 0.0, 0.06, 0.06, 0.09), _box(0.62, 0.0, 0.06, 0.06, 0.045))
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1
+    assert _purity(pieces, owner) > 0.9
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["box", "ball", "cup", "short cup", "plate", "tool"],
+)
+def test_a_single_object_under_kinect_noise_stays_one_piece(name: str) -> None:
+    objects = {
+        "box": _box(0.65, 0.0, 0.07, 0.05, 0.08),
+        "ball": [_ball(0.65, 0.0, 0.035, TABLE_Z)],
+        "cup": _cup(0.65, 0.0, 0.04, 0.09),
+        "short cup": _cup(0.65, 0.0, 0.04, 0.065),
+        "tool": _TOOL,
+        "plate": [
+            _disc(0.65, 0.0, 0.062, TABLE_Z + 0.009),
+            _tube(0.65, 0.0, 0.07, TABLE_Z, TABLE_Z + 0.024),
+            _tube(0.65, 0.0, 0.062, TABLE_Z + 0.009, TABLE_Z + 0.024, outward=False),
+            _rim(0.65, 0.0, 0.062, 0.07, TABLE_Z + 0.024),
+        ],
+    }
+    for seed in (7, 8):
+        pts, nrm, _ = _seen(objects[name], seed)
+        assert split_concave(pts, nrm).max() == 0, (name, seed)
+
+
+@pytest.mark.parametrize("name", ["short cup", "tool"])
+def test_without_the_merge_rules_concave_objects_fall_apart(name: str) -> None:
+    # the cut alone breaks a cup at its floor and a tool between handle and head; the merge rules keep them whole
+    obj = _cup(0.65, 0.0, 0.04, 0.065) if name == "short cup" else _TOOL
+    pts, nrm, _ = _seen(obj)
+    never = ConvexSplit(max_concave_share=0.0, min_object_points=0, thin_m=0.0, top_clearance_m=-1.0)
+    assert split_concave(pts, nrm, never).max() >= 1
+
+
+def test_bad_parameters_and_inputs_are_named() -> None:
+    with pytest.raises(InputError, match="adjacency_m"):
+        ConvexSplit(adjacency_m=0.0)
+    with pytest.raises(InputError, match="max_concave_share"):
+        ConvexSplit(max_concave_share=1.5)
+    with pytest.raises(InputError, match=r"\(N, 3\)"):
+        split_concave(np.zeros((10, 3)), np.zeros((9, 3)))
