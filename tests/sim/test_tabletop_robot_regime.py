@@ -79,3 +79,39 @@ def test_a_stack_is_one_dbscan_percept_unless_split() -> None:
     assert len({hosts[box], hosts[ball], hosts[cup], hosts[tool]}) == 4 and split.merged == 0  # type: ignore[attr-defined]
     top = split.owners[hosts[ball]]  # type: ignore[attr-defined]
     assert top[ball] > 0.9 * sum(top.values())
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known limitation: the ball's top (over the rim) is split off, but the part of the ball below the rim "
+    "stays with the cup and holds most of the ball's pixels",
+)
+def test_a_ball_in_a_cup_is_one_dbscan_percept_unless_split_at_its_concave_boundary() -> None:
+    objs = default_test_objects(0) + fresh_objects(3)
+    # a ball that fits a cup and rises over its rim
+    cup, ball = next(
+        (c, b)
+        for c in objs
+        if c.noun == "cup"
+        for b in objs
+        if b.noun == "ball"
+        and b.length_m < c.length_m - 2 * c.wall_m - 0.002
+        and b.length_m + c.base_m > c.height_m + 0.01
+    )
+    box = next(s for s in objs if s.noun == "box")
+    specs, slots = [cup, ball, box], [Slot("cup", free=True), Slot("ball", inside=0), Slot("box", free=True)]
+
+    def build(regime: RobotRegime) -> object:
+        for attempt in range(6):
+            scene = build_robot_scene("cup", specs, slots, 9, attempt, regime)
+            if scene is not None:
+                return scene
+        pytest.fail("no acceptable layout of the ball in the cup in 6 attempts")
+
+    merged = build(RobotRegime(stacks=None, convexity=None))
+    hosts = merged.hosts()  # type: ignore[attr-defined]
+    assert hosts[ball.id] == hosts[cup.id] is not None and merged.merged == 1  # type: ignore[attr-defined]
+    split = build(RobotRegime())
+    hosts = split.hosts()  # type: ignore[attr-defined]
+    assert len({hosts[cup.id], hosts[ball.id], hosts[box.id]}) == 3 and split.merged == 0  # type: ignore[attr-defined]
+    assert split.fragments == 0  # type: ignore[attr-defined]
