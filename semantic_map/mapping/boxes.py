@@ -48,22 +48,34 @@ def align_quat(q: Quat, ref: Quat | list[float]) -> Quat:
     """Of the box-equivalent quaternions q, q⊗(1,0,0,0), q⊗(0,1,0,0), q⊗(0,0,1,0) (half turns about the box's
     own axes), the one nearest ``ref`` (largest |q·ref|), signed so that q·ref >= 0."""
     x, y, z, w = q
-    candidates = ((x, y, z, w), (w, z, -y, -x), (-z, w, x, -y), (y, -x, w, -z))
     rx, ry, rz, rw = ref
-    best = candidates[0]
+    # the dot products with ref of (x, y, z, w), (w, z, -y, -x), (-z, w, x, -y), (y, -x, w, -z)
     best_dot = x * rx + y * ry + z * rz + w * rw
-    for c in candidates[1:]:
-        d = c[0] * rx + c[1] * ry + c[2] * rz + c[3] * rw
-        if abs(d) > abs(best_dot):
-            best, best_dot = c, d
+    k = 0
+    d = w * rx + z * ry - y * rz - x * rw
+    if abs(d) > abs(best_dot):
+        k, best_dot = 1, d
+    d = w * ry - z * rx + x * rz - y * rw
+    if abs(d) > abs(best_dot):
+        k, best_dot = 2, d
+    d = y * rx - x * ry + w * rz - z * rw
+    if abs(d) > abs(best_dot):
+        k, best_dot = 3, d
     if best_dot < 0.0:
-        return (-best[0], -best[1], -best[2], -best[3])
-    return best
+        x, y, z, w = -x, -y, -z, -w
+    if k == 0:
+        return (x, y, z, w)
+    if k == 1:
+        return (w, z, -y, -x)
+    if k == 2:
+        return (-z, w, x, -y)
+    return (y, -x, w, -z)
 
 
 def top_eigenvector(m: list[float], start: Quat | list[float], iterations: int = 4) -> Quat:
     """The principal eigenvector of the symmetric PSD 4x4 matrix ``m`` (10 numbers, upper triangle row by row)
-    by power iteration from ``start``; the result is signed with w >= 0."""
+    by power iteration from ``start``; the result is signed with w >= 0. An iterate that maps to itself
+    ends the iteration (the remaining steps would repeat it)."""
     a, b, c, d, e, f, g, h, i, j = m
     x, y, z, w = start
     for _ in range(iterations):
@@ -74,7 +86,10 @@ def top_eigenvector(m: list[float], start: Quat | list[float], iterations: int =
         n = math.sqrt(nx * nx + ny * ny + nz * nz + nw * nw)
         if not n > 0.0:
             break
-        x, y, z, w = nx / n, ny / n, nz / n, nw / n
+        nx, ny, nz, nw = nx / n, ny / n, nz / n, nw / n
+        if nx == x and ny == y and nz == z and nw == w:
+            break
+        x, y, z, w = nx, ny, nz, nw
     if w < 0.0:
         return (-x, -y, -z, -w)
     return (x, y, z, w)
@@ -105,9 +120,18 @@ class BoxState:
         hs[1] += k * (half[1] - hs[1])
         hs[2] += k * (half[2] - hs[2])
         qa = align_quat(q, self.quat_xyzw)
-        acc = self.acc
-        for i, v in enumerate(_outer(qa, w)):
-            acc[i] += v
+        x, y, z, s = qa
+        acc = self.acc  # += the upper triangle of w qa qaᵀ (as _outer)
+        acc[0] += w * x * x
+        acc[1] += w * x * y
+        acc[2] += w * x * z
+        acc[3] += w * x * s
+        acc[4] += w * y * y
+        acc[5] += w * y * z
+        acc[6] += w * y * s
+        acc[7] += w * z * z
+        acc[8] += w * z * s
+        acc[9] += w * s * s
         if qa != self.quat_xyzw:
             self.quat_xyzw = top_eigenvector(acc, self.quat_xyzw)
             self.rot = quat_matrix(self.quat_xyzw)
@@ -126,6 +150,14 @@ def box_score(
     """The overlap score (module docstring) of a detection box (centre offset (dx, dy, dz) = c_d − c_T in the
     map frame, half sizes ``hd``, rotation ``rd``) against a fused box (half sizes ``ht``, rotation ``rt``).
     A score below ``floor`` may be returned without the separating-axis test (it cannot matter then)."""
+    h0, h1, h2 = hd
+    g0, g1, g2 = ht
+    d2 = dx * dx + dy * dy + dz * dz
+    # Centres farther apart than the sum of the circumradii: the circumscribed balls are apart, so are the
+    # boxes (what the separating-axis test would find after the 3x3 products).
+    rc = math.sqrt(h0 * h0 + h1 * h1 + h2 * h2) + math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+    if d2 > rc * rc:
+        return 0.0
     # T's axes are the columns of rt: δ_k = Σ_i rt[i][k] d_i; A_kj = Σ_i rt[i][k] rd[i][j]
     t0, t1, t2, t3, t4, t5, t6, t7, t8 = rt
     r0, r1, r2, r3, r4, r5, r6, r7, r8 = rd
@@ -134,26 +166,39 @@ def box_score(
         t1 * r0 + t4 * r3 + t7 * r6, t1 * r1 + t4 * r4 + t7 * r7, t1 * r2 + t4 * r5 + t7 * r8,
         t2 * r0 + t5 * r3 + t8 * r6, t2 * r1 + t5 * r4 + t8 * r7, t2 * r2 + t5 * r5 + t8 * r8,
     ]  # fmt: skip
-    off = [t0 * dx + t3 * dy + t6 * dz, t1 * dx + t4 * dy + t7 * dz, t2 * dx + t5 * dy + t8 * dz]
-    aa = [abs(v) for v in a]
-    h0, h1, h2 = hd
-    inter = 1.0
-    for k in range(3):
-        e = aa[3 * k] * h0 + aa[3 * k + 1] * h1 + aa[3 * k + 2] * h2
-        u = off[k]
-        h = ht[k]
-        o = (u + e if u + e < h else h) - (u - e if u - e > -h else -h)
-        if o <= 0.0:
-            return 0.0
-        inter *= o
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = aa = [abs(v) for v in a]
+    u = t0 * dx + t3 * dy + t6 * dz
+    e = a0 * h0 + a1 * h1 + a2 * h2
+    o0 = (u + e if u + e < g0 else g0) - (u - e if u - e > -g0 else -g0)
+    if o0 <= 0.0:
+        return 0.0
+    v = t1 * dx + t4 * dy + t7 * dz
+    e = a3 * h0 + a4 * h1 + a5 * h2
+    o1 = (v + e if v + e < g1 else g1) - (v - e if v - e > -g1 else -g1)
+    if o1 <= 0.0:
+        return 0.0
+    w = t2 * dx + t5 * dy + t8 * dz
+    e = a6 * h0 + a7 * h1 + a8 * h2
+    o2 = (w + e if w + e < g2 else g2) - (w - e if w - e > -g2 else -g2)
+    if o2 <= 0.0:
+        return 0.0
+    inter = 1.0 * o0 * o1 * o2
     vd = 8.0 * h0 * h1 * h2
-    vt = 8.0 * ht[0] * ht[1] * ht[2]
-    inter = min(inter, vd, vt)
+    vt = 8.0 * g0 * g1 * g2
+    if vd < inter:
+        inter = vd
+    if vt < inter:
+        inter = vt
     score = inter / (vd + vt - inter)
     if score < floor:
         return score
-    aligned = max(aa[0:3]) > 1.0 - 1e-9 and max(aa[3:6]) > 1.0 - 1e-9 and max(aa[6:9]) > 1.0 - 1e-9
-    if not aligned and _separated(off, a, aa, hd, ht):
+    # Centres nearer than the sum of the inradii: the inscribed balls overlap, so the boxes share volume and
+    # no axis separates them (a sighting of its own object, the common case: no test needed).
+    ri = min(h0, h1, h2) + min(g0, g1, g2)
+    if d2 < ri * ri:
+        return score
+    aligned = max(a0, a1, a2) > 1.0 - 1e-9 and max(a3, a4, a5) > 1.0 - 1e-9 and max(a6, a7, a8) > 1.0 - 1e-9
+    if not aligned and _separated([u, v, w], a, aa, hd, ht):
         return 0.0
     return score
 
