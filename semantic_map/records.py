@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from types import MappingProxyType
 
-from .bounds import finite_number, position_m
+from .bounds import MAX_ABS_COORDINATE_M, finite_number, position_m
 from .errors import InputError
 
 __all__ = [
@@ -40,6 +40,17 @@ def _vec3(value: object, name: str) -> Vec3:
         raise InputError(f"{exc}; drop the detection or fix its pose") from exc
 
 
+def _plain_vec3(value: object) -> bool:
+    """Whether ``value`` is a tuple of three floats within the coordinate bound: what ``position_m`` passes
+    unchanged (NaN fails every comparison)."""
+    if type(value) is not tuple or len(value) != 3:
+        return False
+    x, y, z = value
+    b = MAX_ABS_COORDINATE_M
+    return (type(x) is float and type(y) is float and type(z) is float
+            and -b <= x <= b and -b <= y <= b and -b <= z <= b)  # fmt: skip
+
+
 def _frozen_mapping(value: Mapping[str, float]) -> Mapping[str, float]:
     return MappingProxyType({str(k): float(v) for k, v in value.items()})
 
@@ -55,11 +66,14 @@ class Box3D:
     quat_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "center_xyz", _vec3(self.center_xyz, "box center_xyz"))
-        size = _vec3(self.size_xyz_m, "box size_xyz_m")
+        if not _plain_vec3(self.center_xyz):  # else _vec3 would return it unchanged
+            object.__setattr__(self, "center_xyz", _vec3(self.center_xyz, "box center_xyz"))
+        size = self.size_xyz_m
+        if not _plain_vec3(size):
+            size = _vec3(size, "box size_xyz_m")
+            object.__setattr__(self, "size_xyz_m", size)
         if not (size[0] > 0.0 and size[1] > 0.0 and size[2] > 0.0):
             raise InputError(f"box size_xyz_m must be three edge lengths > 0 m, got {size!r}")
-        object.__setattr__(self, "size_xyz_m", size)
         q0 = self.quat_xyzw
         if type(q0) is tuple and len(q0) == 4:  # the common case (a replay makes one box a detection)
             x, y, z, w = q0
@@ -104,6 +118,11 @@ class Detection:
     box: Box3D | None = None
 
     def __post_init__(self) -> None:
+        label, score, stamp, box = self.label, self.score, self.stamp, self.box
+        if (type(label) is str and label and type(score) is float and 0.0 <= score <= 1.0 and type(stamp) is float
+                and -math.inf < stamp < math.inf and (box is None or type(box) is Box3D)
+                and self.covariance_m2 is None and _plain_vec3(self.position)):  # fmt: skip
+            return  # the common case: the checks below would pass and change nothing
         if self.box is not None and not isinstance(self.box, Box3D):
             raise InputError(f"box must be a Box3D or None, got {type(self.box).__name__}")
         if not isinstance(self.label, str) or not self.label:
