@@ -74,15 +74,10 @@ class Box3D:
             object.__setattr__(self, "size_xyz_m", size)
         if not (size[0] > 0.0 and size[1] > 0.0 and size[2] > 0.0):
             raise InputError(f"box size_xyz_m must be three edge lengths > 0 m, got {size!r}")
-        q0 = self.quat_xyzw
-        if type(q0) is tuple and len(q0) == 4:  # the common case (a replay makes one box a detection)
-            x, y, z, w = q0
-            if type(x) is float and type(y) is float and type(z) is float and type(w) is float:
-                n = math.sqrt(x * x + y * y + z * z + w * w)
-                if math.isfinite(n) and n > 1e-9:
-                    sign = -1.0 if w < 0.0 else 1.0
-                    object.__setattr__(self, "quat_xyzw", (sign * x / n, sign * y / n, sign * z / n, sign * w / n))
-                    return
+        unit = _plain_unit_quat(self.quat_xyzw)  # the common case (a replay makes one box a detection)
+        if unit is not None:
+            object.__setattr__(self, "quat_xyzw", unit)
+            return
         try:
             q = tuple(float(v) for v in self.quat_xyzw)
         except (TypeError, ValueError) as exc:
@@ -92,6 +87,21 @@ class Box3D:
             raise InputError(f"box quat_xyzw must be four finite numbers of non-zero norm, got {self.quat_xyzw!r}")
         sign = -1.0 if q[3] < 0.0 else 1.0
         object.__setattr__(self, "quat_xyzw", tuple(sign * v / n for v in q))
+
+    @classmethod
+    def make(cls, center_xyz: Vec3, size_xyz_m: Vec3, quat_xyzw: tuple[float, float, float, float]) -> Box3D:
+        """``Box3D(center_xyz, size_xyz_m, quat_xyzw)``, built without the dataclass machinery when every
+        field is a plain valid value (the same checks as ``__post_init__``; for hot loops such as a replay)."""
+        unit = _plain_unit_quat(quat_xyzw)
+        s = size_xyz_m
+        if unit is None or not (_plain_vec3(center_xyz) and _plain_vec3(s) and s[0] > 0.0 and s[1] > 0.0
+                                and s[2] > 0.0):  # fmt: skip
+            return cls(center_xyz, size_xyz_m, quat_xyzw)
+        box = _new(cls)
+        _BOX_CENTER(box, center_xyz)
+        _BOX_SIZE(box, s)
+        _BOX_QUAT(box, unit)
+        return box
 
 
 class Outcome(StrEnum):
@@ -118,10 +128,7 @@ class Detection:
     box: Box3D | None = None
 
     def __post_init__(self) -> None:
-        label, score, stamp, box = self.label, self.score, self.stamp, self.box
-        if (type(label) is str and label and type(score) is float and 0.0 <= score <= 1.0 and type(stamp) is float
-                and -math.inf < stamp < math.inf and (box is None or type(box) is Box3D)
-                and self.covariance_m2 is None and _plain_vec3(self.position)):  # fmt: skip
+        if self.covariance_m2 is None and _plain_detection(self.label, self.position, self.score, self.stamp, self.box):
             return  # the common case: the checks below would pass and change nothing
         if self.box is not None and not isinstance(self.box, Box3D):
             raise InputError(f"box must be a Box3D or None, got {type(self.box).__name__}")
@@ -140,6 +147,54 @@ class Detection:
             if len(cov) != 9:
                 raise InputError(f"covariance_m2 must be 9 finite numbers (3x3 row-major), got {cov!r}")
             object.__setattr__(self, "covariance_m2", cov)
+
+    @classmethod
+    def make(cls, label: str, position: Vec3, score: float, stamp: float, box: Box3D | None) -> Detection:
+        """``Detection(label, position, score, stamp, box=box)``, built without the dataclass machinery when
+        every field is a plain valid value (the same checks as ``__post_init__``; for hot loops such as a
+        replay)."""
+        if not _plain_detection(label, position, score, stamp, box):
+            return cls(label, position, score, stamp, box=box)
+        d = _new(cls)
+        _DET_LABEL(d, label)
+        _DET_POSITION(d, position)
+        _DET_SCORE(d, score)
+        _DET_STAMP(d, stamp)
+        _DET_COVARIANCE(d, None)
+        _DET_BOX(d, box)
+        return d
+
+
+# The slots' own setters (the frozen classes refuse setattr): the make() factories fill the fields with them.
+_new = object.__new__
+_BOX_CENTER, _BOX_SIZE, _BOX_QUAT = (vars(Box3D)[n].__set__ for n in ("center_xyz", "size_xyz_m", "quat_xyzw"))
+_DET_LABEL, _DET_POSITION, _DET_SCORE, _DET_STAMP, _DET_COVARIANCE, _DET_BOX = (
+    vars(Detection)[n].__set__ for n in ("label", "position", "score", "stamp", "covariance_m2", "box")
+)
+
+
+def _plain_detection(label: object, position: object, score: object, stamp: object, box: object) -> bool:
+    """Whether these Detection fields (no covariance) are plain valid values that ``__post_init__`` would keep
+    unchanged: a non-empty str, a plain position, a float score in [0, 1], a finite float stamp, a Box3D or
+    None."""
+    return (type(label) is str and label != "" and type(score) is float and 0.0 <= score <= 1.0
+            and type(stamp) is float and -math.inf < stamp < math.inf and (box is None or type(box) is Box3D)
+            and _plain_vec3(position))  # fmt: skip
+
+
+def _plain_unit_quat(q: object) -> tuple[float, float, float, float] | None:
+    """A tuple of four floats of finite, non-zero norm, normalised with w >= 0 (what ``Box3D`` stores);
+    None for anything else (which takes ``Box3D``'s general checks)."""
+    if type(q) is not tuple or len(q) != 4:
+        return None
+    x, y, z, w = q
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return None
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if not (math.isfinite(n) and n > 1e-9):
+        return None
+    sign = -1.0 if w < 0.0 else 1.0
+    return (sign * x / n, sign * y / n, sign * z / n, sign * w / n)
 
 
 @dataclass(frozen=True, slots=True)

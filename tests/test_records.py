@@ -68,3 +68,45 @@ def test_all_float_boxes_are_checked_too(center, size, message):
 def test_all_float_box_quaternion_is_normalised_with_w_non_negative():
     b = Box3D((0.0, 0.0, 0.0), (0.3, 0.3, 0.3), (0.0, 0.0, -1.2, -1.6))
     assert b.quat_xyzw == pytest.approx((0.0, 0.0, 0.6, 0.8)) and b.quat_xyzw[3] > 0.0
+
+
+def test_make_builds_what_the_constructor_builds():
+    b = Box3D.make((1.0, 2.0, 0.5), (0.3, 0.2, 0.1), (0.0, 0.0, -1.2, -1.6))
+    assert b == Box3D((1.0, 2.0, 0.5), (0.3, 0.2, 0.1), (0.0, 0.0, -1.2, -1.6))
+    assert b.quat_xyzw == Box3D((1.0, 2.0, 0.5), (0.3, 0.2, 0.1), (0.0, 0.0, -1.2, -1.6)).quat_xyzw
+    d = Detection.make("mug", (1.0, 2.0, 0.5), 0.75, 3.0, b)
+    assert d == Detection("mug", (1.0, 2.0, 0.5), 0.75, 3.0, box=b) and d.covariance_m2 is None
+    with pytest.raises(AttributeError):
+        d.label = "cup"  # type: ignore[misc]
+    # values that are not plain floats take the constructor's path: converted the same way
+    assert Detection.make("mug", [1, 2, 3], 1, 2, None) == Detection("mug", (1.0, 2.0, 3.0), 1.0, 2.0)
+    assert Box3D.make([0, 0, 0], [1, 1, 1], (0, 0, 0, 2)) == Box3D((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("mug", (math.nan, 0.0, 0.0), 0.9, 3.0, None), "position must be finite"),
+        (("mug", (0.0, 0.0, 0.0), 1.5, 3.0, None), r"score must lie in \[0, 1\]"),
+        (("mug", (0.0, 0.0, 0.0), 0.9, math.nan, None), "stamp must be finite"),
+        (("", (0.0, 0.0, 0.0), 0.9, 3.0, None), "label must be a non-empty string"),
+        (("mug", (0.0, 0.0, 0.0), 0.9, 3.0, "box"), "box must be a Box3D or None"),
+    ],
+)
+def test_make_refuses_what_the_constructor_refuses(args, message):
+    with pytest.raises(InputError, match=message):
+        Detection.make(*args)
+
+
+@pytest.mark.parametrize(
+    ("center", "size", "quat", "message"),
+    [
+        ((math.nan, 0.0, 0.0), (0.3, 0.3, 0.3), (0.0, 0.0, 0.0, 1.0), "box center_xyz must be finite"),
+        ((0.0, 0.0, 0.0), (0.3, 0.0, 0.3), (0.0, 0.0, 0.0, 1.0), "edge lengths > 0"),
+        ((0.0, 0.0, 0.0), (0.3, 0.3, 0.3), (0.0, 0.0, 0.0, 0.0), "non-zero norm"),
+        ((0.0, 0.0, 0.0), (0.3, 0.3, 0.3), (0.0, math.nan, 0.0, 1.0), "non-zero norm"),
+    ],
+)
+def test_box_make_refuses_what_the_constructor_refuses(center, size, quat, message):
+    with pytest.raises(InputError, match=message):
+        Box3D.make(center, size, quat)

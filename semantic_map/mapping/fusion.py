@@ -148,9 +148,11 @@ class InstanceFuser:
         if box is None:
             tid = index.nearest(x, y, z)
         else:
-            half = (0.5 * box.size_xyz_m[0], 0.5 * box.size_xyz_m[1], 0.5 * box.size_xyz_m[2])
+            size = box.size_xyz_m
+            half = (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
+            r_d = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2])  # half diagonal
             rot = quat_matrix(box.quat_xyzw)
-            tid, part = self._associate_box(label, index, box.center_xyz, half, rot)
+            tid, part = self._associate_box(label, index, box.center_xyz, half, rot, r_d)
         weighting = self._weighting
         if tid is None:
             track = Track(
@@ -164,7 +166,8 @@ class InstanceFuser:
                 track.weight = 1.0
             if box is not None:
                 track.box = BoxState.first(half, box.quat_xyzw, self._box_weight(score))
-                self._note_reach(label, half)
+                if r_d > self._reach.get(label, 0.0):
+                    self._reach[label] = r_d
             self.next_id += 1
             self.tracks[track.id] = track
             index.insert(track.id, x, y, z)
@@ -189,7 +192,8 @@ class InstanceFuser:
                 track.box = BoxState.first(half, box.quat_xyzw, w)
             else:
                 track.box.add(half, box.quat_xyzw, w)
-            self._note_reach(label, half)
+            if r_d > self._reach.get(label, 0.0):
+                self._reach[label] = r_d
         track.sightings += 1
         track.score_sum += score
         if score > track.max_score:
@@ -213,7 +217,7 @@ class InstanceFuser:
 
     def _associate_box(
         self, label: str, index: SpatialHash, c: tuple[float, float, float], half: tuple[float, float, float],
-        rot: list[float],
+        rot: list[float], r_d: float,
     ) -> tuple[int | None, bool]:  # fmt: skip
         """(track, whether the detection is a partial view of it): the boxed track of ``label`` the detection
         box overlaps best with a score >= the threshold
@@ -222,7 +226,7 @@ class InstanceFuser:
         gate; else None."""
         cx, cy, cz = c
         tol = self._tol_m
-        reach = math.sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]) + self._reach.get(label, 0.0)
+        reach = r_d + self._reach.get(label, 0.0)
         reach += 1.7320508075688772 * tol
         if reach <= index.radius_m:
             near = index.candidates(cx, cy, cz)  # a superset of the tracks within the index radius
@@ -238,11 +242,12 @@ class InstanceFuser:
         contain_min = best_contain = self._contain_min
         vd = 8.0 * half[0] * half[1] * half[2]
         tracks = self.tracks
+        positions = index.positions()
         for tid in near:  # ids ascend: the smallest wins ties
             tb = tracks[tid].box
             if tb is None:
                 continue
-            px, py, pz = index.position(tid)
+            px, py, pz = positions[tid]
             dx, dy, dz = cx - px, cy - py, cz - pz
             sc = box_score(dx, dy, dz, half, rot, tb.half, tb.rot)
             if sc > best_score or (best is None and sc >= iou_min):

@@ -9,7 +9,7 @@ item's position so that queries return exact distances.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 
 from ..errors import InputError
 
@@ -48,6 +48,11 @@ class SpatialHash:
 
     def position(self, item: int) -> tuple[float, float, float]:
         return self._pos[item]
+
+    def positions(self) -> Mapping[int, tuple[float, float, float]]:
+        """Every item's position by id (the index's own mapping, live: read it, never write it; for loops
+        that look up many items)."""
+        return self._pos
 
     def _cell(self, x: float, y: float, z: float) -> Cell:
         inv = self._inv_cell
@@ -154,25 +159,28 @@ class SpatialHash:
 
     def in_box(self, lo: tuple[float, float, float], hi: tuple[float, float, float]) -> list[int]:
         """Items whose position lies in the axis-aligned box [lo, hi] (cells overlapping it, or a scan
-        of the items when the box covers more cells than there are items)."""
-        ilo = self._cell(*lo)
-        ihi = self._cell(*hi)
-        n_cells = (ihi[0] - ilo[0] + 1) * (ihi[1] - ilo[1] + 1) * (ihi[2] - ilo[2] + 1)
+        of the items when the box covers more cells than there are items), ascending."""
+        x0, y0, z0 = lo
+        x1, y1, z1 = hi
+        inv = self._inv_cell
+        ix0, iy0, iz0 = math.floor(x0 * inv), math.floor(y0 * inv), math.floor(z0 * inv)
+        ix1, iy1, iz1 = math.floor(x1 * inv), math.floor(y1 * inv), math.floor(z1 * inv)
         pos = self._pos
-        if n_cells > len(pos):
-            items: list[int] = list(pos)
-        else:
-            items = []
-            for ix in range(ilo[0], ihi[0] + 1):
-                for iy in range(ilo[1], ihi[1] + 1):
-                    for iz in range(ilo[2], ihi[2] + 1):
-                        bucket = self._cells.get((ix, iy, iz))
-                        if bucket is not None:
-                            items.extend(bucket)
         out = []
-        for item in items:
-            p = pos[item]
-            if lo[0] <= p[0] <= hi[0] and lo[1] <= p[1] <= hi[1] and lo[2] <= p[2] <= hi[2]:
-                out.append(item)
+        if (ix1 - ix0 + 1) * (iy1 - iy0 + 1) * (iz1 - iz0 + 1) > len(pos):
+            for item, (px, py, pz) in pos.items():
+                if x0 <= px <= x1 and y0 <= py <= y1 and z0 <= pz <= z1:
+                    out.append(item)
+        else:
+            cells = self._cells
+            for ix in range(ix0, ix1 + 1):
+                for iy in range(iy0, iy1 + 1):
+                    for iz in range(iz0, iz1 + 1):
+                        bucket = cells.get((ix, iy, iz))
+                        if bucket is not None:
+                            for item in bucket:
+                                px, py, pz = pos[item]
+                                if x0 <= px <= x1 and y0 <= py <= y1 and z0 <= pz <= z1:
+                                    out.append(item)
         out.sort()
         return out

@@ -169,8 +169,8 @@ class _Stream:
                 self.stats.dropped[DropReason.NON_FINITE] += 1
                 continue
             centre = (q[0], q[1], q[2])
-            mbox = None if box is None or quat is None else Box3D(centre, box[0], quat)
-            out.append((entry.stamp_ns, 1, Detection(label, centre, score, stamp, box=mbox)))
+            mbox = None if box is None or quat is None else Box3D.make(centre, box[0], quat)
+            out.append((entry.stamp_ns, 1, Detection.make(label, centre, score, stamp, mbox)))
 
     def _drop_waiting(self, entry: _Pending, reason: DropReason) -> None:
         """Drop an entry that waited in vain: as ``unknown_frame`` (counted per frame) when its frame has not
