@@ -177,9 +177,13 @@ def _plain_detection(label: object, position: object, score: object, stamp: obje
     """Whether these Detection fields (no covariance) are plain valid values that ``__post_init__`` would keep
     unchanged: a non-empty str, a plain position, a float score in [0, 1], a finite float stamp, a Box3D or
     None."""
-    return (type(label) is str and label != "" and type(score) is float and 0.0 <= score <= 1.0
-            and type(stamp) is float and -math.inf < stamp < math.inf and (box is None or type(box) is Box3D)
-            and _plain_vec3(position))  # fmt: skip
+    if not (type(label) is str and label != "" and type(score) is float and 0.0 <= score <= 1.0
+            and type(stamp) is float and -math.inf < stamp < math.inf):  # fmt: skip
+        return False
+    if box is None:
+        return _plain_vec3(position)
+    # a Box3D's centre is always a plain position: the detection placed at its box's centre needs no check
+    return type(box) is Box3D and (position is box.center_xyz or _plain_vec3(position))
 
 
 def _plain_unit_quat(q: object) -> tuple[float, float, float, float] | None:

@@ -110,3 +110,13 @@ def test_make_refuses_what_the_constructor_refuses(args, message):
 def test_box_make_refuses_what_the_constructor_refuses(center, size, quat, message):
     with pytest.raises(InputError, match=message):
         Box3D.make(center, size, quat)
+
+
+def test_make_at_the_box_centre_still_checks_the_other_fields():
+    b = Box3D.make((1.0, 2.0, 0.5), (0.3, 0.3, 0.3), (0.0, 0.0, 0.0, 1.0))
+    d = Detection.make("mug", b.center_xyz, 0.5, 1.0, b)
+    assert d.position is b.center_xyz and d == Detection("mug", (1.0, 2.0, 0.5), 0.5, 1.0, box=b)
+    with pytest.raises(InputError, match=r"score must lie in \[0, 1\]"):
+        Detection.make("mug", b.center_xyz, 1.5, 1.0, b)
+    with pytest.raises(InputError, match="stamp must be finite"):
+        Detection.make("mug", b.center_xyz, 0.5, math.inf, b)

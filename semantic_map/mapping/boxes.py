@@ -161,12 +161,11 @@ def box_score(
     # T's axes are the columns of rt: δ_k = Σ_i rt[i][k] d_i; A_kj = Σ_i rt[i][k] rd[i][j]
     t0, t1, t2, t3, t4, t5, t6, t7, t8 = rt
     r0, r1, r2, r3, r4, r5, r6, r7, r8 = rd
-    a = [
-        t0 * r0 + t3 * r3 + t6 * r6, t0 * r1 + t3 * r4 + t6 * r7, t0 * r2 + t3 * r5 + t6 * r8,
-        t1 * r0 + t4 * r3 + t7 * r6, t1 * r1 + t4 * r4 + t7 * r7, t1 * r2 + t4 * r5 + t7 * r8,
-        t2 * r0 + t5 * r3 + t8 * r6, t2 * r1 + t5 * r4 + t8 * r7, t2 * r2 + t5 * r5 + t8 * r8,
-    ]  # fmt: skip
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = aa = [abs(v) for v in a]
+    s0, s1, s2 = t0 * r0 + t3 * r3 + t6 * r6, t0 * r1 + t3 * r4 + t6 * r7, t0 * r2 + t3 * r5 + t6 * r8
+    s3, s4, s5 = t1 * r0 + t4 * r3 + t7 * r6, t1 * r1 + t4 * r4 + t7 * r7, t1 * r2 + t4 * r5 + t7 * r8
+    s6, s7, s8 = t2 * r0 + t5 * r3 + t8 * r6, t2 * r1 + t5 * r4 + t8 * r7, t2 * r2 + t5 * r5 + t8 * r8
+    a0, a1, a2, a3, a4, a5 = abs(s0), abs(s1), abs(s2), abs(s3), abs(s4), abs(s5)
+    a6, a7, a8 = abs(s6), abs(s7), abs(s8)
     u = t0 * dx + t3 * dy + t6 * dz
     e = a0 * h0 + a1 * h1 + a2 * h2
     o0 = (u + e if u + e < g0 else g0) - (u - e if u - e > -g0 else -g0)
@@ -198,7 +197,9 @@ def box_score(
     if d2 < ri * ri:
         return score
     aligned = max(a0, a1, a2) > 1.0 - 1e-9 and max(a3, a4, a5) > 1.0 - 1e-9 and max(a6, a7, a8) > 1.0 - 1e-9
-    if not aligned and _separated([u, v, w], a, aa, hd, ht):
+    if not aligned and _separated(
+        [u, v, w], [s0, s1, s2, s3, s4, s5, s6, s7, s8], [a0, a1, a2, a3, a4, a5, a6, a7, a8], hd, ht
+    ):
         return 0.0
     return score
 

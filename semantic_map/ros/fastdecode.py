@@ -133,7 +133,9 @@ def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetectio
         best, pos = _cdr_best_result(buf, pos)
         pos = (pos + 7) & ~7
         bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
-        _id, pos = _cdr_string(buf, pos + 80)
+        pos = (pos + 83) & ~3  # the detection's id string (unused): skipped, not decoded
+        (n_id,) = _U32.unpack_from(buf, pos)
+        pos += 4 + n_id
         if best is None:
             empty += 1
             continue
