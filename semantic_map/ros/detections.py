@@ -45,7 +45,8 @@ class SensorDetection:
 
     @property
     def finite(self) -> bool:
-        return all(math.isfinite(v) for v in self.position_m) and math.isfinite(self.score)
+        x, y, z = self.position_m
+        return math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(self.score)
 
 
 def stamp_ns(stamp: Any) -> int:
