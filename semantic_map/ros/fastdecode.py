@@ -128,13 +128,35 @@ def _decode_detections_cdr(raw: bytes | memoryview) -> tuple[list[SensorDetectio
     pos += 4
     out: list[SensorDetection] = []
     empty = 0
+    u32, f64, f64x3 = _U32.unpack_from, _F64.unpack_from, _F64x3.unpack_from
     for _ in range(n_det):
-        d_stamp, d_frame, pos = _cdr_header(buf, pos)
-        best, pos = _cdr_best_result(buf, pos)
+        # _cdr_header and _cdr_best_result inlined (the loop runs once per detection)
+        pos = (pos + 3) & ~3
+        sec, nsec = _I32U32.unpack_from(buf, pos)
+        (n,) = u32(buf, pos + 8)  # pos + 8 is 4-aligned: the frame id string
+        pos += 12
+        d_frame = bytes(buf[pos : pos + n - 1]).decode() if n else ""
+        pos += n
+        d_stamp = sec * 1_000_000_000 + nsec
+        pos = (pos + 3) & ~3
+        (n_res,) = u32(buf, pos)
+        pos += 4
+        best: tuple[str, float, tuple[float, float, float]] | None = None
+        for _r in range(n_res):
+            pos = (pos + 3) & ~3
+            (n,) = u32(buf, pos)
+            pos += 4
+            cid = bytes(buf[pos : pos + n - 1]).decode() if n else ""
+            pos = (pos + n + 7) & ~7
+            (score,) = f64(buf, pos)
+            px, py, pz = f64x3(buf, pos + 8)
+            pos += 8 + 56 + 288  # score, pose (7 doubles), covariance (36 doubles)
+            if best is None or score > best[1] or (best[1] != best[1] and score == score):
+                best = (cid, score, (px, py, pz))
         pos = (pos + 7) & ~7
         bx, by, bz, qx, qy, qz, qw, sx, sy, sz = _F64x10.unpack_from(buf, pos)
         pos = (pos + 83) & ~3  # the detection's id string (unused): skipped, not decoded
-        (n_id,) = _U32.unpack_from(buf, pos)
+        (n_id,) = u32(buf, pos)
         pos += 4 + n_id
         if best is None:
             empty += 1
