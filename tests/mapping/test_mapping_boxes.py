@@ -171,6 +171,34 @@ def test_two_boxes_that_do_not_overlap_stay_two(ca, sa, cb, sb, ya, yb):
             assert len(f.tracks) == 2
 
 
+_angle = st.floats(-math.pi, math.pi)
+
+
+@settings(max_examples=400, deadline=None)
+@given(d=st.tuples(_coord, _coord, _coord), sa=st.tuples(_size, _size, _size), sb=st.tuples(_size, _size, _size),
+       ea=st.tuples(_angle, _angle, _angle), eb=st.tuples(_angle, _angle, _angle))  # fmt: skip
+def test_the_score_is_zero_exactly_for_boxes_apart(d, sa, sb, ea, eb):
+    """Any orientations (the score's shortcuts for near and far centres included): zero when an axis of the
+    separating-axis theorem (computed here with numpy) keeps the boxes apart, positive when none does."""
+    ra, rb = Rotation.from_euler("xyz", ea), Rotation.from_euler("xyz", eb)
+    ma, mb = ra.as_matrix(), rb.as_matrix()
+    axes = [*ma.T, *mb.T] + [np.cross(u, v) for u in ma.T for v in mb.T]
+    gap = -math.inf  # the largest separation over the axes (< 0: the boxes overlap on every axis)
+    for ax in axes:
+        n = np.linalg.norm(ax)
+        if n < 1e-6:
+            continue
+        ax = ax / n
+        r = sum(abs(ax @ ma[:, k]) * sa[k] / 2 + abs(ax @ mb[:, k]) * sb[k] / 2 for k in range(3))
+        gap = max(gap, abs(ax @ np.asarray(d)) - r)
+    if abs(gap) < 1e-6:
+        return  # touching within rounding: either answer is right
+    half_a = (sa[0] / 2, sa[1] / 2, sa[2] / 2)
+    score = box_score(*d, half_a, quat_matrix(tuple(ra.as_quat())), [v / 2 for v in sb],
+                      quat_matrix(tuple(rb.as_quat())))  # fmt: skip
+    assert (score == 0.0) == (gap > 0.0)
+
+
 def test_partial_views_of_a_big_object_stay_that_object():
     # a 2 m conference table seen whole, then its ends seen alone (a 0.3 x 0.6 x 0.5 m box 0.8 m from its
     # centre: IoU 0.06, too far for the centre rule); a second table touching it end to end stays two
