@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .amodal import AmodalJoin, join_pieces
 from .convexity import ConvexSplit, split_concave
 from .pointcloud import (
     CameraIntrinsics,
@@ -159,6 +160,7 @@ def perceive_frame(
     only: set[int] | None = None,
     stacks: StackSplit | None = None,
     convexity: ConvexSplit | None = None,
+    amodal: AmodalJoin | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -168,7 +170,9 @@ def perceive_frame(
     segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
     get new labels after the DBSCAN ones. ``convexity`` (DBSCAN segments only, after ``stacks``) splits a
     segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
-    its pieces, too, get new labels.
+    its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, last) joins the segments that are pieces
+    of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind its
+    cup); a joined segment keeps its smallest label.
     """
     cfg = config or PerceptionConfig()
     fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
@@ -185,6 +189,8 @@ def perceive_frame(
         parts = _split_stacks(parts, pts, cam, cfg, stacks)
     if convexity is not None and instance_labels is None:
         parts = _split_concave_parts(parts, pts, cam, cfg, convexity)
+    if amodal is not None and instance_labels is None:
+        parts = join_pieces(parts, pts, flat, depth_m, amodal)
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

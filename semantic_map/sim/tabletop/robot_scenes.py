@@ -5,8 +5,10 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
 - is **segmented by the perception pipeline itself**: plane removal and DBSCAN, the path the training objects
   are seen through (:func:`semantic_map.perception.visual.perceive_frame` without instance masks), then the
   stack split (``stacks``) and the concave-boundary split (``convexity``,
-  :func:`semantic_map.perception.convexity.split_concave`). Touching objects, stacks and balls in cups the
-  splits miss stay one segment, a partly hidden object may fall into two;
+  :func:`semantic_map.perception.convexity.split_concave`), then the join of the pieces of one object
+  (``amodal``, :func:`semantic_map.perception.amodal.join_pieces`: a partly hidden object seen on both sides
+  of its occluder, a cup's handle behind its wall). Touching objects, stacks and balls in cups the splits
+  miss stay one segment, a piece the join misses stays a percept of its own;
   every segment is a percept (:class:`semantic_map.tabletop_data.percepts.PerceivedScene`), scored against
   the true objects by point-ownership majority (:mod:`semantic_map.web.percept_scoring`);
 - **keeps partly occluded objects**: a layout is redrawn only when some object is hidden by more than
@@ -32,6 +34,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ...errors import InputError, SimulationError
+from ...perception.amodal import AmodalJoin
 from ...perception.convexity import ConvexSplit
 from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
@@ -72,6 +75,7 @@ class RobotRegime:
     max_hidden_fraction: float = 0.5
     stacks: StackSplit | None = field(default_factory=StackSplit)
     convexity: ConvexSplit | None = field(default_factory=ConvexSplit)
+    amodal: AmodalJoin | None = field(default_factory=AmodalJoin)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -187,6 +191,7 @@ def build_robot_scene(
         cfg.trial.perception,
         stacks=regime.stacks,
         convexity=regime.convexity,
+        amodal=regime.amodal,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []

@@ -1,0 +1,151 @@
+"""Joining segments that are pieces of one object: seen on both sides of an occluder, or a piece behind its body.
+
+Segmentation in 3D (DBSCAN, the stack and concave splits) cuts one object into pieces in two ways a robot
+meets all the time:
+
+1. **Occlusion.** A nearer object hides the middle of a farther one: the far object's two visible sides are
+   separate clusters. In the image they are separated only by the occluder's pixels. Two segments A and B are
+   joined when the straight image line between their closest pixels crosses (besides invalid-depth pixels)
+   only the pixels of one other segment C, and
+
+   - C is nearer than both ends of the line by at least ``occluder_margin_m`` (it hides what lies between),
+   - the depths at the two ends differ by at most ``max_depth_step_m`` (one surface continues behind C),
+   - A's and B's top heights and bottom heights differ by at most ``max_height_step_m`` each (one object's
+     profile on both sides), and
+   - their nearest points are at most ``max_gap_m`` apart (the hidden stretch is object-sized).
+
+   Two objects beside each other with a gap between them stay apart: the table (or nothing) shows in the gap.
+2. **A piece behind its body.** A cup's handle or inner wall, seen just past the cup's rim, is farther from the
+   camera than the wall in front of it and its link to the body is hidden: a small separate segment. A segment
+   of at most ``max_piece_px`` pixels joins a neighbour whose pixels touch its own (within ``adjacent_px``) when
+   it lies behind the neighbour where they meet, its top is below the neighbour's top, and their nearest points
+   are at most ``max_piece_gap_m`` apart. A ball in a cup sticks out over the rim and stays apart; an object
+   beside another is set at least a DBSCAN radius away and stays apart unless it is small, behind, lower and
+   touching.
+
+Joins are transitive (union-find); a joined segment keeps the smallest label. Pure numpy/scipy;
+deterministic (pairs in label order, no random draws).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..errors import InputError
+
+__all__ = ["AmodalJoin", "join_pieces"]
+
+
+@dataclass(frozen=True)
+class AmodalJoin:
+    """Parameters of :func:`join_pieces` (metres; pixels of the depth image)."""
+
+    occluder_margin_m: float = 0.015
+    max_depth_step_m: float = 0.05
+    max_height_step_m: float = 0.01
+    max_gap_m: float = 0.08
+    max_image_gap_px: int = 60
+    max_piece_px: int = 250
+    adjacent_px: float = 1.5
+    max_piece_gap_m: float = 0.025
+
+    def __post_init__(self) -> None:
+        values = (self.occluder_margin_m, self.max_depth_step_m, self.max_height_step_m, self.max_gap_m)
+        if min(values) < 0 or self.max_piece_gap_m < 0 or self.adjacent_px < 1 or self.max_image_gap_px < 1:
+            raise InputError(f"AmodalJoin: distances must be >= 0 and adjacent_px, max_image_gap_px >= 1; got {self}")
+
+
+def _find(parent: dict[int, int], x: int) -> int:
+    while parent[x] != x:
+        parent[x] = parent[parent[x]]
+        x = parent[x]
+    return x
+
+
+def join_pieces(
+    parts: dict[int, np.ndarray],
+    points: np.ndarray,
+    pixels: np.ndarray,
+    depth_m: np.ndarray,
+    config: AmodalJoin | None = None,
+) -> dict[int, np.ndarray]:
+    """Segments after joining. ``parts`` maps a label to indices into ``points`` (N, 3: robot frame, z up)
+    and ``pixels`` (N: flat indices into ``depth_m``, the (H, W) depth image the points came from)."""
+    cfg = config or AmodalJoin()
+    depth = np.asarray(depth_m)
+    if depth.ndim != 2 or len(points) != len(pixels):
+        raise InputError(
+            f"depth must be (H, W) and points, pixels of one length; got {depth.shape}, "
+            f"{len(points)} points, {len(pixels)} pixels"
+        )
+    width = depth.shape[1]
+    flat_depth = depth.ravel()
+    labels = sorted(k for k in parts if len(parts[k]))
+    owner = np.full(depth.size, -1, dtype=np.int64)
+    rc: dict[int, np.ndarray] = {}
+    trees: dict[int, cKDTree] = {}
+    for label in labels:
+        px = pixels[parts[label]]
+        owner[px] = label
+        rc[label] = np.stack(np.divmod(px, width), axis=1).astype(np.float64)
+    parent = {label: label for label in labels}
+    lo = {k: rc[k].min(axis=0) for k in labels}
+    hi = {k: rc[k].max(axis=0) for k in labels}
+    top = {k: float(points[parts[k], 2].max()) for k in labels}
+    bottom = {k: float(points[parts[k], 2].min()) for k in labels}
+
+    def tree(k: int) -> cKDTree:
+        if k not in trees:
+            trees[k] = cKDTree(rc[k])
+        return trees[k]
+
+    def gap_m(a: int, b: int) -> float:
+        d, _ = cKDTree(points[parts[b]]).query(points[parts[a]], k=1)
+        return float(np.min(d))
+
+    for i, a in enumerate(labels):
+        for b in labels[i + 1 :]:
+            if np.any(lo[a] - hi[b] > cfg.max_image_gap_px) or np.any(lo[b] - hi[a] > cfg.max_image_gap_px):
+                continue
+            small, big = (a, b) if len(rc[a]) <= len(rc[b]) else (b, a)
+            dist, nearest = tree(big).query(rc[small], k=1)
+            j = int(np.argmin(dist))
+            if dist[j] > cfg.max_image_gap_px:
+                continue
+            p_small, p_big = rc[small][j], rc[big][int(nearest[j])]
+            d_small = float(flat_depth[int(p_small[0]) * width + int(p_small[1])])
+            d_big = float(flat_depth[int(p_big[0]) * width + int(p_big[1])])
+            if dist[j] <= cfg.adjacent_px:
+                joins = (
+                    len(rc[small]) <= cfg.max_piece_px
+                    and d_small > d_big
+                    and top[small] < top[big]
+                    and gap_m(small, big) <= cfg.max_piece_gap_m
+                )
+            else:
+                n = int(np.ceil(dist[j])) + 1
+                line = np.round(np.linspace(p_small, p_big, n)).astype(np.int64)[1:-1]
+                flat = line[:, 0] * width + line[:, 1]
+                on = owner[flat]
+                valid = flat_depth[flat] > 0
+                between = set(on[valid].tolist())
+                joins = False
+                if len(between) == 1 and -1 not in between and not between & {a, b}:
+                    near = float(np.max(flat_depth[flat][valid & (on >= 0)]))
+                    joins = (
+                        near < min(d_small, d_big) - cfg.occluder_margin_m
+                        and abs(d_small - d_big) <= cfg.max_depth_step_m
+                        and abs(top[a] - top[b]) <= cfg.max_height_step_m
+                        and abs(bottom[a] - bottom[b]) <= cfg.max_height_step_m
+                        and gap_m(a, b) <= cfg.max_gap_m
+                    )
+            if joins:
+                ra, rb = _find(parent, a), _find(parent, b)
+                parent[max(ra, rb)] = min(ra, rb)
+    groups: dict[int, list[int]] = {k: [k] for k in parts if not len(parts[k])}
+    for label in labels:
+        groups.setdefault(_find(parent, label), []).append(label)
+    return {root: np.sort(np.concatenate([parts[k] for k in members])) for root, members in groups.items()}
