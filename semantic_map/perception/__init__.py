@@ -6,6 +6,7 @@
 - :mod:`.visual`: the 66 visual features and the whole frame pipeline;
 - :mod:`.stacks`: splitting an object resting on another's flat top out of one DBSCAN segment;
 - :mod:`.convexity`: splitting one DBSCAN segment at its concave boundaries (touching objects, a ball in a cup);
+- :mod:`.amodal`: joining the segments that are pieces of one object (both sides of an occluder, a handle);
 - :mod:`.audio`: MFCC (numpy/scipy) and the 13 max−min audio features;
 - :mod:`.haptic`: the six statistics of a haptic or proprioceptive trace.
 
