@@ -38,6 +38,7 @@ def test_a_box_split_by_a_nearer_occluder_is_joined_into_one_segment() -> None:
     assert len(joined) == 2
     box = next(s for s in joined if len(s) > 20 * 60)
     rows, cols = np.divmod(box, K.width)
+    assert rows.min() == 50 and rows.max() == 69
     assert cols.min() == 40 and cols.max() == 119 and not np.any((cols >= 76) & (cols < 84))
 
 
