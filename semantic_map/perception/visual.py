@@ -99,18 +99,26 @@ def _split_stacks(
         if not cuts:
             out[label] = idx
             continue
-        z = pts[idx, 2]
-        level = np.searchsorted(np.asarray(cuts), z)  # 0: below the first cut (the support), 1, 2 ...
-        for k in range(len(cuts) + 1):
-            part = idx[level == k]
-            if len(part) < cfg.min_segment_points:
-                continue
-            if k == 0:
-                out[label] = part
-            else:
-                out[extra] = part
-                extra += 1
+        level = np.searchsorted(np.asarray(cuts), pts[idx, 2])  # 0: below the first cut (the support), 1, 2 ...
+        extra = _relabel_pieces(out, label, idx, level, len(cuts) + 1, extra, cfg)
     return out
+
+
+def _relabel_pieces(out: dict[int, np.ndarray], label: int, idx: np.ndarray, level: np.ndarray, n_levels: int,
+                    extra: int, cfg: PerceptionConfig) -> int:  # fmt: skip
+    """Put the pieces ``idx[level == k]`` of segment ``label`` into ``out``: piece 0 keeps the label, the others
+    take new labels from ``extra`` on; pieces under ``cfg.min_segment_points`` are dropped. Returns the next
+    free label."""
+    for k in range(n_levels):
+        part = idx[level == k]
+        if len(part) < cfg.min_segment_points:
+            continue
+        if k == 0:
+            out[label] = part
+        else:
+            out[extra] = part
+            extra += 1
+    return extra
 
 
 def _split_concave_parts(
@@ -128,15 +136,7 @@ def _split_concave_parts(
             continue
         _, nearest = cKDTree(p).query(pts[idx], k=1)  # every point takes its nearest voxel's piece
         level = pieces[np.asarray(nearest)]
-        for k in range(int(pieces.max()) + 1):
-            part = idx[level == k]
-            if len(part) < cfg.min_segment_points:
-                continue
-            if k == 0:
-                out[label] = part
-            else:
-                out[extra] = part
-                extra += 1
+        extra = _relabel_pieces(out, label, idx, level, int(pieces.max()) + 1, extra, cfg)
     return out
 
 
