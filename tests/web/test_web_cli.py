@@ -21,9 +21,9 @@ DATA = default_dataset_dir()
 needs_data = pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
 
 
-def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+def run(*args: str, cwd: Path | None = None, timeout_s: float = 300) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-c", SHIM, *args], capture_output=True, text=True, timeout=300, cwd=cwd, check=False
+        [sys.executable, "-c", SHIM, *args], capture_output=True, text=True, timeout=timeout_s, cwd=cwd, check=False
     )
 
 

@@ -4,24 +4,14 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
-import pytest
-
-from semantic_map.tabletop_data import default_dataset_dir
-
-SHIM = (
-    "import sys; import semantic_map.cli as c; "
-    "c.COMMAND_MODULES = tuple(dict.fromkeys(c.COMMAND_MODULES + ('semantic_map.cli.tabletop',))); "
-    "sys.exit(c.main(sys.argv[1:]))"
-)
-DATA = default_dataset_dir()
-needs_data = pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+from test_web_cli import needs_data
+from test_web_cli import run as run_cli
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-c", SHIM, *args], capture_output=True, text=True, timeout=600, check=False)
+    return run_cli(*args, timeout_s=600)  # a robot-regime evaluation renders and segments its scenes
 
 
 def test_robot_regime_needs_a_seed() -> None:
