@@ -13,6 +13,7 @@ Each histogram is normalised to sum 1.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +33,7 @@ from .pointcloud import (
     voxel_downsample,
 )
 from .shape_index import shape_index
+from .spheres import SphereSplit, split_spheres
 from .stacks import StackSplit, split_stack
 
 __all__ = ["VISUAL_LENGTH", "FramePerception", "histogram", "perceive_frame", "visual_features"]
@@ -121,20 +123,26 @@ def _relabel_pieces(out: dict[int, np.ndarray], label: int, idx: np.ndarray, lev
     return extra
 
 
-def _split_concave_parts(
-    parts: dict[int, np.ndarray], pts: np.ndarray, cam: np.ndarray, cfg: PerceptionConfig, convexity: ConvexSplit
+def _split_parts(
+    parts: dict[int, np.ndarray],
+    pts: np.ndarray,
+    cam: np.ndarray,
+    cfg: PerceptionConfig,
+    split: Callable[[np.ndarray, np.ndarray], np.ndarray],
 ) -> dict[int, np.ndarray]:
+    """Each segment's voxel cloud and normals through ``split`` (piece label per voxel, 0 keeps the segment's
+    label); every point takes its nearest voxel's piece."""
     from scipy.spatial import cKDTree
 
     out: dict[int, np.ndarray] = {}
     extra = max(parts, default=-1) + 1
     for label, idx in parts.items():
         p = _capped_voxels(pts[idx], cfg)
-        pieces = split_concave(p, estimate_normals(p, cam, cfg), convexity) if len(p) >= 6 else np.zeros(len(p))
+        pieces = split(p, estimate_normals(p, cam, cfg)) if len(p) >= 6 else np.zeros(len(p), dtype=np.intp)
         if pieces.max(initial=0) == 0:
             out[label] = idx
             continue
-        _, nearest = cKDTree(p).query(pts[idx], k=1)  # every point takes its nearest voxel's piece
+        _, nearest = cKDTree(p).query(pts[idx], k=1)
         level = pieces[np.asarray(nearest)]
         extra = _relabel_pieces(out, label, idx, level, int(pieces.max()) + 1, extra, cfg)
     return out
@@ -161,6 +169,7 @@ def perceive_frame(
     stacks: StackSplit | None = None,
     convexity: ConvexSplit | None = None,
     amodal: AmodalJoin | None = None,
+    spheres: SphereSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -188,9 +197,11 @@ def perceive_frame(
     if stacks is not None and instance_labels is None:
         parts = _split_stacks(parts, pts, cam, cfg, stacks)
     if convexity is not None and instance_labels is None:
-        parts = _split_concave_parts(parts, pts, cam, cfg, convexity)
+        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_concave(p, n, convexity))
     if amodal is not None and instance_labels is None:
         parts = join_pieces(parts, pts, flat, depth_m, amodal)
+    if spheres is not None and instance_labels is None:
+        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_spheres(p, n, spheres))
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

@@ -7,7 +7,9 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
   stack split (``stacks``) and the concave-boundary split (``convexity``,
   :func:`semantic_map.perception.convexity.split_concave`), then the join of the pieces of one object
   (``amodal``, :func:`semantic_map.perception.amodal.join_pieces`: a partly hidden object seen on both sides
-  of its occluder, a cup's handle behind its wall). Touching objects, stacks and balls in cups the splits
+  of its occluder, a cup's handle behind its wall), then the ball cut (``spheres``,
+  :func:`semantic_map.perception.spheres.split_spheres`: a ball in a cup, on a plate or against another
+  object, found by its sphere). Touching objects, stacks and balls in cups the splits
   miss stay one segment, a piece the join misses stays a percept of its own;
   every segment is a percept (:class:`semantic_map.tabletop_data.percepts.PerceivedScene`), scored against
   the true objects by point-ownership majority (:mod:`semantic_map.web.percept_scoring`);
@@ -36,6 +38,7 @@ import numpy as np
 from ...errors import InputError, SimulationError
 from ...perception.amodal import AmodalJoin
 from ...perception.convexity import ConvexSplit
+from ...perception.spheres import SphereSplit
 from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
 from ...tabletop_data import Axis, FrozenMap, Query, Scene, SceneObject, ScenePair
@@ -76,6 +79,7 @@ class RobotRegime:
     stacks: StackSplit | None = field(default_factory=StackSplit)
     convexity: ConvexSplit | None = field(default_factory=ConvexSplit)
     amodal: AmodalJoin | None = field(default_factory=AmodalJoin)
+    spheres: SphereSplit | None = field(default_factory=SphereSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -192,6 +196,7 @@ def build_robot_scene(
         stacks=regime.stacks,
         convexity=regime.convexity,
         amodal=regime.amodal,
+        spheres=regime.spheres,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []
