@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import InputError
 from .amodal import AmodalJoin, join_pieces
 from .convexity import ConvexSplit, split_concave
+from .cylinders import CylinderSplit, split_cylinders
 from .pointcloud import (
     CameraIntrinsics,
     PerceptionConfig,
@@ -170,6 +171,7 @@ def perceive_frame(
     convexity: ConvexSplit | None = None,
     amodal: AmodalJoin | None = None,
     spheres: SphereSplit | None = None,
+    cylinders: CylinderSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -179,9 +181,11 @@ def perceive_frame(
     segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
     get new labels after the DBSCAN ones. ``convexity`` (DBSCAN segments only, after ``stacks``) splits a
     segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
-    its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, last) joins the segments that are pieces
+    its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, next) joins the segments that are pieces
     of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind its
-    cup); a joined segment keeps its smallest label.
+    cup); a joined segment keeps its smallest label. ``spheres`` then cuts the balls out of the segments
+    (:func:`~.spheres.split_spheres`), and ``cylinders`` the upright cylinders and cups
+    (:func:`~.cylinders.split_cylinders`); their pieces get new labels too.
     """
     cfg = config or PerceptionConfig()
     fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
@@ -202,6 +206,8 @@ def perceive_frame(
         parts = join_pieces(parts, pts, flat, depth_m, amodal)
     if spheres is not None and instance_labels is None:
         parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_spheres(p, n, spheres))
+    if cylinders is not None and instance_labels is None:
+        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_cylinders(p, n, cylinders))
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

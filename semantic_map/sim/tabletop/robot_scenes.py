@@ -9,7 +9,9 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
   (``amodal``, :func:`semantic_map.perception.amodal.join_pieces`: a partly hidden object seen on both sides
   of its occluder, a cup's handle behind its wall), then the ball cut (``spheres``,
   :func:`semantic_map.perception.spheres.split_spheres`: a ball in a cup, on a plate or against another
-  object, found by its sphere). Touching objects, stacks and balls in cups the splits
+  object, found by its sphere) and the cylinder cut (``cylinders``,
+  :func:`semantic_map.perception.cylinders.split_cylinders`: an upright cylinder or cup against a neighbour or
+  in a stack, found by its wall). Touching objects, stacks and balls in cups the splits
   miss stay one segment, a piece the join misses stays a percept of its own;
   every segment is a percept (:class:`semantic_map.tabletop_data.percepts.PerceivedScene`), scored against
   the true objects by point-ownership majority (:mod:`semantic_map.web.percept_scoring`);
@@ -38,6 +40,7 @@ import numpy as np
 from ...errors import InputError, SimulationError
 from ...perception.amodal import AmodalJoin
 from ...perception.convexity import ConvexSplit
+from ...perception.cylinders import CylinderSplit
 from ...perception.spheres import SphereSplit
 from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
@@ -80,6 +83,7 @@ class RobotRegime:
     convexity: ConvexSplit | None = field(default_factory=ConvexSplit)
     amodal: AmodalJoin | None = field(default_factory=AmodalJoin)
     spheres: SphereSplit | None = field(default_factory=SphereSplit)
+    cylinders: CylinderSplit | None = field(default_factory=CylinderSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -197,6 +201,7 @@ def build_robot_scene(
         convexity=regime.convexity,
         amodal=regime.amodal,
         spheres=regime.spheres,
+        cylinders=regime.cylinders,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []

@@ -1,0 +1,240 @@
+"""Cutting an upright cylinder out of a segment: a cylinder or a cup against a neighbour, under or on a stack.
+
+Where an upright cylinder (a can, a cup) touches a box, a tool or another cylinder, or carries something on
+its top, DBSCAN joins them, and where the crease between them is hidden or smoothed away the concave split
+finds nothing to cut along. What tells the cylinder apart is its wall: points whose normals are horizontal
+and point away from one vertical axis, at one distance from it. The cut (the circle model of RANSAC shape
+detection on the wall's horizontal cross-section, by votes instead of random draws):
+
+1. **Vote.** Every wall voxel (normal within ``max_wall_tilt_deg`` of horizontal) votes, for each radius r of
+   a grid from ``min_radius_m`` to ``max_radius_m`` (step ``radius_step_m``), for the axis at x − r h (h its
+   normal's horizontal direction), binned in cells of ``vote_cell_m``.
+2. **Fit.** The ``candidates`` best-voted (radius, cell) pairs are refined: the inliers are the wall voxels
+   within ``distance_tolerance_m`` of the circle (horizontally) whose normals lie within
+   ``normal_tolerance_deg`` of the radial direction; the circle is refitted (algebraic least squares) three
+   times.
+3. **Accept.** A wall is a cylinder's when, together:
+
+   - it has at least ``min_wall_points`` inliers reaching ``min_height_m`` up the axis;
+   - they turn at least ``min_azimuth_span_deg`` around it (5th to 95th percentile) without a gap over
+     ``max_azimuth_gap_deg`` (a box's corner gives two strips a quarter turn apart, where a circle touches
+     its two faces);
+   - at least ``min_wall_share`` of the wall voxels within ``wall_reach_m`` outside the circle, over the
+     inliers' heights, are inliers (a flat face runs on past the circle's tangent);
+   - at least ``min_ridge_share`` of them bend one way only (the smaller principal curvature of a local
+     quadric fit under 1/(4r); a ball's equator bends both ways).
+4. **Cut.** The cylinder is every voxel within ``piece_margin_m`` of the circle (horizontally) from the
+   wall's bottom (less ``piece_margin_m``) to its top (plus ``top_margin_m``: the top's rim, whose normals
+   the estimate tilts, and the top itself): its floor, rim and inside come with it. The rest falls into
+   connected pieces (voxels closer than ``adjacency_m``); a small piece (under ``min_rest_points``) or a
+   handle (reaching at most ``handle_reach_m`` out of the wall, within the wall's heights) goes back to the
+   cylinder. The cut is made only when something is left; up to ``max_cylinders`` are cut out
+   of one segment, best first.
+
+Pure numpy/scipy; deterministic (no random draws; vote ties go to the lower radius, then the lower cell).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cylinders"]
+
+
+@dataclass(frozen=True)
+class CylinderSplit:
+    """Parameters of :func:`split_cylinders` (metres, degrees; point counts are voxels of the segment's cloud)."""
+
+    min_radius_m: float = 0.009
+    max_radius_m: float = 0.05
+    radius_step_m: float = 0.002
+    vote_cell_m: float = 0.005
+    candidates: int = 6
+    max_wall_tilt_deg: float = 20.0
+    distance_tolerance_m: float = 0.003
+    normal_tolerance_deg: float = 25.0
+    min_wall_points: int = 40
+    min_height_m: float = 0.02
+    min_azimuth_span_deg: float = 100.0
+    max_azimuth_gap_deg: float = 40.0
+    wall_reach_m: float = 0.02
+    min_wall_share: float = 0.7
+    min_ridge_share: float = 0.4
+    piece_margin_m: float = 0.004
+    top_margin_m: float = 0.012
+    adjacency_m: float = 0.008
+    handle_reach_m: float = 0.035
+    min_rest_points: int = 40
+    max_cylinders: int = 3
+
+    def __post_init__(self) -> None:
+        if not 0 < self.min_radius_m <= self.max_radius_m:
+            raise InputError(
+                f"CylinderSplit: need 0 < min_radius_m <= max_radius_m, got {self.min_radius_m}, {self.max_radius_m}"
+            )
+        if min(self.radius_step_m, self.vote_cell_m, self.distance_tolerance_m, self.adjacency_m) <= 0:
+            raise InputError(
+                "CylinderSplit: radius_step_m, vote_cell_m, distance_tolerance_m and adjacency_m must be > 0; got "
+                f"{self.radius_step_m}, {self.vote_cell_m}, {self.distance_tolerance_m}, {self.adjacency_m}"
+            )
+        if not 0 < self.max_wall_tilt_deg < 90 or not 0 < self.normal_tolerance_deg < 90:
+            raise InputError(
+                "CylinderSplit: max_wall_tilt_deg and normal_tolerance_deg must lie in (0, 90); got "
+                f"{self.max_wall_tilt_deg}, {self.normal_tolerance_deg}"
+            )
+        if self.candidates < 1 or self.max_cylinders < 1:
+            raise InputError(
+                f"CylinderSplit: candidates and max_cylinders must be >= 1; got {self.candidates}, {self.max_cylinders}"
+            )
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A fitted upright cylinder: axis (x, y; robot frame, m), radius, wall bottom and top (z, m), inliers."""
+
+    axis_xy: np.ndarray
+    radius_m: float
+    bottom_m: float
+    top_m: float
+    inliers: np.ndarray
+
+
+def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
+    """Algebraic least-squares circle through ``xy`` (N >= 3): solves |x|² = 2 c·x + (r² − |c|²)."""
+    p = np.asarray(xy, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 2 or len(p) < 3:
+        raise InputError(f"fit_circle needs an (N >= 3, 2) array of points, got shape {p.shape}")
+    a = np.column_stack([2.0 * p, np.ones(len(p))])
+    sol, *_ = np.linalg.lstsq(a, np.einsum("ij,ij->i", p, p), rcond=None)
+    centre = sol[:2]
+    return centre, float(np.sqrt(max(float(sol[2] + centre @ centre), 0.0)))
+
+
+def _inliers(xy: np.ndarray, h: np.ndarray, centre: np.ndarray, radius: float, cfg: CylinderSplit) -> np.ndarray:
+    d = xy - centre
+    dist = np.linalg.norm(d, axis=1)
+    radial = d / np.maximum(dist, 1e-12)[:, None]
+    cos_ok = np.einsum("ij,ij->i", radial, h) >= np.cos(np.radians(cfg.normal_tolerance_deg))
+    return np.flatnonzero((np.abs(dist - radius) <= cfg.distance_tolerance_m) & cos_ok)
+
+
+def _azimuths_deg(directions: np.ndarray) -> np.ndarray:
+    """Azimuths (degrees) of 2-D directions, relative to their mean direction, in [-180, 180)."""
+    az = np.degrees(np.arctan2(directions[:, 1], directions[:, 0]))
+    mean = np.degrees(np.arctan2(directions[:, 1].mean(), directions[:, 0].mean()))
+    return np.asarray((az - mean + 180.0) % 360.0 - 180.0)
+
+
+def _ridge_share(points: np.ndarray, normals: np.ndarray, inliers: np.ndarray, radius: float) -> float:
+    from .shape_index import principal_curvatures
+
+    _, k2 = principal_curvatures(points, normals, neighbours=30, query=inliers)
+    return float(np.mean(np.abs(k2) < 0.25 / radius))
+
+
+def _accept(
+    p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
+    cfg: CylinderSplit,
+) -> bool:  # fmt: skip
+    z = p[wall[idx], 2]
+    lo, hi = np.percentile(z, [5.0, 95.0])
+    if hi - lo < cfg.min_height_m:
+        return False
+    az = np.sort(_azimuths_deg((p[wall[idx], :2] - centre) / radius))
+    a_lo, a_hi = np.percentile(az, [5.0, 95.0])
+    inner = az[(az >= a_lo) & (az <= a_hi)]
+    if a_hi - a_lo < cfg.min_azimuth_span_deg or (len(inner) > 1 and np.diff(inner).max() > cfg.max_azimuth_gap_deg):
+        return False
+    dist = np.linalg.norm(p[wall, :2] - centre, axis=1)
+    near = (dist <= radius + cfg.wall_reach_m) & (p[wall, 2] >= z.min()) & (p[wall, 2] <= z.max())
+    if len(idx) < cfg.min_wall_share * int(near.sum()):
+        return False
+    return _ridge_share(p, n, wall[idx], radius) >= cfg.min_ridge_share
+
+
+def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None) -> Cylinder | None:
+    """The best-supported upright cylinder wall in a voxel cloud with outward normals, or None (steps 1-3)."""
+    cfg = cfg or CylinderSplit()
+    p = np.asarray(points, dtype=np.float64)
+    n = np.asarray(normals, dtype=np.float64)
+    horizontal = np.linalg.norm(n[:, :2], axis=1)
+    wall = np.flatnonzero(horizontal >= np.cos(np.radians(cfg.max_wall_tilt_deg)))
+    if len(wall) < cfg.min_wall_points or len(p) < cfg.min_wall_points + cfg.min_rest_points:
+        return None
+    xy = p[wall, :2]
+    h = n[wall, :2] / horizontal[wall, None]
+    radii = np.arange(cfg.min_radius_m, cfg.max_radius_m + 0.5 * cfg.radius_step_m, cfg.radius_step_m)
+    votes = (xy[None, :, :] - radii[:, None, None] * h[None, :, :]).reshape(-1, 2)
+    cells = np.floor(votes / cfg.vote_cell_m).astype(np.int64)
+    cells -= cells.min(axis=0)
+    span = cells.max(axis=0) + 1
+    radius_index = np.repeat(np.arange(len(radii), dtype=np.int64), len(xy))
+    keys = (radius_index * span[0] + cells[:, 0]) * span[1] + cells[:, 1]
+    uniq, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
+    inverse = inverse.ravel()
+    per_radius = int(span[0] * span[1])
+    best: Cylinder | None = None
+    for k in np.lexsort((uniq, -counts))[: cfg.candidates]:
+        if counts[k] < cfg.min_wall_points // 3:
+            break
+        centre, radius = votes[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])
+        idx = _inliers(xy, h, centre, radius, cfg)
+        for _ in range(3):
+            if len(idx) < cfg.min_wall_points:
+                break
+            centre, radius = fit_circle(xy[idx])
+            idx = _inliers(xy, h, centre, radius, cfg)
+        if len(idx) < cfg.min_wall_points or not cfg.min_radius_m <= radius <= cfg.max_radius_m:
+            continue
+        if not _accept(p, n, wall, idx, centre, radius, cfg):
+            continue
+        if best is None or len(idx) > len(best.inliers):
+            z = p[wall[idx], 2]
+            best = Cylinder(centre, radius, float(z.min()), float(z.max()), wall[idx])
+    return best
+
+
+def _components(points: np.ndarray, adjacency_m: float) -> np.ndarray:
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(points).query_pairs(adjacency_m, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
+    return np.asarray(connected_components(graph, directed=False)[1])
+
+
+def split_cylinders(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None) -> np.ndarray:
+    """Piece label per voxel: 0 for what the cylinders touched, 1, 2 ... for the cylinders cut out (step 4);
+    all zeros when the segment holds no upright cylinder beside something else."""
+    cfg = cfg or CylinderSplit()
+    p = np.asarray(points, dtype=np.float64)
+    n = np.asarray(normals, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
+        raise InputError(f"split_cylinders needs (N, 3) points and normals, got {p.shape} and {n.shape}")
+    pieces = np.zeros(len(p), dtype=np.intp)
+    for label in range(1, cfg.max_cylinders + 1):
+        rest = np.flatnonzero(pieces == 0)
+        cyl = best_cylinder(p[rest], n[rest], cfg)
+        if cyl is None:
+            break
+        q = p[rest]
+        inside = np.linalg.norm(q[:, :2] - cyl.axis_xy, axis=1) <= cyl.radius_m + cfg.piece_margin_m
+        inside &= (q[:, 2] >= cyl.bottom_m - cfg.piece_margin_m) & (q[:, 2] <= cyl.top_m + cfg.top_margin_m)
+        out = np.flatnonzero(~inside)
+        if len(out):
+            comp = _components(q[out], cfg.adjacency_m)
+            for c in np.unique(comp):
+                member = out[comp == c]
+                reach = np.linalg.norm(q[member, :2] - cyl.axis_xy, axis=1).max() - cyl.radius_m
+                within = q[member, 2].min() >= cyl.bottom_m - cfg.piece_margin_m and q[member, 2].max() <= cyl.top_m
+                if len(member) < cfg.min_rest_points or (reach <= cfg.handle_reach_m and within):
+                    inside[member] = True  # a sliver, or a handle: part of the cylinder
+        if inside.all():
+            break
+        pieces[rest[inside]] = label
+    return pieces
