@@ -15,7 +15,9 @@ detection on the wall's horizontal cross-section, by votes instead of random dra
    times.
 3. **Accept.** A wall is a cylinder's when, together:
 
-   - it has at least ``min_wall_points`` inliers reaching ``min_height_m`` up the axis;
+   - it has at least ``min_wall_points`` inliers in one band up the axis (the longest run of ``band_bin_m``
+     height bins each holding ``min_bin_share`` of the fullest bin's inliers: a box resting on the cylinder
+     touches the circle in sparse strips above it), reaching ``min_height_m`` up;
    - they turn at least ``min_azimuth_span_deg`` around it (5th to 95th percentile) without a gap over
      ``max_azimuth_gap_deg`` (a box's corner gives two strips a quarter turn apart, where a circle touches
      its two faces);
@@ -39,6 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
 
@@ -59,6 +62,8 @@ class CylinderSplit:
     normal_tolerance_deg: float = 25.0
     min_wall_points: int = 40
     min_height_m: float = 0.02
+    band_bin_m: float = 0.01
+    min_bin_share: float = 0.2
     min_azimuth_span_deg: float = 100.0
     max_azimuth_gap_deg: float = 40.0
     wall_reach_m: float = 0.02
@@ -136,6 +141,23 @@ def _ridge_share(points: np.ndarray, normals: np.ndarray, inliers: np.ndarray, r
     return float(np.mean(np.abs(k2) < 0.25 / radius))
 
 
+def _band(z: np.ndarray, cfg: CylinderSplit) -> npt.NDArray[np.bool_]:
+    """The inliers of the wall's one band: the longest run of ``band_bin_m`` height bins each holding at least
+    ``min_bin_share`` of the fullest bin's inliers (the strips where a box's faces touch the circle above or
+    below a cylinder are sparse, a wall is dense from its foot to its top)."""
+    bins = np.floor((z - z.min()) / cfg.band_bin_m).astype(np.int64)
+    counts = np.bincount(bins)
+    dense = counts >= cfg.min_bin_share * counts.max()
+    best, start, run = (0, 0), 0, 0
+    for k, ok in enumerate(dense):
+        run = run + 1 if ok else 0
+        if run == 1:
+            start = k
+        if run > best[1] - best[0]:
+            best = (start, k + 1)
+    return np.asarray((bins >= best[0]) & (bins < best[1]))
+
+
 def _accept(
     p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
     cfg: CylinderSplit,
@@ -190,7 +212,8 @@ def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | 
             idx = _inliers(xy, h, centre, radius, cfg)
         if len(idx) < cfg.min_wall_points or not cfg.min_radius_m <= radius <= cfg.max_radius_m:
             continue
-        if not _accept(p, n, wall, idx, centre, radius, cfg):
+        idx = idx[_band(p[wall[idx], 2], cfg)]
+        if len(idx) < cfg.min_wall_points or not _accept(p, n, wall, idx, centre, radius, cfg):
             continue
         if best is None or len(idx) > len(best.inliers):
             z = p[wall[idx], 2]
