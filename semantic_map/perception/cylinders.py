@@ -44,6 +44,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
+from .hough import vote_peaks
 
 __all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cylinders"]
 
@@ -190,20 +191,9 @@ def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | 
     xy = p[wall, :2]
     h = n[wall, :2] / horizontal[wall, None]
     radii = np.arange(cfg.min_radius_m, cfg.max_radius_m + 0.5 * cfg.radius_step_m, cfg.radius_step_m)
-    votes = (xy[None, :, :] - radii[:, None, None] * h[None, :, :]).reshape(-1, 2)
-    cells = np.floor(votes / cfg.vote_cell_m).astype(np.int64)
-    cells -= cells.min(axis=0)
-    span = cells.max(axis=0) + 1
-    radius_index = np.repeat(np.arange(len(radii), dtype=np.int64), len(xy))
-    keys = (radius_index * span[0] + cells[:, 0]) * span[1] + cells[:, 1]
-    uniq, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
-    inverse = inverse.ravel()
-    per_radius = int(span[0] * span[1])
+    votes = xy[None, :, :] - radii[:, None, None] * h[None, :, :]  # (R, N, 2) axes
     best: Cylinder | None = None
-    for k in np.lexsort((uniq, -counts))[: cfg.candidates]:
-        if counts[k] < cfg.min_wall_points // 3:
-            break
-        centre, radius = votes[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])
+    for centre, radius in vote_peaks(votes, radii, cfg.vote_cell_m, cfg.candidates, cfg.min_wall_points // 3):
         idx = _inliers(xy, h, centre, radius, cfg)
         for _ in range(3):
             if len(idx) < cfg.min_wall_points:

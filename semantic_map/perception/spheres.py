@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .hough import vote_peaks
 
 __all__ = ["Sphere", "SphereSplit", "fit_sphere", "split_spheres"]
 
@@ -212,23 +213,10 @@ def best_sphere(points: np.ndarray, normals: np.ndarray, cfg: SphereSplit | None
         return None
     radii = np.arange(cfg.min_radius_m, cfg.max_radius_m + 0.5 * cfg.radius_step_m, cfg.radius_step_m)
     votes = p[None, :, :] - radii[:, None, None] * n[None, :, :]  # (R, N, 3) centres
-    cells = np.floor(votes.reshape(-1, 3) / cfg.vote_cell_m).astype(np.int64)
-    cells -= cells.min(axis=0)
-    span = cells.max(axis=0) + 1
-    radius_index = np.repeat(np.arange(len(radii), dtype=np.int64), len(p))
-    keys = ((radius_index * span[0] + cells[:, 0]) * span[1] + cells[:, 1]) * span[2] + cells[:, 2]
-    uniq, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
-    order = np.lexsort((uniq, -counts))[: cfg.candidates]  # most votes first; ties: lower radius, then cell
     best: Sphere | None = None
     voxel_m = _spacing_m(p)
-    flat_votes = votes.reshape(-1, 3)
-    inverse = inverse.ravel()
-    cells_per_radius = int(span[0] * span[1] * span[2])
-    for k in order:
-        if counts[k] < cfg.min_ball_points // 3:
-            break
-        centre = flat_votes[inverse == k].mean(axis=0)
-        sphere = _refine(p, n, centre, float(radii[uniq[k] // cells_per_radius]), cfg)
+    for centre, radius in vote_peaks(votes, radii, cfg.vote_cell_m, cfg.candidates, cfg.min_ball_points // 3):
+        sphere = _refine(p, n, centre, radius, cfg)
         if sphere is None or not _is_cap(p, sphere, cfg) or not _covers(sphere, voxel_m, cfg):
             continue
         inside = np.linalg.norm(p - sphere.centre_xyz, axis=1) <= sphere.radius_m + cfg.distance_tolerance_m

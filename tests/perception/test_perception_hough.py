@@ -1,0 +1,26 @@
+"""The Hough accumulator of the shape cuts: the voters of one circle agree on its centre at its radius."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from semantic_map.perception.hough import vote_peaks
+
+
+def test_the_voters_of_a_circle_peak_at_its_centre_and_radius() -> None:
+    a = np.linspace(-1.2, 1.2, 40)
+    h = np.stack([np.cos(a), np.sin(a)], axis=1)  # outward normals of an arc
+    xy = np.array([0.6, -0.1]) + 0.03 * h
+    radii = np.arange(0.01, 0.0501, 0.002)
+    peaks = vote_peaks(xy[None] - radii[:, None, None] * h[None], radii, 0.005, 3, 5)
+    centre, radius = peaks[0]
+    np.testing.assert_allclose(centre, [0.6, -0.1], atol=1e-9)
+    assert radius == pytest.approx(0.03, abs=1e-9)
+
+
+def test_bins_under_the_vote_floor_are_left_out_and_ties_go_to_the_lower_radius() -> None:
+    votes = np.zeros((2, 4, 3))  # every voter agrees at both radii: a tie between the two bins
+    peaks = vote_peaks(votes, np.array([0.02, 0.04]), 0.005, 5, 1)
+    assert [r for _, r in peaks] == [0.02, 0.04]
+    assert vote_peaks(votes, np.array([0.02, 0.04]), 0.005, 5, 5) == []
