@@ -7,6 +7,9 @@
 - :mod:`.stacks`: splitting an object resting on another's flat top out of one DBSCAN segment;
 - :mod:`.convexity`: splitting one DBSCAN segment at its concave boundaries (touching objects, a ball in a cup);
 - :mod:`.amodal`: joining the segments that are pieces of one object (both sides of an occluder, a handle);
+- :mod:`.spheres`: cutting a ball out of a segment it shares (a ball in a cup, on a plate, against a neighbour);
+- :mod:`.cylinders`: cutting an upright cylinder or cup out of a segment it shares (beside a box, in a stack);
+- :mod:`.hough`: the vote accumulator the two cuts share;
 - :mod:`.audio`: MFCC (numpy/scipy) and the 13 max−min audio features;
 - :mod:`.haptic`: the six statistics of a haptic or proprioceptive trace.
 
