@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-__all__ = ["StackSplit", "split_stack", "stack_levels"]
+__all__ = ["StackSplit", "split_stack"]
 
 
 @dataclass(frozen=True)
@@ -34,9 +34,6 @@ class StackSplit:
     min_part_points: int = 25
     min_inside_share: float = 0.6
     hull_margin_m: float = 0.005
-    rim_m: float = 0.02
-    rim_adjacency_m: float = 0.008
-    max_rim_contact_share: float = 0.1
 
 
 def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndarray:
@@ -89,41 +86,3 @@ def split_stack(points: np.ndarray, normals: np.ndarray, config: StackSplit | No
         cuts.append(h)
         keep &= points[:, 2] > h
     return cuts
-
-
-def stack_levels(points: np.ndarray, normals: np.ndarray, config: StackSplit | None = None) -> np.ndarray:
-    """Level per point (0: the support below the first cut of :func:`split_stack`, 1, 2 ... above), by height,
-    except a support's rim: above each cut, a connected piece (points within ``rim_adjacency_m``) of the points
-    outside the footprint of the top that was cut (its upward points in the band under the cut, hull grown by
-    ``hull_margin_m``) that rises at most ``rim_m`` over the cut and touches the part over the footprint with at
-    most ``max_rim_contact_share`` of its points stays with the support — a plate's rim around what lies on it;
-    the overhang of an object on its support touches the rest of that object all along and stays with it."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
-    cfg = config or StackSplit()
-    cuts = split_stack(points, normals, cfg)
-    level = np.searchsorted(np.asarray(cuts), points[:, 2])
-    up = normals[:, 2] >= np.cos(cfg.max_tilt_rad)
-    for k, cut in enumerate(cuts, start=1):
-        h = cut - cfg.clearance_m
-        top = up & (level == k - 1) & (points[:, 2] >= h - cfg.band_m - 1e-9) & (points[:, 2] <= h + 1e-9)
-        upper = np.flatnonzero(level == k)
-        if top.sum() < 3 or not len(upper):
-            continue
-        inside = _inside_hull(points[upper, :2], points[top, :2], cfg.hull_margin_m)
-        out, over = upper[~inside], upper[inside]
-        if not len(out) or not len(over):
-            continue
-        pairs = cKDTree(points[out]).query_pairs(cfg.rim_adjacency_m, output_type="ndarray")
-        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(out), len(out)))
-        comp = connected_components(graph, directed=False)[1]
-        d, _ = cKDTree(points[over]).query(points[out], k=1)
-        touching = d <= cfg.rim_adjacency_m
-        for c in np.unique(comp):
-            member = comp == c
-            low = points[out[member], 2].max() <= cut + cfg.rim_m
-            if low and touching[member].mean() <= cfg.max_rim_contact_share:
-                level[out[member]] = k - 1
-    return level

@@ -35,7 +35,7 @@ from .pointcloud import (
 )
 from .shape_index import shape_index
 from .spheres import SphereSplit, split_spheres
-from .stacks import StackSplit, stack_levels
+from .stacks import StackSplit, split_stack
 
 __all__ = ["VISUAL_LENGTH", "FramePerception", "histogram", "perceive_frame", "visual_features"]
 
@@ -89,6 +89,22 @@ def _capped_voxels(points: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
         voxel *= 1.05 * float(np.sqrt(len(p) / cfg.max_segment_points))
         p = voxel_downsample(points, voxel)
     return p
+
+
+def _split_stacks(
+    parts: dict[int, np.ndarray], pts: np.ndarray, cam: np.ndarray, cfg: PerceptionConfig, stacks: StackSplit
+) -> dict[int, np.ndarray]:
+    out: dict[int, np.ndarray] = {}
+    extra = max(parts, default=-1) + 1
+    for label, idx in parts.items():
+        p = _capped_voxels(pts[idx], cfg)
+        cuts = split_stack(p, estimate_normals(p, cam, cfg), stacks) if len(p) >= 6 else []
+        if not cuts:
+            out[label] = idx
+            continue
+        level = np.searchsorted(np.asarray(cuts), pts[idx, 2])  # 0: below the first cut (the support), 1, 2 ...
+        extra = _relabel_pieces(out, label, idx, level, len(cuts) + 1, extra, cfg)
+    return out
 
 
 def _relabel_pieces(out: dict[int, np.ndarray], label: int, idx: np.ndarray, level: np.ndarray, n_levels: int,
@@ -183,7 +199,7 @@ def perceive_frame(
     parts = segment_cloud(pts, labels, cfg)
     cam = T_robot_from_optical[:3, 3]
     if stacks is not None and instance_labels is None:
-        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: stack_levels(p, n, stacks))
+        parts = _split_stacks(parts, pts, cam, cfg, stacks)
     if convexity is not None and instance_labels is None:
         parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_concave(p, n, convexity))
     if amodal is not None and instance_labels is None:
