@@ -3,6 +3,7 @@ dataset <= 10 minutes on 2 cores).
 
     .venv/bin/python tools/bench_tabletop.py            # perception and per-task timings
     .venv/bin/python tools/bench_tabletop.py --full     # also regenerate the whole dataset (workers=2) into a temp dir
+    .venv/bin/python tools/bench_tabletop.py --robot 101 102 103   # robot-regime scenes with and without the cuts
 
 Prints medians; nothing here is a test.
 """
@@ -117,6 +118,34 @@ def bench_full(workers: int) -> None:
     )
 
 
+def bench_robot(seeds: list[int]) -> None:
+    """One robot-regime scene per seed (layout, physics, render, perception, interaction), with the segmentation's
+    steps added one by one; median seconds per scene and the ratio to DBSCAN with the stack and concave splits and
+    the join (the regime before the shape cuts), all in one run."""
+    from dataclasses import replace
+
+    from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes, robot_regime
+
+    full = robot_regime()
+    variants = [
+        ("stack + concave split + join", replace(full, spheres=None, cylinders=None)),
+        ("+ ball cut", replace(full, cylinders=None)),
+        ("+ cylinder cut (default)", full),
+    ]
+    print(f"robot-regime scene generation, one scene per seed of {seeds} (median of the seeds)")
+    base = 0.0
+    for name, regime in variants:
+        wall, cpu = [], []
+        for seed in seeds:
+            t, c = time.perf_counter(), time.process_time()
+            generate_robot_scenes(seed, 1, queries_per_scene=0, regime=regime)
+            wall.append(time.perf_counter() - t)
+            cpu.append(time.process_time() - c)
+        w, c_med = statistics.median(wall), statistics.median(cpu)
+        base = base or c_med
+        print(f"  {name:30s} {w:6.2f} s wall  {c_med:6.2f} s CPU  CPU ratio {c_med / base:.2f}")
+
+
 def _load() -> str:
     try:
         with open("/proc/loadavg", encoding="ascii") as f:
@@ -130,8 +159,12 @@ def main() -> int:
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--full", action="store_true", help="also time the whole dataset generation")
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--robot", type=int, nargs="+", metavar="SEED", help="only time robot-regime scenes of these seeds")
     a = p.parse_args()
     print(f"load average at start: {_load()} (wall times grow with other jobs; CPU times much less)")
+    if a.robot:
+        bench_robot(a.robot)
+        return 0
     bench_perception(a.repeats)
     bench_tasks()
     if a.full:
