@@ -44,7 +44,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
-from .hough import vote_peaks
+from .shape_fit import azimuths_deg, fit_round, round_inliers, spread, vote_peaks
 
 __all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cylinders"]
 
@@ -110,29 +110,15 @@ class Cylinder:
 
 
 def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
-    """Algebraic least-squares circle through ``xy`` (N >= 3): solves |x|² = 2 c·x + (r² − |c|²)."""
+    """Algebraic least-squares circle through ``xy`` (N >= 3, 2): :func:`.shape_fit.fit_round`."""
     p = np.asarray(xy, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 2 or len(p) < 3:
+    if p.ndim != 2 or p.shape[1] != 2:
         raise InputError(f"fit_circle needs an (N >= 3, 2) array of points, got shape {p.shape}")
-    a = np.column_stack([2.0 * p, np.ones(len(p))])
-    sol, *_ = np.linalg.lstsq(a, np.einsum("ij,ij->i", p, p), rcond=None)
-    centre = sol[:2]
-    return centre, float(np.sqrt(max(float(sol[2] + centre @ centre), 0.0)))
+    return fit_round(p, "fit_circle")
 
 
 def _inliers(xy: np.ndarray, h: np.ndarray, centre: np.ndarray, radius: float, cfg: CylinderSplit) -> np.ndarray:
-    d = xy - centre
-    dist = np.linalg.norm(d, axis=1)
-    radial = d / np.maximum(dist, 1e-12)[:, None]
-    cos_ok = np.einsum("ij,ij->i", radial, h) >= np.cos(np.radians(cfg.normal_tolerance_deg))
-    return np.flatnonzero((np.abs(dist - radius) <= cfg.distance_tolerance_m) & cos_ok)
-
-
-def _azimuths_deg(directions: np.ndarray) -> np.ndarray:
-    """Azimuths (degrees) of 2-D directions, relative to their mean direction, in [-180, 180)."""
-    az = np.degrees(np.arctan2(directions[:, 1], directions[:, 0]))
-    mean = np.degrees(np.arctan2(directions[:, 1].mean(), directions[:, 0].mean()))
-    return np.asarray((az - mean + 180.0) % 360.0 - 180.0)
+    return round_inliers(xy, h, centre, radius, cfg.distance_tolerance_m, cfg.normal_tolerance_deg)
 
 
 def _ridge_share(points: np.ndarray, normals: np.ndarray, inliers: np.ndarray, radius: float) -> float:
@@ -164,10 +150,9 @@ def _accept(
     cfg: CylinderSplit,
 ) -> bool:  # fmt: skip
     z = p[wall[idx], 2]
-    lo, hi = np.percentile(z, [5.0, 95.0])
-    if hi - lo < cfg.min_height_m:
+    if spread(z) < cfg.min_height_m:
         return False
-    az = np.sort(_azimuths_deg((p[wall[idx], :2] - centre) / radius))
+    az = np.sort(azimuths_deg((p[wall[idx], :2] - centre) / radius))
     a_lo, a_hi = np.percentile(az, [5.0, 95.0])
     inner = az[(az >= a_lo) & (az <= a_hi)]
     if a_hi - a_lo < cfg.min_azimuth_span_deg or (len(inner) > 1 and np.diff(inner).max() > cfg.max_azimuth_gap_deg):

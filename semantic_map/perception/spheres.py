@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .hough import vote_peaks
+from .shape_fit import azimuths_deg, fit_round, round_inliers, spread, vote_peaks
 
 __all__ = ["Sphere", "SphereSplit", "fit_sphere", "split_spheres"]
 
@@ -102,26 +102,17 @@ class Sphere:
 
 
 def fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
-    """Algebraic least-squares sphere through ``points`` (N >= 4): solves |x|² = 2 c·x + (r² − |c|²)."""
+    """Algebraic least-squares sphere through ``points`` (N >= 4, 3): :func:`.shape_fit.fit_round`."""
     p = np.asarray(points, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or len(p) < 4:
+    if p.ndim != 2 or p.shape[1] != 3:
         raise InputError(f"fit_sphere needs an (N >= 4, 3) array of points, got shape {p.shape}")
-    a = np.column_stack([2.0 * p, np.ones(len(p))])
-    b = np.einsum("ij,ij->i", p, p)
-    sol, *_ = np.linalg.lstsq(a, b, rcond=None)
-    centre = sol[:3]
-    r2 = float(sol[3] + centre @ centre)
-    return centre, float(np.sqrt(max(r2, 0.0)))
+    return fit_round(p, "fit_sphere")
 
 
 def _inliers(
     points: np.ndarray, normals: np.ndarray, centre: np.ndarray, radius: float, cfg: SphereSplit
 ) -> np.ndarray:
-    d = points - centre
-    dist = np.linalg.norm(d, axis=1)
-    u = d / np.maximum(dist, 1e-12)[:, None]
-    cos_ok = np.einsum("ij,ij->i", u, normals) >= np.cos(np.radians(cfg.normal_tolerance_deg))
-    return np.flatnonzero((np.abs(dist - radius) <= cfg.distance_tolerance_m) & cos_ok)
+    return round_inliers(points, normals, centre, radius, cfg.distance_tolerance_m, cfg.normal_tolerance_deg)
 
 
 def _refine(
@@ -145,17 +136,13 @@ def _is_cap(points: np.ndarray, sphere: Sphere, cfg: SphereSplit) -> bool:
     """The inliers' directions from the centre span a cap (elevation and azimuth), not a band."""
     u = (points[sphere.inliers] - sphere.centre_xyz) / sphere.radius_m
     elevation = np.degrees(np.arcsin(np.clip(u[:, 2], -1.0, 1.0)))
-    lo, hi = np.percentile(elevation, [5.0, 95.0])
-    if hi - lo < cfg.min_elevation_span_deg:
+    if spread(elevation) < cfg.min_elevation_span_deg:
         return False
     # azimuth around the vertical through the centre, from the points off the pole (|u_z| < 0.9)
     side = np.abs(u[:, 2]) < 0.9
     if side.sum() < 4:
         return False
-    azimuth = np.degrees(np.arctan2(u[side, 1], u[side, 0]))
-    azimuth = (azimuth - np.degrees(np.arctan2(u[side, 1].mean(), u[side, 0].mean())) + 180.0) % 360.0 - 180.0
-    lo, hi = np.percentile(azimuth, [5.0, 95.0])
-    return bool(hi - lo >= cfg.min_azimuth_span_deg)
+    return bool(spread(azimuths_deg(u[side])) >= cfg.min_azimuth_span_deg)
 
 
 def _covers(sphere: Sphere, voxel_m: float, cfg: SphereSplit) -> bool:
@@ -179,10 +166,7 @@ def _on_a_wall(points: np.ndarray, normals: np.ndarray, sphere: Sphere, cfg: Sph
     band &= np.einsum("ij,ij->i", normals[:, :2], radial) >= np.cos(np.radians(30.0))
     if band.sum() < cfg.wall_points:
         return False
-    az = np.degrees(np.arctan2(d[band, 1], d[band, 0]))
-    az = (az - np.degrees(np.arctan2(radial[band, 1].mean(), radial[band, 0].mean())) + 180.0) % 360.0 - 180.0
-    lo, hi = np.percentile(az, [5.0, 95.0])
-    return bool(hi - lo >= cfg.wall_azimuth_span_deg)
+    return bool(spread(azimuths_deg(radial[band])) >= cfg.wall_azimuth_span_deg)
 
 
 def curved_share(points: np.ndarray, normals: np.ndarray, sphere: Sphere, neighbours: int = 30) -> float:

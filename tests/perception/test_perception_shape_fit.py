@@ -1,11 +1,11 @@
-"""The Hough accumulator of the shape cuts: the voters of one circle agree on its centre at its radius."""
+"""The shape cuts' shared pieces: the voters of one circle agree on its centre at its radius."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from semantic_map.perception.hough import vote_peaks
+from semantic_map.perception.shape_fit import vote_peaks
 
 
 def test_the_voters_of_a_circle_peak_at_its_centre_and_radius() -> None:

@@ -1,0 +1,80 @@
+"""What the two shape cuts share: votes for a centre, the least-squares fit, the inliers of a round surface.
+
+:mod:`.spheres` works in 3-D (a ball's centre, voted at x − r n), :mod:`.cylinders` in 2-D (an upright
+cylinder's axis, voted at x − r h from the wall's horizontal cross-section). Both read the best-voted
+(radius, cell) bins of :func:`vote_peaks` as starting points, refine them with :func:`fit_round` on the
+:func:`round_inliers`, and measure how far their inliers turn around the centre with :func:`azimuths_deg` and
+:func:`spread`. Pure numpy; deterministic: bins with more votes first, ties to the lower radius, then the
+lower cell.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["azimuths_deg", "fit_round", "round_inliers", "spread", "vote_peaks"]
+
+
+def vote_peaks(
+    votes: np.ndarray, radii: np.ndarray, cell_m: float, count: int, min_votes: int
+) -> list[tuple[np.ndarray, float]]:
+    """Up to ``count`` (centre, radius) starting points: the mean vote and the radius of each of the best-voted
+    bins (cells of ``cell_m`` per radius), most votes first; bins with fewer than ``min_votes`` are left out.
+    ``votes`` is (R, N, D): for each radius of ``radii`` (R,), the N voters' centres in D dimensions."""
+    n_radii, n_voters, dim = votes.shape
+    flat = votes.reshape(-1, dim)
+    cells = np.floor(flat / cell_m).astype(np.int64)
+    cells -= cells.min(axis=0)
+    span = cells.max(axis=0) + 1
+    keys = np.repeat(np.arange(n_radii, dtype=np.int64), n_voters)
+    for d in range(dim):
+        keys = keys * span[d] + cells[:, d]
+    uniq, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
+    inverse = inverse.ravel()
+    per_radius = int(np.prod(span))
+    out: list[tuple[np.ndarray, float]] = []
+    for k in np.lexsort((uniq, -counts))[:count]:
+        if counts[k] < min_votes:
+            break
+        out.append((flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])))
+    return out
+
+
+def fit_round(points: np.ndarray, what: str = "fit_round") -> tuple[np.ndarray, float]:
+    """Algebraic least-squares sphere (3-D points) or circle (2-D) through ``points`` (N > D): solves
+    |x|² = 2 c·x + (r² − |c|²) for the centre c and the radius r."""
+    p = np.asarray(points, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] not in (2, 3) or len(p) <= p.shape[1]:
+        dim = p.shape[1] if p.ndim == 2 else 3
+        raise InputError(f"{what} needs an (N >= {dim + 1}, {dim}) array of points, got shape {p.shape}")
+    a = np.column_stack([2.0 * p, np.ones(len(p))])
+    sol, *_ = np.linalg.lstsq(a, np.einsum("ij,ij->i", p, p), rcond=None)
+    centre = sol[:-1]
+    return centre, float(np.sqrt(max(float(sol[-1] + centre @ centre), 0.0)))
+
+
+def round_inliers(
+    points: np.ndarray, normals: np.ndarray, centre: np.ndarray, radius: float, tolerance_m: float, max_angle_deg: float
+) -> np.ndarray:
+    """Indices of the points within ``tolerance_m`` of the sphere (circle) whose unit normals lie within
+    ``max_angle_deg`` of the outward radial direction there."""
+    d = points - centre
+    dist = np.linalg.norm(d, axis=1)
+    radial = d / np.maximum(dist, 1e-12)[:, None]
+    cos_ok = np.einsum("ij,ij->i", radial, normals) >= np.cos(np.radians(max_angle_deg))
+    return np.flatnonzero((np.abs(dist - radius) <= tolerance_m) & cos_ok)
+
+
+def azimuths_deg(directions: np.ndarray) -> np.ndarray:
+    """Azimuths (degrees) of directions in the (x, y) plane, relative to their mean direction, in [-180, 180)."""
+    az = np.degrees(np.arctan2(directions[:, 1], directions[:, 0]))
+    mean = np.degrees(np.arctan2(directions[:, 1].mean(), directions[:, 0].mean()))
+    return np.asarray((az - mean + 180.0) % 360.0 - 180.0)
+
+
+def spread(values: np.ndarray) -> float:
+    """The 5th to 95th percentile range of ``values``."""
+    lo, hi = np.percentile(values, [5.0, 95.0])
+    return float(hi - lo)
