@@ -91,19 +91,43 @@ def _capped_voxels(points: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     return p
 
 
-def _split_stacks(
-    parts: dict[int, np.ndarray], pts: np.ndarray, cam: np.ndarray, cfg: PerceptionConfig, stacks: StackSplit
-) -> dict[int, np.ndarray]:
+class _SegmentClouds:
+    """Each segment's capped voxel cloud and its normals, computed once: a step that leaves a segment whole keeps
+    its index array (the same object), so the later steps and the features reuse both."""
+
+    def __init__(self, points: np.ndarray, camera_xyz: np.ndarray, cfg: PerceptionConfig) -> None:
+        self.points, self.camera_xyz, self.cfg = points, camera_xyz, cfg
+        self._cache: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray | None]] = {}  # id(idx) -> idx, voxels, normals
+
+    def _entry(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        hit = self._cache.get(id(idx))
+        if hit is None or hit[0] is not idx:
+            hit = (idx, _capped_voxels(self.points[idx], self.cfg), None)
+            self._cache[id(idx)] = hit
+        return hit
+
+    def voxels(self, idx: np.ndarray) -> np.ndarray:
+        return self._entry(idx)[1]
+
+    def normals(self, idx: np.ndarray) -> np.ndarray:
+        held, p, n = self._entry(idx)
+        if n is None:
+            n = estimate_normals(p, self.camera_xyz, self.cfg)
+            self._cache[id(idx)] = (held, p, n)
+        return n
+
+
+def _split_stacks(parts: dict[int, np.ndarray], clouds: _SegmentClouds, stacks: StackSplit) -> dict[int, np.ndarray]:
     out: dict[int, np.ndarray] = {}
     extra = max(parts, default=-1) + 1
     for label, idx in parts.items():
-        p = _capped_voxels(pts[idx], cfg)
-        cuts = split_stack(p, estimate_normals(p, cam, cfg), stacks) if len(p) >= 6 else []
+        p = clouds.voxels(idx)
+        cuts = split_stack(p, clouds.normals(idx), stacks) if len(p) >= 6 else []
         if not cuts:
             out[label] = idx
             continue
-        level = np.searchsorted(np.asarray(cuts), pts[idx, 2])  # 0: below the first cut (the support), 1, 2 ...
-        extra = _relabel_pieces(out, label, idx, level, len(cuts) + 1, extra, cfg)
+        level = np.searchsorted(np.asarray(cuts), clouds.points[idx, 2])  # 0: below the first cut (the support), 1 ...
+        extra = _relabel_pieces(out, label, idx, level, len(cuts) + 1, extra, clouds.cfg)
     return out
 
 
@@ -125,11 +149,7 @@ def _relabel_pieces(out: dict[int, np.ndarray], label: int, idx: np.ndarray, lev
 
 
 def _split_parts(
-    parts: dict[int, np.ndarray],
-    pts: np.ndarray,
-    cam: np.ndarray,
-    cfg: PerceptionConfig,
-    split: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    parts: dict[int, np.ndarray], clouds: _SegmentClouds, split: Callable[[np.ndarray, np.ndarray], np.ndarray]
 ) -> dict[int, np.ndarray]:
     """Each segment's voxel cloud and normals through ``split`` (piece label per voxel, 0 keeps the segment's
     label); every point takes its nearest voxel's piece."""
@@ -138,14 +158,14 @@ def _split_parts(
     out: dict[int, np.ndarray] = {}
     extra = max(parts, default=-1) + 1
     for label, idx in parts.items():
-        p = _capped_voxels(pts[idx], cfg)
-        pieces = split(p, estimate_normals(p, cam, cfg)) if len(p) >= 6 else np.zeros(len(p), dtype=np.intp)
+        p = clouds.voxels(idx)
+        pieces = split(p, clouds.normals(idx)) if len(p) >= 6 else np.zeros(len(p), dtype=np.intp)
         if pieces.max(initial=0) == 0:
             out[label] = idx
             continue
-        _, nearest = cKDTree(p).query(pts[idx], k=1)
+        _, nearest = cKDTree(p).query(clouds.points[idx], k=1)
         level = pieces[np.asarray(nearest)]
-        extra = _relabel_pieces(out, label, idx, level, int(pieces.max()) + 1, extra, cfg)
+        extra = _relabel_pieces(out, label, idx, level, int(pieces.max()) + 1, extra, clouds.cfg)
     return out
 
 
@@ -198,27 +218,27 @@ def perceive_frame(
     labels = None if instance_labels is None else np.asarray(instance_labels).ravel()[flat]
     parts = segment_cloud(pts, labels, cfg)
     cam = T_robot_from_optical[:3, 3]
+    clouds = _SegmentClouds(pts, cam, cfg)
     if stacks is not None and instance_labels is None:
-        parts = _split_stacks(parts, pts, cam, cfg, stacks)
+        parts = _split_stacks(parts, clouds, stacks)
     if convexity is not None and instance_labels is None:
-        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_concave(p, n, convexity))
+        parts = _split_parts(parts, clouds, lambda p, n: split_concave(p, n, convexity))
     if amodal is not None and instance_labels is None:
         parts = join_pieces(parts, pts, flat, depth_m, amodal)
     if spheres is not None and instance_labels is None:
-        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_spheres(p, n, spheres))
+        parts = _split_parts(parts, clouds, lambda p, n: split_spheres(p, n, spheres))
     if cylinders is not None and instance_labels is None:
-        parts = _split_parts(parts, pts, cam, cfg, lambda p, n: split_cylinders(p, n, cylinders))
+        parts = _split_parts(parts, clouds, lambda p, n: split_cylinders(p, n, cylinders))
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}
     for label, idx in parts.items():
         if only is not None and label not in only:
             continue
-        p = _capped_voxels(pts[idx], cfg)
+        p = clouds.voxels(idx)
         if len(p) < 6:
             continue
-        n = estimate_normals(p, cam, cfg)
-        seg = Segment(label, p, n)
+        seg = Segment(label, p, clouds.normals(idx))
         segments[label] = seg
         features[label] = visual_features(seg, cfg)
         pixels[label] = flat[idx]
