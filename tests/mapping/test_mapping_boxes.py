@@ -136,6 +136,23 @@ _size = st.floats(0.02, 1.0)
 _coord = st.floats(-2.0, 2.0)
 
 
+def _separation(
+    ma: np.ndarray, mb: np.ndarray, sa: tuple[float, ...], sb: tuple[float, ...], d: np.ndarray, min_axis: float
+) -> float:
+    """The separating-axis theorem's oracle: the largest gap |axis · d| − projected half-extents over the 15
+    axes (face normals of both boxes, edge cross products longer than ``min_axis``); < 0: they overlap on
+    every axis. ``ma``, ``mb`` are the boxes' rotation matrices, ``sa``, ``sb`` their sizes, ``d`` centre b − a."""
+    gap = -math.inf
+    for ax in [*ma.T, *mb.T] + [np.cross(u, v) for u in ma.T for v in mb.T]:
+        n = np.linalg.norm(ax)
+        if n < min_axis:
+            continue
+        ax = ax / n
+        r = sum(abs(ax @ ma[:, k]) * sa[k] / 2 + abs(ax @ mb[:, k]) * sb[k] / 2 for k in range(3))
+        gap = max(gap, abs(ax @ d) - r)
+    return gap
+
+
 @settings(max_examples=300, deadline=None)
 @given(ca=st.tuples(_coord, _coord, _coord), sa=st.tuples(_size, _size, _size),
        cb=st.tuples(_coord, _coord, _coord), sb=st.tuples(_size, _size, _size),
@@ -146,19 +163,7 @@ def test_two_boxes_that_do_not_overlap_stay_two(ca, sa, cb, sb, ya, yb):
     a, b = Box3D(ca, sa, qa), Box3D(cb, sb, qb)
     # overlap by the separating-axis theorem, computed here independently (numpy, all 15 axes)
     ra, rb = Rotation.from_quat(qa).as_matrix(), Rotation.from_quat(qb).as_matrix()
-    axes = [*ra.T, *rb.T] + [np.cross(u, v) for u in ra.T for v in rb.T]
-    d = np.subtract(cb, ca)
-    apart = False
-    for ax in axes:
-        n = np.linalg.norm(ax)
-        if n < 1e-9:
-            continue
-        ax = ax / n
-        r = sum(abs(ax @ ra[:, k]) * sa[k] / 2 + abs(ax @ rb[:, k]) * sb[k] / 2 for k in range(3))
-        if abs(ax @ d) >= r - 1e-9:
-            apart = True
-            break
-    if not apart:
+    if _separation(ra, rb, sa, sb, np.subtract(cb, ca), min_axis=1e-9) < -1e-9:
         return
     for params in (MapParams(box_position_tolerance_m=0.0), MapParams()):
         f = InstanceFuser(params)
@@ -181,16 +186,7 @@ def test_the_score_is_zero_exactly_for_boxes_apart(d, sa, sb, ea, eb):
     """Any orientations (the score's shortcuts for near and far centres included): zero when an axis of the
     separating-axis theorem (computed here with numpy) keeps the boxes apart, positive when none does."""
     ra, rb = Rotation.from_euler("xyz", ea), Rotation.from_euler("xyz", eb)
-    ma, mb = ra.as_matrix(), rb.as_matrix()
-    axes = [*ma.T, *mb.T] + [np.cross(u, v) for u in ma.T for v in mb.T]
-    gap = -math.inf  # the largest separation over the axes (< 0: the boxes overlap on every axis)
-    for ax in axes:
-        n = np.linalg.norm(ax)
-        if n < 1e-6:
-            continue
-        ax = ax / n
-        r = sum(abs(ax @ ma[:, k]) * sa[k] / 2 + abs(ax @ mb[:, k]) * sb[k] / 2 for k in range(3))
-        gap = max(gap, abs(ax @ np.asarray(d)) - r)
+    gap = _separation(ra.as_matrix(), rb.as_matrix(), sa, sb, np.asarray(d), min_axis=1e-6)
     if abs(gap) < 1e-6:
         return  # touching within rounding: either answer is right
     half_a = (sa[0] / 2, sa[1] / 2, sa[2] / 2)
