@@ -12,6 +12,15 @@ over. :class:`LogisticDetector` learns those directly: features normalised as fo
 ``LogisticRegression`` (multinomial, L2 penalty ``1 / C``). Its outputs are calibrated class probabilities
 that sum to one over the family, so the web's unary of a noun variable is ``log P(noun)`` itself
 (:attr:`exclusive`).
+
+Calibrated on its own training rows, though, a logistic regression need not be calibrated for the views a
+robot has: in robot-regime scenes its adjectives were sure and wrong (a tool read "tall" at 1.00) while its
+nouns were less sure than they were right, and the web's noun-adjective cliques then let the wrong adjective
+rename the object. :meth:`LogisticDetector.set_temperatures` takes one temperature per group (Guo et al.
+2017, "On calibration of modern neural networks": the logits divided by T, a single parameter per group, so
+the decision never changes); :func:`fit_temperature` finds the T that minimises the negative log-likelihood
+of held-out log-probabilities (:mod:`semantic_map.web.robot_calibration` fits them on percepts of objects the
+classifier was fitted without).
 """
 
 from __future__ import annotations
@@ -28,7 +37,42 @@ from ..errors import InputError, ModelError
 from .factor_graph import FloatArray
 from .prototypes import FeatureScaler
 
-__all__ = ["LogisticDetector"]
+__all__ = ["LogisticDetector", "fit_temperature"]
+
+#: the range :func:`fit_temperature` searches (sharpen up to 20x, soften up to 20x)
+TEMPERATURE_BOUNDS = (0.05, 20.0)
+
+
+def _tempered(log_p: FloatArray, temperature: float) -> FloatArray:
+    """``log softmax(log_p / T)`` along axis 1 (``log_p`` a group's log-probabilities: the logits up to a
+    per-row constant, so this is the softmax of the logits over T)."""
+    z = log_p / temperature
+    return np.asarray(z - np.logaddexp.reduce(z, axis=1, keepdims=True))
+
+
+def fit_temperature(log_p: npt.ArrayLike, labels: npt.ArrayLike) -> float:
+    """The temperature T in :data:`TEMPERATURE_BOUNDS` minimising the mean negative log-likelihood of
+    ``labels`` ((n,) class indices) under ``softmax(log_p / T)`` (``log_p`` (n, k) held-out log-probabilities of
+    one exclusive group; scipy's bounded scalar minimiser)."""
+    from scipy.optimize import minimize_scalar
+
+    lp = np.asarray(log_p, dtype=np.float64)
+    y = np.asarray(labels, dtype=np.intp)
+    if lp.ndim != 2 or y.shape != (lp.shape[0],) or lp.shape[0] < 1 or lp.shape[1] < 2:
+        raise InputError(
+            f"fit_temperature needs (n >= 1, k >= 2) log-probabilities and n labels, got {lp.shape}, {y.shape}"
+        )
+    if y.min() < 0 or y.max() >= lp.shape[1]:
+        raise InputError(f"labels must be class indices in [0, {lp.shape[1]}), got {y.min()}..{y.max()}")
+    if not np.all(np.isfinite(lp)):
+        raise InputError("fit_temperature needs finite log-probabilities")
+    rows = np.arange(len(y))
+
+    def nll(t: float) -> float:
+        return float(-np.mean(_tempered(lp, t)[rows, y]))
+
+    res = minimize_scalar(nll, bounds=TEMPERATURE_BOUNDS, method="bounded", options={"xatol": 1e-4})
+    return float(res.x)
 
 
 class LogisticDetector:
@@ -101,6 +145,19 @@ class LogisticDetector:
             models.append(fit)
         self.groups_: list[list[int]] = groups
         self.models_: list[LogisticRegression] = models
+        self.temperatures_: FloatArray = np.ones(len(groups))
+        return self
+
+    def set_temperatures(self, temperatures: npt.ArrayLike) -> LogisticDetector:
+        """One temperature per group (fitted state, e.g. from :func:`fit_temperature`); 1 leaves the
+        regression's probabilities as they are. Returns self."""
+        self._check()
+        t = np.asarray(temperatures, dtype=np.float64).reshape(-1)
+        if t.shape != (len(self.groups_),) or not np.all(np.isfinite(t)) or not np.all(t > 0):
+            raise InputError(
+                f"temperatures must be {len(self.groups_)} positive numbers (one per group), got {t.tolist()}"
+            )
+        self.temperatures_ = t
         return self
 
     def _check(self) -> None:
@@ -113,8 +170,8 @@ class LogisticDetector:
         self._check()
         x = self.scaler_.transform(np.atleast_2d(np.asarray(X, dtype=np.float64)))
         lp = np.empty((x.shape[0], len(self.concepts_)))
-        for g, fit in zip(self.groups_, self.models_, strict=True):
-            lp[:, g] = fit.predict_log_proba(x)
+        for g, fit, t in zip(self.groups_, self.models_, self.temperatures_, strict=True):
+            lp[:, g] = fit.predict_log_proba(x) if t == 1.0 else _tempered(fit.predict_log_proba(x), float(t))
         lq = np.log1p(-np.minimum(np.exp(lp), 1.0 - 1e-12))
         return lp, np.asarray(lq)
 

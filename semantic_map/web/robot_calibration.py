@@ -8,13 +8,29 @@ joins the training objects as another instance of its noun and adjectives. :func
 refits the noun and adjective detectors (prototypes and calibration) on both; relations and verbs are left
 as they are.
 
+Temperatures (:func:`fit_temperatures`). Fitted on the percepts it is then asked about, a classifier's
+probabilities say how sure it is of objects it has seen; a robot's test objects are new instances. So the
+percepts are split by object (scikit-learn's ``GroupKFold``, ``temperature_folds`` folds): the detectors are
+refitted without the percepts of a fold's objects, read those percepts, and per exclusive group (the nouns,
+each antonym pair) the temperature that makes these held-out readings most likely divides the final
+detectors' logits (:meth:`~semantic_map.web.logistic_detector.LogisticDetector.set_temperatures`). A
+temperature never changes which noun or adjective is most probable; it sets how far the web may move it.
+Development seeds 101-130 (robot regime, 1581 objects, 3000 queries; 1431 percepts of calibration seeds
+5001-5030), web without / with temperatures: nouns 1526 / 1530, queries 2792 / 2802 (the detectors alone: 1531,
+2808 either way): the untempered adjectives were sure and wrong (a tool read "tall" at 1.00, the
+thin/thick pair right 87 % of the time), the nouns less sure than they were right.
+
 File (``robot_calibration.json`` in a dataset folder, written by ``tools/make_robot_calibration.py``):
-``{"format": "semantic_map.tabletop_robot_calibration/1", "seeds": [...], "percepts": [{"noun",
-"adjectives": {"hard|soft": "hard", ...}, "entity": [91]}]}``.
+``{"format": "semantic_map.tabletop_robot_calibration/2", "seeds": [...], "percepts": [{"noun",
+"adjectives": {"hard|soft": "hard", ...}, "object": id, "entity": [91]}]}`` (``object``: the training object the
+percept shows; format ``/1`` files, without it, are read too and get no temperatures).
 """
 
 from __future__ import annotations
 
+import copy
+import json
+import logging
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,19 +44,29 @@ from ..tabletop_data import FLOAT_DECIMALS, FrozenMap
 from ..tabletop_data.percepts import PerceivedScene
 from ..vocabulary import load_tabletop_vocabulary
 from .interpret import TabletopWebModel
+from .logistic_detector import LogisticDetector, fit_temperature
 
 __all__ = [
     "CALIBRATION_FILE",
     "CALIBRATION_FORMAT",
+    "TEMPERATURE_FOLDS",
     "CalibrationPercept",
     "calibration_percepts",
+    "calibration_text",
     "dump_calibration",
+    "fit_temperatures",
     "load_calibration",
     "refit_on_percepts",
 ]
 
-CALIBRATION_FORMAT = "semantic_map.tabletop_robot_calibration/1"
+CALIBRATION_FORMAT = "semantic_map.tabletop_robot_calibration/2"
+_READABLE_FORMATS = ("semantic_map.tabletop_robot_calibration/1", CALIBRATION_FORMAT)
 CALIBRATION_FILE = "robot_calibration.json"
+#: folds (by object) of the out-of-fold readings the temperatures are fitted on
+TEMPERATURE_FOLDS = 5
+
+_log = logging.getLogger("semantic_map")
+_LOG_FLOOR = float(np.log(np.finfo(np.float64).tiny))
 
 
 @dataclass(frozen=True)
@@ -50,6 +76,7 @@ class CalibrationPercept:
     noun: str
     adjectives: Mapping[str, str]  # "hard|soft" -> "hard"
     entity: np.ndarray  # 91
+    object_id: int | None = None  # the training object it shows (None: not recorded, a format /1 file)
 
     @property
     def adjective_labels(self) -> tuple[str, ...]:
@@ -72,21 +99,89 @@ def calibration_percepts(scenes: Iterable[PerceivedScene], min_share: float = 0.
                 continue
             t = s.truth.object(oid)
             entity = np.asarray(p.entity, dtype=np.float64)
-            out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity))
+            out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity, int(oid)))
     return tuple(out)
 
 
 def refit_on_percepts(
-    model: TabletopWebModel, training_objects: Sequence[Any], percepts: Sequence[CalibrationPercept]
+    model: TabletopWebModel,
+    training_objects: Sequence[Any],
+    percepts: Sequence[CalibrationPercept],
+    temperature_folds: int = TEMPERATURE_FOLDS,
 ) -> TabletopWebModel:
     """Refit ``model``'s noun and adjective detectors on the training objects (``split == "train"``) and the
-    calibration percepts (in place; returns the model)."""
+    calibration percepts, then fit their temperatures (:func:`fit_temperatures`; ``temperature_folds`` < 2, a
+    file without object ids or prototype detectors: none). In place; returns the model."""
     if not percepts:
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
     train = [o for o in training_objects if getattr(o, "split", "train") == "train"]
     model.detectors.fit_entity_detectors([*train, *percepts])
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
+    temps: dict[str, float] = {}
+    if temperature_folds >= 2:
+        temps = fit_temperatures(model, train, percepts, temperature_folds)
+    model.calibration_temperatures_ = temps  # type: ignore[attr-defined]
     return model
+
+
+def _groups_readings(
+    detector: LogisticDetector, x: np.ndarray, member: np.ndarray, held_out: list[np.ndarray], fold_fits: list[Any]
+) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Per exclusive group of ``detector``: (name, out-of-fold log-probabilities of the held-out rows, labels)."""
+    rows = np.concatenate(held_out)
+    readings = np.concatenate([fit.log_proba(x[r])[0] for fit, r in zip(fold_fits, held_out, strict=True)])
+    readings = np.maximum(readings, _LOG_FLOOR)  # a probability that underflowed to 0 reads as log(tiny)
+    out = []
+    for g in detector.groups_:
+        name = "nouns" if len(detector.groups_) == 1 else "|".join(detector.concepts_[c] for c in g)
+        out.append((name, readings[:, g], member[rows][:, g].argmax(axis=1)))
+    return out
+
+
+def fit_temperatures(
+    model: TabletopWebModel,
+    training_objects: Sequence[Any],
+    percepts: Sequence[CalibrationPercept],
+    folds: int = TEMPERATURE_FOLDS,
+) -> dict[str, float]:
+    """Fit and set the temperatures of ``model``'s noun and adjective detectors (see the module docstring);
+    returns them by group ("nouns", "hard|soft", ...), empty when they cannot be fitted (percepts without
+    object ids, fewer objects than folds, prototype detectors)."""
+    from sklearn.model_selection import GroupKFold
+
+    det = model.detectors
+    families = [getattr(det, "nouns_", None), getattr(det, "adjectives_", None)]
+    if not all(isinstance(f, LogisticDetector) for f in families):
+        _log.info("robot calibration: temperatures apply to the logistic detectors only; none fitted")
+        return {}
+    ids = [p.object_id for p in percepts]
+    if any(i is None for i in ids) or len(set(ids)) < folds:
+        _log.info("robot calibration: percepts without object ids (or of under %d objects); no temperatures", folds)
+        return {}
+    voc = det.vocabulary
+    train = list(training_objects)
+    records = [*train, *percepts]
+    x = det._entity(np.stack([np.asarray(r.entity, dtype=np.float64) for r in records]))
+    adjectives = [a for pair in voc.adjective_pairs for a in pair]
+    members = [
+        np.array([[r.noun == n for n in voc.nouns] for r in records]),
+        np.array([[a in r.adjective_labels for a in adjectives] for r in records]),
+    ]
+    n_train = len(train)
+    cal = np.arange(n_train, len(records))
+    temps: dict[str, float] = {}
+    for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
+        assert isinstance(family, LogisticDetector)
+        fits, held_out = [], []
+        for keep, out in GroupKFold(n_splits=folds).split(cal, groups=np.asarray(ids)):
+            rows = np.concatenate([np.arange(n_train), cal[keep]])
+            fits.append(copy.deepcopy(family).fit(x[rows], member[rows], concepts))
+            held_out.append(cal[out])
+        found = [(name, fit_temperature(lp, y)) for name, lp, y in _groups_readings(family, x, member, held_out, fits)]
+        family.set_temperatures([t for _, t in found])
+        temps.update(found)
+    _log.info("robot calibration: temperatures %s", {k: round(v, 3) for k, v in temps.items()})
+    return temps
 
 
 def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int]) -> dict[str, Any]:
@@ -98,6 +193,7 @@ def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int
             {
                 "noun": p.noun,
                 "adjectives": dict(p.adjectives),
+                **({} if p.object_id is None else {"object": int(p.object_id)}),
                 "entity": [round(float(v), FLOAT_DECIMALS) + 0.0 for v in p.entity],
             }
             for p in percepts
@@ -105,23 +201,33 @@ def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int
     }
 
 
+def calibration_text(doc: Mapping[str, Any]) -> str:
+    """The calibration document as JSON text, one percept per line (deterministic; keys sorted)."""
+    head = json.dumps({k: v for k, v in doc.items() if k != "percepts"}, sort_keys=True, allow_nan=False)
+    rows = [json.dumps(p, separators=(",", ":"), sort_keys=True, allow_nan=False) for p in doc["percepts"]]
+    return head[:-1] + ', "percepts": [\n' + ",\n".join(rows) + "\n]}\n"
+
+
 def load_calibration(path: str | Path) -> tuple[CalibrationPercept, ...]:
     """Read a calibration file (see the module docstring)."""
     voc = load_tabletop_vocabulary()
     doc = load_json_file(path, what="robot calibration file")
     where = str(path)
-    if not isinstance(doc, dict) or doc.get("format") != CALIBRATION_FORMAT:
+    if not isinstance(doc, dict) or doc.get("format") not in _READABLE_FORMATS:
         raise DataFormatError(where, "format", f"expected {CALIBRATION_FORMAT!r}; regenerate the file")
+    needs_object = doc["format"] == CALIBRATION_FORMAT
     out = []
     for k, raw in enumerate(doc.get("percepts", [])):
         try:
             entity = np.asarray(raw["entity"], dtype=np.float64)
             noun, adjectives = str(raw["noun"]), FrozenMap({str(a): str(v) for a, v in raw["adjectives"].items()})
+            object_id = int(raw["object"]) if needs_object else None
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
-            raise DataFormatError(where, f"percepts[{k}]", f"expected noun, adjectives and entity: {exc!r}") from exc
+            fields = "noun, adjectives, object and entity" if needs_object else "noun, adjectives and entity"
+            raise DataFormatError(where, f"percepts[{k}]", f"expected {fields}: {exc!r}") from exc
         if entity.shape != (voc.entity_length,) or not np.all(np.isfinite(entity)):
             raise DataFormatError(where, f"percepts[{k}].entity", f"expected {voc.entity_length} finite numbers")
         if noun not in voc.nouns:
             raise DataFormatError(where, f"percepts[{k}].noun", f"unknown noun {noun!r}; expected one of {voc.nouns}")
-        out.append(CalibrationPercept(noun, adjectives, entity))
+        out.append(CalibrationPercept(noun, adjectives, entity, object_id))
     return tuple(out)

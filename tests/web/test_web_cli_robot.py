@@ -51,6 +51,11 @@ def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -
     # every percept hosts an object, or is a fragment; a merged percept hosts two or more
     assert seg["percepts"] - seg["fragments"] <= doc["objects"] - seg["merged"] - seg["unmatched"]
     assert doc["counts"]["web"]["nouns"] == doc["objects"]
+    # the committed calibration percepts record their objects: every exclusive group gets a temperature
+    temps = doc["calibration_temperatures"]
+    assert doc["calibration_percepts"] > 0
+    assert set(temps) == {"nouns", "hard|soft", "noisy|silent", "tall|short", "thin|thick", "round|edgy"}
+    assert all(0.05 <= t <= 20.0 for t in temps.values())
     r = run("evaluate", "tabletop", "--robot-scenes", str(tmp_path / "robot"), "--json", str(saved), "--quiet")
     assert r.returncode == 0, r.stderr
     back = json.loads(saved.read_text())

@@ -7,7 +7,7 @@ import pytest
 
 from semantic_map.errors import InputError, ModelError
 from semantic_map.web import ConceptDetectors
-from semantic_map.web.logistic_detector import LogisticDetector
+from semantic_map.web.logistic_detector import LogisticDetector, fit_temperature
 
 
 def _blobs(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -65,3 +65,54 @@ def test_the_classifier_option_is_checked() -> None:
         ConceptDetectors(families={"nouns": {"classifier": "forest"}})._entity_detector("nouns", [])
     with pytest.raises(InputError, match="'relations' has only the prototype detector"):
         ConceptDetectors(families={"relations": {"classifier": "logistic"}})._detector("relations", [])
+
+
+def test_a_temperature_divides_the_logits_and_keeps_the_decision() -> None:
+    x, member = _blobs()
+    det = LogisticDetector().fit(x, member, ["a", "b", "c"])
+    probe = np.array([[0.8, 0.9], [1.4, 0.2], [0.3, 2.0]])
+    logits = det.models_[0].decision_function(det.scaler_.transform(probe))
+    lp1, _ = det.log_proba(probe)
+    det.set_temperatures([2.5])
+    lp2, lq2 = det.log_proba(probe)
+    # softmax(logits / T), written out independently of the module
+    z = logits / 2.5
+    want = z - np.log(np.exp(z).sum(axis=1, keepdims=True))
+    assert np.allclose(lp2, want)
+    assert np.array_equal(lp1.argmax(axis=1), lp2.argmax(axis=1))
+    assert np.all(np.exp(lp2).max(axis=1) < np.exp(lp1).max(axis=1))  # softened
+    assert np.allclose(np.exp(lq2), 1.0 - np.exp(lp2))
+    det.set_temperatures([1.0])
+    assert np.allclose(det.log_proba(probe)[0], lp1)
+
+
+def test_fit_temperature_finds_the_nll_minimum() -> None:
+    rng = np.random.default_rng(3)
+    # readings three times as sure as they are right: the labels drawn from softmax(logits / 3)
+    logits = rng.normal(0.0, 4.0, (4000, 3))
+    p_true = np.exp(logits / 3.0)
+    p_true /= p_true.sum(axis=1, keepdims=True)
+    y = np.array([rng.choice(3, p=p) for p in p_true])
+    log_p = logits - np.log(np.exp(logits).sum(axis=1, keepdims=True))
+    t = fit_temperature(log_p, y)
+    # the oracle: the NLL on a fine grid, computed here
+    grid = np.linspace(0.5, 8.0, 1501)
+    rows = np.arange(len(y))
+    nll = [-np.mean((log_p / g - np.log(np.exp(log_p / g).sum(axis=1, keepdims=True)))[rows, y]) for g in grid]
+    assert abs(t - grid[int(np.argmin(nll))]) < 0.01
+    assert 2.7 < t < 3.3
+
+
+def test_temperature_bad_input_is_named() -> None:
+    x, member = _blobs()
+    det = LogisticDetector(groups=[[0, 1, 2]]).fit(x, member, ["a", "b", "c"])
+    with pytest.raises(InputError, match=r"temperatures must be 1 positive numbers \(one per group\), got \[0.0\]"):
+        det.set_temperatures([0.0])
+    with pytest.raises(InputError, match=r"got \[1.0, 2.0\]"):
+        det.set_temperatures([1.0, 2.0])
+    with pytest.raises(ModelError, match="not fitted"):
+        LogisticDetector().set_temperatures([1.0])
+    with pytest.raises(InputError, match=r"labels must be class indices in \[0, 2\)"):
+        fit_temperature(np.log(np.full((2, 2), 0.5)), [0, 2])
+    with pytest.raises(InputError, match="finite log-probabilities"):
+        fit_temperature(np.array([[0.0, -np.inf]]), [0])

@@ -27,16 +27,29 @@ def test_only_percepts_that_are_one_object_teach() -> None:
     s = perceived_scene()  # percept 0: box + ball merged; 1: the cup's larger part; 2: a fragment
     got = calibration_percepts([s])
     assert [p.noun for p in got] == ["cup"]
+    assert got[0].object_id == 12  # the object it shows, for the temperatures' folds
     assert calibration_percepts([s], min_share=0.95)[0].noun == "cup"  # percept 1 is all cup
 
 
 def test_the_file_round_trips_and_bad_files_are_named(tmp_path: Path) -> None:
-    p = CalibrationPercept("ball", FrozenMap({"hard|soft": "soft"}), np.linspace(0, 1, 91))
+    p = CalibrationPercept("ball", FrozenMap({"hard|soft": "soft"}), np.linspace(0, 1, 91), 7)
     path = tmp_path / "robot_calibration.json"
     path.write_text(json.dumps(dump_calibration([p], [5001])))
     (back,) = load_calibration(path)
-    assert back.noun == "ball" and dict(back.adjectives) == {"hard|soft": "soft"}
+    assert back.noun == "ball" and dict(back.adjectives) == {"hard|soft": "soft"} and back.object_id == 7
     assert np.allclose(back.entity, p.entity)
+    # a format /1 file (no object ids) is still read; its percepts carry no object
+    old = dump_calibration([p], [5001])
+    old["format"] = "semantic_map.tabletop_robot_calibration/1"
+    del old["percepts"][0]["object"]
+    path.write_text(json.dumps(old))
+    assert load_calibration(path)[0].object_id is None
+    # format /2 needs the object
+    doc = dump_calibration([p], [5001])
+    del doc["percepts"][0]["object"]
+    path.write_text(json.dumps(doc))
+    with pytest.raises(DataFormatError, match=r"percepts\[0\].*expected noun, adjectives, object and entity"):
+        load_calibration(path)
     doc = dump_calibration([p], [5001])
     doc["percepts"][0]["noun"] = "spoon"
     path.write_text(json.dumps(doc))
@@ -62,3 +75,42 @@ def test_refit_teaches_the_nouns_what_the_percepts_show() -> None:
     after = model.interpret(scene, use_web=False).object(box.id)
     assert after.noun != "box"
     assert after.noun_beliefs["cylinder"] > before.noun_beliefs["cylinder"] + 0.1
+
+
+def _box_lookalikes(ds: object, n_objects: int, with_ids: bool = True) -> list[CalibrationPercept]:
+    """Percepts of ``n_objects`` made-up objects, each seen 6 times exactly like one training box but
+    labelled a cylinder."""
+    boxes = [o for o in ds.objects if o.split == "train" and o.noun == "box"][:n_objects]  # type: ignore[attr-defined]
+    return [
+        CalibrationPercept("cylinder", b.adjectives, np.asarray(b.entity), 1000 + k if with_ids else None)
+        for k, b in enumerate(boxes)
+        for _ in range(6)
+    ]
+
+
+@pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+def test_temperatures_are_fitted_on_objects_left_out() -> None:
+    ds = load_tabletop_dataset(DATA)
+    model = TabletopWebModel.from_dataset(ds)
+    fake = _box_lookalikes(ds, 10)
+    refit_on_percepts(model, ds.objects, fake)
+    temps = model.calibration_temperatures_
+    assert set(temps) == {"nouns", "hard|soft", "noisy|silent", "tall|short", "thin|thick", "round|edgy"}
+    assert all(t > 0 for t in temps.values())
+    # held out by object, a look-alike of a box is read as a box, confidently and wrongly: the noun temperature
+    # softens (had the fold kept the object's other five views, the classifier would have learned it: T <= 1)
+    assert temps["nouns"] > 1.5
+    assert np.allclose(model.detectors.nouns_.temperatures_, [temps["nouns"]])
+    # the same inputs give the same temperatures
+    again = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake)
+    assert again.calibration_temperatures_ == temps
+
+
+@pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+def test_no_temperatures_without_object_ids_or_when_asked_for_none() -> None:
+    ds = load_tabletop_dataset(DATA)
+    cases = ((_box_lookalikes(ds, 10, with_ids=False), 5), (_box_lookalikes(ds, 10), 0), (_box_lookalikes(ds, 3), 5))
+    for fake, folds in cases:
+        model = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_folds=folds)
+        assert model.calibration_temperatures_ == {}
+        assert np.allclose(model.detectors.nouns_.temperatures_, 1.0)
