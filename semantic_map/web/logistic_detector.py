@@ -164,6 +164,17 @@ class LogisticDetector:
         if not hasattr(self, "models_"):
             raise ModelError("LogisticDetector is not fitted; call fit(features, membership, concepts) first")
 
+    def temper(self, log_p: npt.ArrayLike) -> FloatArray:
+        """This detector's temperatures applied to untempered (n, C) log-probabilities of its concepts (e.g. the
+        readings of a refitted copy), per group."""
+        self._check()
+        lp = np.array(log_p, dtype=np.float64)
+        if lp.ndim != 2 or lp.shape[1] != len(self.concepts_):
+            raise InputError(f"log-probabilities must be (n, {len(self.concepts_)}), got shape {lp.shape}")
+        for g, t in zip(self.groups_, self.temperatures_, strict=True):
+            lp[:, g] = _tempered(lp[:, g], float(t))
+        return lp
+
     def log_proba(self, X: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
         """``(log P(member), log P(not member))``, each (n, C); the first sums to one (in probability) per row
         and group."""

@@ -51,10 +51,12 @@ __all__ = [
     "CALIBRATION_FORMAT",
     "TEMPERATURE_FOLDS",
     "CalibrationPercept",
+    "HeldOutReadings",
     "calibration_percepts",
     "calibration_text",
     "dump_calibration",
     "fit_temperatures",
+    "held_out_readings",
     "load_calibration",
     "refit_on_percepts",
 ]
@@ -124,40 +126,39 @@ def refit_on_percepts(
     return model
 
 
-def _groups_readings(
-    detector: LogisticDetector, x: np.ndarray, member: np.ndarray, held_out: list[np.ndarray], fold_fits: list[Any]
-) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """Per exclusive group of ``detector``: (name, out-of-fold log-probabilities of the held-out rows, labels)."""
-    rows = np.concatenate(held_out)
-    readings = np.concatenate([fit.log_proba(x[r])[0] for fit, r in zip(fold_fits, held_out, strict=True)])
-    readings = np.maximum(readings, _LOG_FLOOR)  # a probability that underflowed to 0 reads as log(tiny)
-    out = []
-    for g in detector.groups_:
-        name = "nouns" if len(detector.groups_) == 1 else "|".join(detector.concepts_[c] for c in g)
-        out.append((name, readings[:, g], member[rows][:, g].argmax(axis=1)))
-    return out
+@dataclass(frozen=True)
+class HeldOutReadings:
+    """How the noun and adjective classifiers read calibration percepts of objects they were fitted without
+    (percept order): ``nouns`` (n, 6) and ``adjectives`` (n, 10, antonym pairs side by side) untempered
+    log-probabilities, ``noun_labels`` (n,) and ``adjective_labels`` (n, 5: 0 the pair's first adjective) the
+    truth."""
+
+    nouns: np.ndarray
+    adjectives: np.ndarray
+    noun_labels: np.ndarray
+    adjective_labels: np.ndarray
 
 
-def fit_temperatures(
+def held_out_readings(
     model: TabletopWebModel,
     training_objects: Sequence[Any],
     percepts: Sequence[CalibrationPercept],
     folds: int = TEMPERATURE_FOLDS,
-) -> dict[str, float]:
-    """Fit and set the temperatures of ``model``'s noun and adjective detectors (see the module docstring);
-    returns them by group ("nouns", "hard|soft", ...), empty when they cannot be fitted (percepts without
-    object ids, fewer objects than folds, prototype detectors)."""
+) -> HeldOutReadings | None:
+    """The calibration percepts read out of fold (scikit-learn's ``GroupKFold`` by ``object_id``: the classifiers
+    refitted on the training objects and the other folds' percepts, with ``model``'s detector options); None when
+    that cannot be done (percepts without object ids, of fewer objects than ``folds``, prototype detectors)."""
     from sklearn.model_selection import GroupKFold
 
     det = model.detectors
     families = [getattr(det, "nouns_", None), getattr(det, "adjectives_", None)]
     if not all(isinstance(f, LogisticDetector) for f in families):
         _log.info("robot calibration: temperatures apply to the logistic detectors only; none fitted")
-        return {}
+        return None
     ids = [p.object_id for p in percepts]
     if any(i is None for i in ids) or len(set(ids)) < folds:
         _log.info("robot calibration: percepts without object ids (or of under %d objects); no temperatures", folds)
-        return {}
+        return None
     voc = det.vocabulary
     train = list(training_objects)
     records = [*train, *percepts]
@@ -169,17 +170,45 @@ def fit_temperatures(
     ]
     n_train = len(train)
     cal = np.arange(n_train, len(records))
-    temps: dict[str, float] = {}
+    readings = []
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
-        fits, held_out = [], []
+        out_lp = np.empty((len(cal), len(concepts)))
         for keep, out in GroupKFold(n_splits=folds).split(cal, groups=np.asarray(ids)):
             rows = np.concatenate([np.arange(n_train), cal[keep]])
-            fits.append(copy.deepcopy(family).fit(x[rows], member[rows], concepts))
-            held_out.append(cal[out])
-        found = [(name, fit_temperature(lp, y)) for name, lp, y in _groups_readings(family, x, member, held_out, fits)]
-        family.set_temperatures([t for _, t in found])
-        temps.update(found)
+            fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
+            out_lp[out] = fit.log_proba(x[cal[out]])[0]
+        readings.append(np.maximum(out_lp, _LOG_FLOOR))  # a probability that underflowed to 0 reads as log(tiny)
+    noun_member, adjective_member = members[0][cal], members[1][cal]
+    return HeldOutReadings(
+        readings[0],
+        readings[1],
+        noun_member.argmax(axis=1),
+        np.stack([adjective_member[:, 2 * k + 1] for k in range(len(voc.adjective_pairs))], axis=1).astype(np.intp),
+    )
+
+
+def fit_temperatures(
+    model: TabletopWebModel,
+    training_objects: Sequence[Any],
+    percepts: Sequence[CalibrationPercept],
+    folds: int = TEMPERATURE_FOLDS,
+) -> dict[str, float]:
+    """Fit and set the temperatures of ``model``'s noun and adjective detectors on :func:`held_out_readings`
+    (see the module docstring); returns them by group ("nouns", "hard|soft", ...), empty when they cannot be
+    fitted."""
+    r = held_out_readings(model, training_objects, percepts, folds)
+    if r is None:
+        return {}
+    det = model.detectors
+    voc = det.vocabulary
+    temps = {"nouns": fit_temperature(r.nouns, r.noun_labels)}
+    for k, pair in enumerate(voc.adjective_pairs):
+        temps["|".join(pair)] = fit_temperature(r.adjectives[:, 2 * k : 2 * k + 2], r.adjective_labels[:, k])
+    nouns, adjectives = det.nouns_, det.adjectives_
+    assert isinstance(nouns, LogisticDetector) and isinstance(adjectives, LogisticDetector)  # held_out_readings checked
+    nouns.set_temperatures([temps["nouns"]])
+    adjectives.set_temperatures([temps["|".join(pair)] for pair in voc.adjective_pairs])
     _log.info("robot calibration: temperatures %s", {k: round(v, 3) for k, v in temps.items()})
     return temps
 

@@ -82,6 +82,8 @@ def test_a_temperature_divides_the_logits_and_keeps_the_decision() -> None:
     assert np.array_equal(lp1.argmax(axis=1), lp2.argmax(axis=1))
     assert np.all(np.exp(lp2).max(axis=1) < np.exp(lp1).max(axis=1))  # softened
     assert np.allclose(np.exp(lq2), 1.0 - np.exp(lp2))
+    det.set_temperatures([2.5])
+    assert np.allclose(det.temper(lp1), lp2)  # the same tempering of readings made elsewhere
     det.set_temperatures([1.0])
     assert np.allclose(det.log_proba(probe)[0], lp1)
 

@@ -16,6 +16,7 @@ from semantic_map.web.robot_calibration import (
     CalibrationPercept,
     calibration_percepts,
     dump_calibration,
+    held_out_readings,
     load_calibration,
     refit_on_percepts,
 )
@@ -101,6 +102,13 @@ def test_temperatures_are_fitted_on_objects_left_out() -> None:
     # softens (had the fold kept the object's other five views, the classifier would have learned it: T <= 1)
     assert temps["nouns"] > 1.5
     assert np.allclose(model.detectors.nouns_.temperatures_, [temps["nouns"]])
+    # the readings they are fitted on: percept order, the truth alongside, each look-alike read as the box it looks
+    # like (its object's other views were held out with it)
+    r = held_out_readings(model, [o for o in ds.objects if o.split == "train"], fake)
+    assert r is not None and r.nouns.shape == (len(fake), 6) and r.adjectives.shape == (len(fake), 10)
+    assert (r.noun_labels == model.detectors.vocabulary.nouns.index("cylinder")).all()
+    assert np.allclose(np.exp(r.nouns).sum(axis=1), 1.0)
+    assert (r.nouns.argmax(axis=1) == model.detectors.vocabulary.nouns.index("box")).mean() > 0.9
     # the same inputs give the same temperatures
     again = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake)
     assert again.calibration_temperatures_ == temps
