@@ -393,8 +393,9 @@ def dump_queries(queries: Iterable[Query]) -> list[dict[str, Any]]:
     ]
 
 
-def json_text(doc: Any) -> str:
-    """Deterministic, compact-ish JSON: one record per line for lists."""
+def json_text(doc: Any, sort_keys: bool = False) -> str:
+    """Deterministic, compact-ish JSON: one record per line for lists (``sort_keys``: each record's keys sorted)."""
     if isinstance(doc, list):
-        return "[\n" + ",\n".join(json.dumps(x, separators=(",", ":"), allow_nan=False) for x in doc) + "\n]\n"
+        rows = (json.dumps(x, separators=(",", ":"), sort_keys=sort_keys, allow_nan=False) for x in doc)
+        return "[\n" + ",\n".join(rows) + "\n]\n"
     return json.dumps(doc, indent=2, sort_keys=True, allow_nan=False) + "\n"

@@ -304,16 +304,25 @@ class ConceptDetectors:
             kwargs["blocks"] = [b.tolist() for b in blocks]
         return ConceptDetector(**kwargs)
 
-    def fit_entity_detectors(self, records: Sequence[Any]) -> ConceptDetectors:
-        """(Re)fit the noun and adjective detectors on ``records``: anything with ``entity``, ``noun`` and
-        ``adjective_labels`` (training objects, and percepts of them as a robot sees them)."""
+    def entity_rows(
+        self, records: Sequence[Any]
+    ) -> tuple[FloatArray, npt.NDArray[np.bool_], npt.NDArray[np.bool_], list[str]]:
+        """What the noun and adjective detectors are fitted on: (features as they read them, noun membership
+        (n, 6), adjective membership (n, 10), the ten adjectives in pair order) of ``records`` — anything with
+        ``entity``, ``noun`` and ``adjective_labels``."""
         voc = self.vocabulary
-        _, ent_blocks, _, _ = self._columns()
         entity = self._entity(np.stack([np.asarray(r.entity, dtype=np.float64) for r in records]))
         nouns = np.array([[r.noun == n for n in voc.nouns] for r in records])
         adjectives = [a for pair in voc.adjective_pairs for a in pair]
         adj = np.array([[a in r.adjective_labels for a in adjectives] for r in records])
-        self.nouns_ = self._entity_detector("nouns", ent_blocks).fit(entity, nouns, voc.nouns)
+        return entity, nouns, adj, adjectives
+
+    def fit_entity_detectors(self, records: Sequence[Any]) -> ConceptDetectors:
+        """(Re)fit the noun and adjective detectors on ``records`` (:meth:`entity_rows`: training objects, and
+        percepts of them as a robot sees them)."""
+        _, ent_blocks, _, _ = self._columns()
+        entity, nouns, adj, adjectives = self.entity_rows(records)
+        self.nouns_ = self._entity_detector("nouns", ent_blocks).fit(entity, nouns, self.vocabulary.nouns)
         self.adjectives_ = self._entity_detector("adjectives", ent_blocks).fit(entity, adj, adjectives)
         return self
 

@@ -172,7 +172,8 @@ class LogisticDetector:
         if lp.ndim != 2 or lp.shape[1] != len(self.concepts_):
             raise InputError(f"log-probabilities must be (n, {len(self.concepts_)}), got shape {lp.shape}")
         for g, t in zip(self.groups_, self.temperatures_, strict=True):
-            lp[:, g] = _tempered(lp[:, g], float(t))
+            if t != 1.0:
+                lp[:, g] = _tempered(lp[:, g], float(t))
         return lp
 
     def log_proba(self, X: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -181,8 +182,9 @@ class LogisticDetector:
         self._check()
         x = self.scaler_.transform(np.atleast_2d(np.asarray(X, dtype=np.float64)))
         lp = np.empty((x.shape[0], len(self.concepts_)))
-        for g, fit, t in zip(self.groups_, self.models_, self.temperatures_, strict=True):
-            lp[:, g] = fit.predict_log_proba(x) if t == 1.0 else _tempered(fit.predict_log_proba(x), float(t))
+        for g, fit in zip(self.groups_, self.models_, strict=True):
+            lp[:, g] = fit.predict_log_proba(x)
+        lp = self.temper(lp)
         lq = np.log1p(-np.minimum(np.exp(lp), 1.0 - 1e-12))
         return lp, np.asarray(lq)
 

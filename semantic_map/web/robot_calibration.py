@@ -40,7 +40,7 @@ import numpy as np
 
 from ..errors import DataFormatError, InputError
 from ..jsonio import load_json_file
-from ..tabletop_data import FLOAT_DECIMALS, FrozenMap
+from ..tabletop_data import FLOAT_DECIMALS, FrozenMap, json_text
 from ..tabletop_data.percepts import PerceivedScene
 from ..vocabulary import load_tabletop_vocabulary
 from .interpret import TabletopWebModel
@@ -153,7 +153,7 @@ def held_out_readings(
     det = model.detectors
     families = [getattr(det, "nouns_", None), getattr(det, "adjectives_", None)]
     if not all(isinstance(f, LogisticDetector) for f in families):
-        _log.info("robot calibration: temperatures apply to the logistic detectors only; none fitted")
+        _log.info("robot calibration: out-of-fold readings (and temperatures) need the logistic detectors; none made")
         return None
     ids = [p.object_id for p in percepts]
     if any(i is None for i in ids) or len(set(ids)) < folds:
@@ -161,15 +161,10 @@ def held_out_readings(
         return None
     voc = det.vocabulary
     train = list(training_objects)
-    records = [*train, *percepts]
-    x = det._entity(np.stack([np.asarray(r.entity, dtype=np.float64) for r in records]))
-    adjectives = [a for pair in voc.adjective_pairs for a in pair]
-    members = [
-        np.array([[r.noun == n for n in voc.nouns] for r in records]),
-        np.array([[a in r.adjective_labels for a in adjectives] for r in records]),
-    ]
+    x, noun_rows, adjective_rows, adjectives = det.entity_rows([*train, *percepts])
+    members = [noun_rows, adjective_rows]
     n_train = len(train)
-    cal = np.arange(n_train, len(records))
+    cal = np.arange(n_train, len(x))
     readings = []
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
@@ -202,13 +197,14 @@ def fit_temperatures(
         return {}
     det = model.detectors
     voc = det.vocabulary
+    pairs = ["|".join(pair) for pair in voc.adjective_pairs]
     temps = {"nouns": fit_temperature(r.nouns, r.noun_labels)}
-    for k, pair in enumerate(voc.adjective_pairs):
-        temps["|".join(pair)] = fit_temperature(r.adjectives[:, 2 * k : 2 * k + 2], r.adjective_labels[:, k])
+    for k, name in enumerate(pairs):
+        temps[name] = fit_temperature(r.adjectives[:, 2 * k : 2 * k + 2], r.adjective_labels[:, k])
     nouns, adjectives = det.nouns_, det.adjectives_
     assert isinstance(nouns, LogisticDetector) and isinstance(adjectives, LogisticDetector)  # held_out_readings checked
     nouns.set_temperatures([temps["nouns"]])
-    adjectives.set_temperatures([temps["|".join(pair)] for pair in voc.adjective_pairs])
+    adjectives.set_temperatures([temps[name] for name in pairs])
     _log.info("robot calibration: temperatures %s", {k: round(v, 3) for k, v in temps.items()})
     return temps
 
@@ -231,10 +227,10 @@ def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int
 
 
 def calibration_text(doc: Mapping[str, Any]) -> str:
-    """The calibration document as JSON text, one percept per line (deterministic; keys sorted)."""
+    """The calibration document as JSON text, one percept per line (:func:`~semantic_map.tabletop_data.json_text`'s
+    rule for lists; deterministic, keys sorted)."""
     head = json.dumps({k: v for k, v in doc.items() if k != "percepts"}, sort_keys=True, allow_nan=False)
-    rows = [json.dumps(p, separators=(",", ":"), sort_keys=True, allow_nan=False) for p in doc["percepts"]]
-    return head[:-1] + ', "percepts": [\n' + ",\n".join(rows) + "\n]}\n"
+    return head[:-1] + ', "percepts": ' + json_text(list(doc["percepts"]), sort_keys=True).rstrip("\n") + "}\n"
 
 
 def load_calibration(path: str | Path) -> tuple[CalibrationPercept, ...]:
