@@ -64,7 +64,13 @@ def register(top: Any, groups: dict[str, Any]) -> None:
         "('What is to the left of the cup?', 'Show me the tall cylinders.', 'Which objects can be knocked down?') "
         "or a Table V form ('Object(s) on the right of the box?')",
     )
-    q.add_argument("--scene", type=Path, required=True, help="scene JSON: one scene record, or a list as scenes.json")
+    q.add_argument(
+        "--scene",
+        type=Path,
+        required=True,
+        help="scene JSON: one scene record, or a list as scenes.json; a robot-regime record (robot_scenes.json of "
+        "'simulate tabletop --regime robot') is answered on what the robot perceived",
+    )
     q.add_argument("--scene-id", help="the scene to use when --scene holds several")
     q.add_argument(
         "--data", type=Path, help="training dataset folder (default: datasets/tabletop_large of the source tree)"
@@ -72,6 +78,11 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     q.add_argument("--json", type=Path, help="write the parse and the answer to this file")
     q.add_argument("--png", type=Path, help="write a figure of the scene's web (objects, concepts, relations)")
     q.add_argument("--no-web", action="store_true", help="answer from the prototypes alone")
+    q.add_argument(
+        "--no-robot-calibration",
+        action="store_true",
+        help="robot-regime scene: keep the detectors trained on the objects alone (as for evaluate tabletop)",
+    )
     q.set_defaults(func=_query)
 
 
@@ -219,12 +230,23 @@ def _read_scene(path: Path, scene_id: str | None) -> dict[str, Any]:
     raise InputError(f"no scene {scene_id!r} in {path}")
 
 
+def _robot_record(scene: dict[str, Any], path: Path) -> dict[str, Any] | None:
+    """The perceived scene of a robot-regime record (``{"percepts": scene, "truth": scene, ...}``, one entry of
+    robot_scenes.json), or None for a plain scene record."""
+    if "percepts" not in scene:
+        return None
+    percepts = scene["percepts"]
+    if not isinstance(percepts, dict):
+        raise DataFormatError(str(path), "percepts", "expected the perceived scene (an object with objects and pairs)")
+    return percepts
+
+
 def _describe(question: Any) -> str:
     def side(d: Any) -> str:
         words = [*d.adjectives, *d.verbs, d.noun or "any"]
         return " ".join(words)
 
-    out = f"{question.kind.value}: {side(question.subject)}"
+    out = f"{question.kind.value}: {'every ' if question.every else ''}{side(question.subject)}"
     if question.relation is not None:
         out += f" {question.relation.value} {side(question.reference)}, asked {question.asked.value}"
     return out + (f", count {question.count}" if question.count is not None else "")
@@ -237,10 +259,17 @@ def _query(args: argparse.Namespace) -> int:
 
     question = parse_question(args.text)  # fail fast on a bad sentence, before training
     check_outputs([("--scene", args.scene), ("--data", args.data)], [("--png", args.png), ("--json", args.json)])
-    scene = _read_scene(args.scene, args.scene_id)
+    record = _read_scene(args.scene, args.scene_id)
+    perceived = _robot_record(record, args.scene)
+    scene = perceived if perceived is not None else record
     evidence = evidence_from_json(scene, str(args.scene))
     positions = scene_positions(scene, str(args.scene))
-    model = _model(_training(None, args.data))
+    train = _training(None, args.data)
+    model = _model(train)
+    if perceived is not None:  # the robot's percepts: detectors calibrated on them, as evaluate --regime robot does
+        calibrated = _robot_calibration(model, train, args)
+        note = f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
+        print(f"robot-regime scene {record.get('id')}: {len(evidence.object_ids)} percepts{note}")
     use_web = not args.no_web
     interp = model.interpret(evidence, use_web=use_web)
     answer = answer_question(interp, question, model)
@@ -260,7 +289,7 @@ def _query(args: argparse.Namespace) -> int:
             "query": question.to_json_dict(),
             "answer": answer.to_json_dict(),
             "scene": {
-                "id": scene.get("id"),
+                "id": record.get("id"),
                 "objects": [
                     {"id": o.id, "noun": o.noun, "belief": o.noun_beliefs[o.noun], "adjectives": list(o.adjectives)}
                     for o in interp.objects

@@ -12,7 +12,10 @@ matched when the noun is its decided one and every filter holds.
 The answer is the asked side's objects (``decision="map"``: the matches; ``"probability"``: belief >= the
 engine's threshold). A yes/no question is "yes" when the answer holds at least one object ("Is the ball on the
 box?", "Is there a cup on the plate?") or exactly ``count`` ("Are there two balls?"); its belief is the
-probability of that, the candidate objects taken as independent with their best beliefs.
+probability of that, the candidate objects taken as independent with their best beliefs. An "every" question
+("Are all the balls soft?") is "yes" when every object whose decided noun is the subject's (every object when
+it names none) is in the answer, and there is at least one; its belief is the product of their beliefs. A
+"how many" question answers the number of objects in the answer, with the probability of exactly that many.
 """
 
 from __future__ import annotations
@@ -47,13 +50,14 @@ class RelationMatch:
 
 @dataclass(frozen=True)
 class Answer:
-    """The answer to a question: a yes/no ``value`` with its ``belief``, or the objects (ids, ascending).
+    """The answer to a question: a yes/no ``value`` with its ``belief``, the objects (ids, ascending), or how many
+    objects (``value`` an int, ``belief`` the probability of exactly that many).
 
     ``objects`` are the asked side's matches in both kinds; ``beliefs`` each candidate's best belief.
     """
 
     question: Question
-    value: bool | tuple[int, ...]
+    value: bool | tuple[int, ...] | int
     belief: float | None
     objects: tuple[int, ...]
     beliefs: Mapping[int, float]
@@ -64,10 +68,13 @@ class Answer:
         return self.question.kind
 
     def to_json_dict(self) -> dict[str, Any]:
-        """``{"kind": "yes_no", "value": bool, "belief": p, ...}`` or ``{"kind": "objects", "value": [ids], ...}``."""
+        """``{"kind": "yes_no", "value": bool, "belief": p, ...}``, ``{"kind": "objects", "value": [ids], ...}`` or
+        ``{"kind": "count", "value": n, "belief": p, ...}``."""
         doc: dict[str, Any] = {"kind": self.kind.value}
         if self.kind is AnswerKind.YES_NO:
             doc |= {"value": bool(self.value), "belief": self.belief, "objects": list(self.objects)}
+        elif self.kind is AnswerKind.COUNT:
+            doc |= {"value": len(self.objects), "belief": self.belief, "objects": list(self.objects)}
         else:
             doc["value"] = list(self.objects)
         doc["beliefs"] = {str(k): v for k, v in sorted(self.beliefs.items())}
@@ -89,6 +96,8 @@ class Answer:
             parts.append(f"{nouns.get(oid, 'object')} {oid} ({self.beliefs[oid]:.2f})" + (": " + ", ".join(why)
                                                                                           if why else ""))  # fmt: skip
         found = "; ".join(parts)
+        if self.kind is AnswerKind.COUNT:
+            return f"{len(self.objects)} (belief {self.belief:.2f})" + (f": {found}" if found else "")
         if self.kind is AnswerKind.YES_NO:
             head = f"{'yes' if self.value else 'no'} (belief {self.belief:.2f})"
             if self.question.count is not None:
@@ -194,9 +203,17 @@ def answer_question(
         found = tuple(sorted({m.first if first_side else m.second for m in matches}))
         matches.sort(key=lambda m: (-m.belief, m.first, m.second, m.relation))
     beliefs = MappingProxyType(dict(sorted(best.items())))
-    if question.kind is AnswerKind.YES_NO:
-        value: bool | tuple[int, ...] = len(found) >= 1 if question.count is None else len(found) == question.count
-        belief: float | None = _count_belief(list(best.values()), question.count)
+    value: bool | tuple[int, ...] | int
+    belief: float | None
+    if question.kind is AnswerKind.YES_NO and question.every:
+        universe = [ids[i] for i, o in enumerate(interpretation.objects) if subject.noun in (None, o.noun)]
+        value = bool(universe) and set(universe) <= set(found)
+        belief = float(np.prod([best.get(o, 0.0) for o in universe])) if universe else 0.0
+    elif question.kind is AnswerKind.YES_NO:
+        value = len(found) >= 1 if question.count is None else len(found) == question.count
+        belief = _count_belief(list(best.values()), question.count)
+    elif question.kind is AnswerKind.COUNT:
+        value, belief = len(found), _count_belief(list(best.values()), len(found))
     else:
         value, belief = found, None
     return Answer(question, value, belief, found, beliefs, tuple(matches))

@@ -4,28 +4,38 @@ The grammar (case-insensitive; ``?``, ``.``, ``!`` and ``,`` are ignored; "what'
 
 ::
 
-    question := yes_no | wh | show | phrase
+    question := how_many | yes_no | wh | show | phrase
+    how_many := ("how many" | "count") [ADJECTIVE* HEAD] post [THERE post]   How many cups are on the box?
     yes_no   := BE "there" [COUNT] np                 Is there a cup on the plate?  Are there two balls?
-              | BE np [RELATION np | ADJECTIVE]       Is the ball on the box?  Is the ball soft?
+              | BE [EVERY] np [RELATION np | ADJECTIVE]   Is the ball on the box?  Are all the balls soft?
               | "can" np "be" VERB                    Can the cup be knocked down?
-    wh       := WH [ADJECTIVE* HEAD] post             What is on the box?  Which objects can be knocked down?
+              | "can" AGENT ACTIVE_VERB np            Can I pick up the cup?
+    wh       := WH [ADJECTIVE* HEAD] post             What is on the box?  What can I pick up?
               | WH BE np RELATION                     What is the cup on?             (asks the reference)
+              | WH BE np RELATION np                  What is the object on the box?  (asks the subject)
               | np BE RELATION WH [HEAD]              Box is on the right of what?    (Table V)
     show     := ("show" ["me"] | "find" | "list" | "give me" | "point to") np     Show me the tall cylinders.
     phrase   := np                                    the soft ball behind the plate  Cup that is on another object?
-    np       := [DETERMINER | COUNT] ADJECTIVE* HEAD post*
-    post     := ["that" | "which"] [BE] RELATION np | ["that" | "which"] "can be" VERB | "that" BE ADJECTIVE
+    np       := DETERMINER* [COUNT] ADJECTIVE* HEAD post*
+    post     := ["that" | "which"] [BE] [POSTURE] RELATION np | ["that" | "which"] "can be" VERB
+              | ["that"] ("can" AGENT | AGENT "can") ACTIVE_VERB | "that" BE ADJECTIVE | [BE] "on the table"
     HEAD     := a noun (singular or plural) | object(s) | thing(s) | anything | something | another object
 
-``BE`` is "is"/"are", ``WH`` "what"/"which", ``COUNT`` a number ("two", "3"). A question holds at most one
-relation; a "can be VERB" after the reference without "that"/"which" is the subject's ("Which objects next to
-the box can be knocked down?"). Relations (:data:`RELATION_WORDS`) map onto the web's directed relations:
-"on", "on top of", "in", "inside", "into", "above", "over" -> ``on`` (the web has no containment: an object in
-a cup rests on it, on the vertical axis); "under", "below", "beneath", "underneath" -> ``below``; "(to|on) the
-left of", "left of" -> ``left``; the same for ``right``; "in front of" -> ``in_front_of``; "behind", "in back
-of" -> ``behind``; "next to", "beside" -> ``next_to``: lateral-or-depth adjacency, "a next to b" holds when a
-is left of, right of, in front of or behind b. Verbs follow "can be" (:data:`VERB_WORDS`: "pushed left",
-"moved forward", "grasped", "picked up", "knocked down", "thrown", "dropped", "shaken", ...).
+``BE`` is "is"/"are", ``WH`` "what"/"which", ``COUNT`` a number ("two", "3"), ``EVERY`` "all"/"every"/"each"
+(the question holds for every object of the noun), ``AGENT`` "I"/"we"/"you"/"the robot", ``POSTURE``
+"lies", "sits", "stands", "rests", "is lying" ... (read as "is"), ``THERE`` "are there", "do you see" ....
+"On the table" is where every object is: it is no relation ("How many objects are on the table?" counts them
+all). A question holds at most one relation; a "can be VERB" after the reference without "that"/"which" is the
+subject's ("Which objects next to the box can be knocked down?"). Relations (:data:`RELATION_WORDS`) map onto
+the web's directed relations: "on", "on top of", "in", "inside", "into", "above", "over" -> ``on`` (the web has
+no containment: an object in a cup rests on it, on the vertical axis); "under", "below", "beneath",
+"underneath" -> ``below``; "(to|on) the left of", "left of" -> ``left``; the same for ``right``; "in front of"
+-> ``in_front_of``; "behind", "in back of" -> ``behind``; "next to", "beside", "near", "close to", "adjacent
+to" -> ``next_to``: lateral-or-depth adjacency, "a next to b" holds when a is left of, right of, in front of or
+behind b. Verbs follow "can be" (:data:`VERB_WORDS`: "pushed left", "moved forward", "grasped", "picked up",
+"knocked down", "thrown", "dropped", "shaken", ...) or, in the active voice, "can I"
+(:data:`ACTIVE_VERB_WORDS`: "push left", "pick up", "knock over", "throw" ...); both come from one table.
+Comparatives and superlatives ("taller", "closest"), colours and verbs outside the vocabulary are refused.
 
 Why hand-written and not a parser library: the language is closed and small (6 nouns, 10 adjectives, 13
 verbs, 7 relations, a dozen shapes); a recursive-descent reader over words is short, has no dependency (the
@@ -44,6 +54,7 @@ from ..vocabulary import load_tabletop_vocabulary
 from .question import AnswerKind, Asked, Description, Question, QuestionRelation
 
 __all__ = [
+    "ACTIVE_VERB_WORDS",
     "RELATION_WORDS",
     "SUPPORTED",
     "VERB_WORDS",
@@ -74,7 +85,10 @@ RELATION_WORDS: Mapping[str, QuestionRelation] = MappingProxyType(
         ),
         **dict.fromkeys(("in front of",), QuestionRelation.IN_FRONT_OF),
         **dict.fromkeys(("behind", "in back of"), QuestionRelation.BEHIND),
-        **dict.fromkeys(("next to", "beside", "alongside"), QuestionRelation.NEXT_TO),
+        **dict.fromkeys(
+            ("next to", "beside", "alongside", "near", "near to", "close to", "adjacent to", "by the side of"),
+            QuestionRelation.NEXT_TO,
+        ),
     }
 )
 
@@ -84,31 +98,60 @@ _DIRECTIONS = {
 }  # fmt: skip
 
 
-def _verb_words() -> dict[str, str]:
-    words = {
-        "grasped": "grasp", "grabbed": "grasp", "picked up": "grasp", "lifted": "grasp", "knocked down": "knock_down",
-        "knocked over": "knock_down", "toppled": "knock_down", "thrown": "throw", "tossed": "throw",
-        "dropped": "drop", "shaken": "shake",
-    }  # fmt: skip
-    for verb, stem in (("pushed", "push"), ("moved", "move")):
-        for phrase, direction in _DIRECTIONS.items():
-            words[f"{verb} {phrase}"] = f"{stem}_{direction}"
+#: (base form, past participle, verb or verb stem): the one table both voices are read from; "push" and
+#: "move" take a direction after them (``push_left`` ...).
+_VERB_FORMS = (
+    ("grasp", "grasped", "grasp"), ("grab", "grabbed", "grasp"), ("pick up", "picked up", "grasp"),
+    ("lift", "lifted", "grasp"), ("knock down", "knocked down", "knock_down"),
+    ("knock over", "knocked over", "knock_down"), ("topple", "toppled", "knock_down"),
+    ("tip over", "tipped over", "knock_down"), ("throw", "thrown", "throw"), ("toss", "tossed", "throw"),
+    ("drop", "dropped", "drop"), ("shake", "shaken", "shake"), ("push", "pushed", "push"), ("move", "moved", "move"),
+)  # fmt: skip
+_DIRECTED_STEMS = ("push", "move")
+
+
+def _verb_words(form: int) -> dict[str, str]:
+    """Phrase -> verb for one column of :data:`_VERB_FORMS` (0: base form, 1: past participle)."""
+    words: dict[str, str] = {}
+    for entry in _VERB_FORMS:
+        phrase, stem = entry[form], entry[2]
+        if stem in _DIRECTED_STEMS:
+            for direction_phrase, direction in _DIRECTIONS.items():
+                words[f"{phrase} {direction_phrase}"] = f"{stem}_{direction}"
+        else:
+            words[phrase] = stem
     return words
 
 
 #: Verb phrase (after "can be") -> verb of the vocabulary.
-VERB_WORDS: Mapping[str, str] = MappingProxyType(_verb_words())
+VERB_WORDS: Mapping[str, str] = MappingProxyType(_verb_words(1))
+
+#: Verb phrase in the active voice (after "can I", "that you can") -> verb of the vocabulary.
+ACTIVE_VERB_WORDS: Mapping[str, str] = MappingProxyType(_verb_words(0))
 
 #: The one-line summary of the grammar that an unreadable sentence is answered with.
 SUPPORTED = (
     "supported: 'Is the ball on the box?', 'Is there a cup on the plate?', 'Are there two balls?', "
-    "'What is on the box?', 'Show me the tall cylinders.', 'Which objects can be knocked down?', "
+    "'How many cups are on the box?', 'Are all the balls soft?', 'What is on the box?', "
+    "'Show me the tall cylinders.', 'Which objects can be knocked down?', 'What can I pick up?', "
     "'Cup that is on another object?'"
 )
 
 _BE = ("is", "are")
 _WH = ("what", "which")
-_DETERMINERS = ("the", "a", "an", "any", "some", "all", "every")
+_DETERMINERS = ("the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both")
+_EVERY = ("all", "every", "each", "both")
+_POSTURES = (
+    "lying", "sitting", "standing", "resting", "placed", "located", "lies", "lie", "sits", "sit", "stands",
+    "stand", "rests", "rest",
+)  # fmt: skip
+_AGENTS = ("i", "we", "you", "the robot", "a robot", "the arm")
+_HOW_MANY = ("how many", "count the number of", "count all the", "count all", "count the", "count")
+_THERE = (
+    "are there", "is there", "there are", "there is", "do you see", "can you see", "do i see", "can i see",
+    "do we see", "are visible", "is visible", "are present", "exist",
+)  # fmt: skip
+_TABLE = ("on the table", "on the tabletop", "on the desk")  # where every object is: not a relation
 _RELATIVE = ("that", "which", "who")
 _SHOW = ("show me", "show", "find me", "find", "list", "give me", "point to", "point at", "where are", "where is")
 _HEADS = (
@@ -117,6 +160,13 @@ _HEADS = (
 )  # fmt: skip
 _COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven", "eight",
                                        "nine", "ten"))}  # fmt: skip
+
+
+#: every phrase the grammar reads besides nouns and adjectives
+_GRAMMAR_WORDS = (
+    *RELATION_WORDS, *VERB_WORDS, *ACTIVE_VERB_WORDS, *_BE, *_WH, *_DETERMINERS, *_RELATIVE, *_SHOW, *_HEADS,
+    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, "can", "be", "there",
+)  # fmt: skip
 
 
 def _echo(text: str, limit: int = 80) -> str:
@@ -139,6 +189,7 @@ class _Reader:
         self.words = _tokens(text)
         self.pos = 0
         self.relations = 0
+        self.table = False  # "on the table" was read: every object is there, it is no relation
         voc = load_tabletop_vocabulary()
         self.nouns = {n: n for n in voc.nouns} | {n + ("es" if n.endswith("x") else "s"): n for n in voc.nouns}
         self.adjectives = {a for pair in voc.adjective_pairs for a in pair}
@@ -163,6 +214,9 @@ class _Reader:
 
     def fail(self, expected: str) -> InputError:
         word = self.peek()
+        after = self.peek(1)
+        if word in _BE and after is not None and not self._known(after):  # "are purple": the unknown word is news
+            word = after
         if word is None:
             got = "the sentence ends"
         elif word in self.nouns or word in self.adjectives or word in _BE or self.at(*RELATION_WORDS):
@@ -170,6 +224,9 @@ class _Reader:
         else:
             got = f"{_echo(word, 24)} is not a noun, adjective, relation or question word of the grammar"
         return InputError(f"cannot read {_echo(self.text)}: {got}; expected {expected}; {SUPPORTED}")
+
+    def _known(self, word: str) -> bool:
+        return word in self.nouns or word in self.adjectives or any(word in p.split() for p in _GRAMMAR_WORDS)
 
     # -- phrases ----------------------------------------------------------------------------------------
     def relation(self) -> QuestionRelation | None:
@@ -182,15 +239,30 @@ class _Reader:
             raise self.fail("one relation per question")
         return RELATION_WORDS[ph]
 
-    def verb(self) -> str:
-        ph = self.take(*VERB_WORDS)
+    def verb(self, active: bool = False) -> str:
+        words = ACTIVE_VERB_WORDS if active else VERB_WORDS
+        ph = self.take(*words)
         if ph is None:
-            if self.at("pushed", "moved"):
+            if self.at("pushed", "moved", "push", "move"):
                 self.pos += 1
                 raise self.fail("a direction after it (left, right, forward, backward)")
+            if active:
+                raise self.fail("a verb after 'can' (push left, move forward, grasp, pick up, knock down, throw, "
+                                "drop, shake)")  # fmt: skip
             raise self.fail("a verb after 'can be' (pushed left, moved forward, grasped, knocked down, thrown, "
                             "dropped, shaken)")  # fmt: skip
-        return VERB_WORDS[ph]
+        return words[ph]
+
+    def active_can(self) -> bool:
+        """Reads "can I" / "I can" (any agent: we, you, the robot ...) before an active verb."""
+        start = self.pos
+        if self.take("can") and self.take(*_AGENTS):
+            return True
+        self.pos = start
+        if self.take(*_AGENTS) and self.take("can"):
+            return True
+        self.pos = start
+        return False
 
     def count(self) -> int | None:
         w = self.peek()
@@ -215,7 +287,8 @@ class _Reader:
     def np(self, what: str, allow_relation: bool = True) -> tuple[Description, tuple[QuestionRelation, Description]
                                                                   | None]:  # fmt: skip
         """A noun phrase and its relation clause, if it has one."""
-        self.take(*_DETERMINERS)
+        while self.take(*_DETERMINERS):
+            pass
         adjectives: list[str] = []
         noun, read = self.head(adjectives)
         if not read:
@@ -234,12 +307,19 @@ class _Reader:
                 self.pos = start
                 return Description(noun, tuple(adjectives), tuple(verbs)), clause
             be = self.take(*_BE) is not None
+            be = self.take(*_POSTURES) is not None or be  # "lies on", "is standing on"
             if self.take("can be"):
                 verbs.append(self.verb())
+                continue
+            if self.active_can():
+                verbs.append(self.verb(active=True))
                 continue
             if be and self.peek() in self.adjectives:
                 adjectives.append(str(self.peek()))
                 self.pos += 1
+                continue
+            if self.take(*_TABLE):
+                self.table = True
                 continue
             if allow_relation and self.at(*RELATION_WORDS) and not self._relation_then_wh():
                 rel = self.relation()
@@ -263,9 +343,70 @@ class _Reader:
 
 
 def _question(kind: AnswerKind, subject: Description, clause: tuple[QuestionRelation, Description] | None,
-              text: str, count: int | None = None) -> Question:  # fmt: skip
+              text: str, count: int | None = None, every: bool = False) -> Question:  # fmt: skip
     rel, ref = clause if clause is not None else (None, None)
-    return Question(kind, subject, rel, ref, Asked.SUBJECT, count, text)
+    return Question(kind, subject, rel, ref, Asked.SUBJECT, count, text, every)
+
+
+def _how_many(r: _Reader, text: str) -> Question:
+    """After "how many" / "count": the objects to count, a relation before or after "are there"."""
+    r.take("of the", "of")
+    adjectives: list[str] = []
+    noun, _ = r.head(adjectives)
+    subject, clause = r.post(noun, adjectives, True)
+    if r.take(*_THERE) and clause is None:  # "How many balls are there on the plate?"
+        more, clause = r.post(subject.noun, list(subject.adjectives), True)
+        subject = Description(more.noun, more.adjectives, (*subject.verbs, *more.verbs))
+    r.end()
+    return _question(AnswerKind.COUNT, subject, clause, text)
+
+
+def _can(r: _Reader, text: str) -> Question:
+    """After "can": "Can I pick up the cup?" (an agent, an active verb, the object) or "Can the cup be knocked
+    down?" (the object, "be", a verb)."""
+    if r.take(*_AGENTS):
+        verb = r.verb(active=True)
+        subject, clause = r.np("an object after the verb (e.g. 'Can I pick up the cup?')", True)
+    else:
+        subject, clause = r.np("an object after 'can' (e.g. 'Can the cup be knocked down?')", True)
+        if not r.take("be"):
+            raise r.fail("'be' and a verb (e.g. 'Can the cup be knocked down?')")
+        verb = r.verb()
+    subject = Description(subject.noun, subject.adjectives, (*subject.verbs, verb))
+    r.end()
+    return _question(AnswerKind.YES_NO, subject, clause, text)
+
+
+def _wh(r: _Reader, text: str) -> Question:
+    """After "what" / "which"."""
+    adjectives: list[str] = []
+    noun, _ = r.head(adjectives)
+    at_be = r.pos
+    if (
+        r.take(*_BE)
+        and not r.at(*RELATION_WORDS, *_TABLE, *_POSTURES, "can be")
+        and r.peek() not in r.adjectives
+        and not r.active_can()
+    ):
+        # "What is the cup on?": the wh-word is the reference; "What is the object on the box?": the subject
+        subject, clause = r.np("an object or a relation after 'is'", False)
+        rel = r.relation()
+        if rel is None:
+            raise r.fail("a relation at the end (e.g. 'What is the cup on?')")
+        if r.peek() is not None:
+            ref, _ = r.np("an object after the relation (a noun, 'another object', ...)", False)
+            r.end()
+            subject = Description(subject.noun or noun, (*adjectives, *subject.adjectives), subject.verbs)
+            return _question(AnswerKind.OBJECTS, subject, (rel, ref), text)
+        r.end()
+        ref = Description(noun, tuple(adjectives))
+        return Question(AnswerKind.OBJECTS, subject, rel, ref, Asked.REFERENCE, None, text)
+    r.pos = at_be
+    subject, clause = r.post(noun, adjectives, True)
+    if clause is None and not subject.has_filters and not r.table:
+        raise r.fail("a relation or 'can be' and a verb after the question word (e.g. 'What is on the box?')")
+    r.end()
+    return _question(AnswerKind.OBJECTS, subject, clause, text)
 
 
 def parse_question(text: str) -> Question:
@@ -274,51 +415,30 @@ def parse_question(text: str) -> Question:
     r = _Reader(text)
     if not r.words:
         raise InputError(f"empty query; {SUPPORTED}")
-    # yes/no
+    if r.take(*_HOW_MANY):
+        return _how_many(r, text)
     if r.take("can"):
-        subject, clause = r.np("an object after 'can' (e.g. 'Can the cup be knocked down?')", True)
-        if not r.take("be"):
-            raise r.fail("'be' and a verb (e.g. 'Can the cup be knocked down?')")
-        subject = Description(subject.noun, subject.adjectives, (*subject.verbs, r.verb()))
-        r.end()
-        return _question(AnswerKind.YES_NO, subject, clause, text)
-    if r.take(*_BE):
+        return _can(r, text)
+    if r.take(*_BE):  # yes/no
         if r.take("there"):
             count = r.count()
             subject, clause = r.np("an object after 'is there' (a noun, adjectives, 'objects')")
             r.end()
             return _question(AnswerKind.YES_NO, subject, clause, text, count)
+        every = r.at(*_EVERY) is not None
         subject, clause = r.np("an object after 'is' (e.g. 'Is the ball on the box?')")
         if clause is None and r.peek() in r.adjectives:
             subject = Description(subject.noun, (*subject.adjectives, str(r.peek())), subject.verbs)
             r.pos += 1
-        elif clause is None:
+        elif clause is None and not r.table:
             raise r.fail(
                 "a relation (on, in, under, left of, right of, in front of, behind, next to, ...) or an adjective "
                 f"({', '.join(sorted(r.adjectives))})"
             )
         r.end()
-        return _question(AnswerKind.YES_NO, subject, clause, text)
-    # what / which
+        return _question(AnswerKind.YES_NO, subject, clause, text, every=every)
     if r.take(*_WH):
-        adjectives: list[str] = []
-        noun, _ = r.head(adjectives)
-        at_be = r.pos
-        if r.take(*_BE) and not r.at(*RELATION_WORDS) and r.peek() not in r.adjectives and not r.at("can be"):
-            # "What is the cup on?": the wh-word is the reference
-            subject, clause = r.np("an object or a relation after 'is'", False)
-            rel = r.relation()
-            if rel is None:
-                raise r.fail("a relation at the end (e.g. 'What is the cup on?')")
-            r.end()
-            ref = Description(noun, tuple(adjectives))
-            return Question(AnswerKind.OBJECTS, subject, rel, ref, Asked.REFERENCE, None, text)
-        r.pos = at_be
-        subject, clause = r.post(noun, adjectives, True)
-        if clause is None and not subject.has_filters:
-            raise r.fail("a relation or 'can be' and a verb after the question word (e.g. 'What is on the box?')")
-        r.end()
-        return _question(AnswerKind.OBJECTS, subject, clause, text)
+        return _wh(r, text)
     r.take(*_SHOW)
     subject, clause = r.np("a question word (is, are, what, which, show) or an object (a noun, 'objects', ...)")
     if clause is None and r.take(*_BE):  # "Box is on the right of what?"

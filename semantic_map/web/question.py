@@ -1,7 +1,8 @@
 """The structured form of a question about a tabletop scene: what the query grammar produces and the web answers.
 
 "subject [RELATION reference]": each side a :class:`Description` (a noun or any object, adjectives and verbs
-that must hold), the side asked for, and the kind of answer (yes/no, with an optional exact count, or objects).
+that must hold), the side asked for, and the kind of answer (yes/no, with an optional exact count or "all",
+objects, or how many).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ class AnswerKind(StrEnum):
 
     YES_NO = "yes_no"
     OBJECTS = "objects"
+    COUNT = "count"
 
 
 class Asked(StrEnum):
@@ -82,7 +84,8 @@ class Question:
     """A parsed question: "subject [RELATION reference]", the side asked and what kind of answer.
 
     ``count`` (yes/no only): the exact number of answer objects asked for ("Are there two balls?"); None asks
-    whether there is at least one.
+    whether there is at least one. ``every`` (yes/no only): whether every object of the subject's noun (any
+    object when it names none) answers ("Are all the balls soft?", "Are all cups on the plate?").
     """
 
     kind: AnswerKind
@@ -92,6 +95,7 @@ class Question:
     asked: Asked = Asked.SUBJECT
     count: int | None = None
     text: str = field(default="", compare=False)
+    every: bool = False
 
     def __post_init__(self) -> None:
         if (self.relation is None) != (self.reference is None):
@@ -100,6 +104,8 @@ class Question:
             raise InputError("a question without a relation can only ask for its subject")
         if self.count is not None and (self.kind is not AnswerKind.YES_NO or self.count < 0):
             raise InputError(f"count {self.count!r}: only a yes/no question counts, and counts are >= 0")
+        if self.every and (self.kind is not AnswerKind.YES_NO or self.count is not None):
+            raise InputError("'every' (are all ...?) is a yes/no question without a count")
 
     @property
     def asked_description(self) -> Description:
@@ -114,4 +120,5 @@ class Question:
             "reference": None if self.reference is None else self.reference.to_json_dict(),
             "asked": self.asked.value,
             "count": self.count,
+            "every": self.every,
         }

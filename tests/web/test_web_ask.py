@@ -161,6 +161,16 @@ QUESTIONS = [
     "Cup that is on another object?",
     "Ball that is behind the box?",
     "Are there two objects to the right of the plate?",
+    "How many balls are there?",
+    "How many objects are next to the plate?",
+    "Count the soft balls.",
+    "How many cups are on the box?",
+    "Are all the balls soft?",
+    "Are all the balls round?",
+    "Is every cup on the box?",
+    "Are all objects next to the plate?",
+    "What can I throw?",
+    "Can I knock down the cup?",
 ]
 
 
@@ -176,7 +186,14 @@ def test_answers_agree_with_the_brute_force_oracle(scene: tuple[Model, SceneInte
     answer = answer_question(interp, question, model)
     expected = oracle_answer(interp, question)
     assert set(answer.objects) == expected
-    if question.kind is AnswerKind.YES_NO:
+    if question.kind is AnswerKind.COUNT:
+        assert answer.value == len(expected) and answer.to_json_dict()["value"] == len(expected)
+        assert 0.0 <= answer.belief <= 1.0  # type: ignore[operator]
+    elif question.kind is AnswerKind.YES_NO and question.every:
+        named = {o for o in interp.object_ids if question.subject.noun in (None, interp.object(o).noun)}
+        want = bool(named) and named <= expected
+        assert answer.value is want and answer.to_json_dict()["value"] is want
+    elif question.kind is AnswerKind.YES_NO:
         want = len(expected) >= 1 if question.count is None else len(expected) == question.count
         assert answer.value is want
         assert answer.to_json_dict()["value"] is want and 0.0 <= answer.belief <= 1.0  # type: ignore[operator]
@@ -194,6 +211,29 @@ def test_the_scene_has_what_the_oracle_checks(scene: tuple[Model, SceneInterpret
     assert got["Show me the hard balls."] == {102}
     assert got["Which objects can be knocked down?"] == {100}
     assert got["Which objects can be thrown?"] == {102, 104}
+    # "every": one question each way, so the universal check is exercised both ways
+    balls = {o for o in interp.object_ids if interp.object(o).noun == "ball"}
+    assert len(balls) >= 2 and balls <= got["Are all the balls round?"]
+    assert not balls <= got["Are all the balls soft?"]
+
+
+@pytest.mark.parametrize("text", ["How many balls are there?", "How many objects are next to the plate?"])
+def test_count_belief_is_the_probability_of_exactly_that_many(
+    scene: tuple[Model, SceneInterpretation], text: str
+) -> None:
+    model, interp = scene
+    answer = answer_question(interp, parse_question(text), model)
+    assert answer.belief == pytest.approx(exactly(list(answer.beliefs.values()), len(answer.objects)), abs=1e-9)
+    assert answer.describe(interp.nouns).startswith(f"{len(answer.objects)} (belief ")
+
+
+def test_every_belief_is_the_product_over_the_named_objects(scene: tuple[Model, SceneInterpretation]) -> None:
+    model, interp = scene
+    answer = answer_question(interp, parse_question("Are all the balls round?"), model)
+    balls = [o for o in interp.object_ids if interp.object(o).noun == "ball"]
+    assert answer.belief == pytest.approx(float(np.prod([answer.beliefs[o] for o in balls])), abs=1e-12)
+    none = answer_question(interp, parse_question("Are all the cylinders round?"), model)
+    assert none.value is False and none.belief == 0.0  # no cylinder in the scene: not "yes" by default
 
 
 @pytest.mark.parametrize(

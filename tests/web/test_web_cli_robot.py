@@ -60,3 +60,27 @@ def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -
     assert r.returncode == 0, r.stderr
     back = json.loads(saved.read_text())
     assert back["counts"] == doc["counts"] and back["segmentation"] == seg  # the saved scenes are the fresh ones
+    # a robot-regime record answers questions on what the robot perceived, with the calibrated detectors
+    scenes_file = tmp_path / "robot" / "robot_scenes.json"
+    record = json.loads(scenes_file.read_text())[0]
+    percept_ids = sorted(o["id"] for o in record["percepts"]["objects"])
+    answer = tmp_path / "answer.json"
+    r = run("query", "How many objects are on the table?", "--scene", str(scenes_file), "--json", str(answer))
+    assert r.returncode == 0, r.stderr
+    head = f"robot-regime scene {record['id']}: {len(percept_ids)} percepts"
+    assert f"{head}; nouns and adjectives calibrated" in r.stdout
+    got = json.loads(answer.read_text())
+    assert got["query"]["kind"] == "count" and got["answer"]["kind"] == "count"
+    assert got["answer"]["value"] == len(percept_ids) and got["answer"]["objects"] == percept_ids
+    assert sorted(o["id"] for o in got["scene"]["objects"]) == percept_ids and got["scene"]["id"] == record["id"]
+    r = run("query", "Is there a ball?", "--scene", str(scenes_file), "--no-robot-calibration")
+    assert r.returncode == 0, r.stderr
+    assert f"{head}\n" in r.stdout
+
+
+def test_a_robot_record_without_percepts_is_refused(tmp_path: Path) -> None:
+    bad = tmp_path / "robot_scenes.json"
+    bad.write_text(json.dumps([{"id": "robot_1_000", "percepts": [1, 2], "truth": {}}]))
+    r = run("query", "Is there a ball?", "--scene", str(bad))
+    assert r.returncode == 2 and r.stderr.startswith("error:") and "Traceback" not in r.stderr
+    assert "percepts" in r.stderr and "expected the perceived scene" in r.stderr

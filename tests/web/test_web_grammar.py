@@ -18,15 +18,15 @@ from semantic_map.web.grammar import (
     parse_question,
 )
 
-YES, OBJ = AnswerKind.YES_NO, AnswerKind.OBJECTS
+YES, OBJ, COUNT = AnswerKind.YES_NO, AnswerKind.OBJECTS, AnswerKind.COUNT
 R = QuestionRelation
 D = Description
 ANY = D()
 
 
 def q(kind: AnswerKind, subject: D, rel: R | None = None, ref: D | None = None, asked: Asked = Asked.SUBJECT,
-      count: int | None = None) -> Question:  # fmt: skip
-    return Question(kind, subject, rel, ref, asked, count)
+      count: int | None = None, every: bool = False) -> Question:  # fmt: skip
+    return Question(kind, subject, rel, ref, asked, count, every=every)
 
 
 @pytest.mark.parametrize(
@@ -76,6 +76,31 @@ def q(kind: AnswerKind, subject: D, rel: R | None = None, ref: D | None = None, 
         ("Objects under cups?", q(OBJ, ANY, R.BELOW, D("cup"))),
         ("The tool that is left of the cylinder", q(OBJ, D("tool"), R.LEFT, D("cylinder"))),
         ("What is on top of the plate?", q(OBJ, ANY, R.ON, D("plate"))),
+        # how many, every, the active voice, postures, "near", "on the table"
+        ("How many cups are there?", q(COUNT, D("cup"))),
+        ("How many balls are there on the plate?", q(COUNT, D("ball"), R.ON, D("plate"))),
+        ("How many soft balls are behind the box?", q(COUNT, D("ball", ("soft",)), R.BEHIND, D("box"))),
+        ("How many are on the box?", q(COUNT, ANY, R.ON, D("box"))),
+        ("How many objects are on the table?", q(COUNT, ANY)),
+        ("How many of the cups are tall?", q(COUNT, D("cup", ("tall",)))),
+        ("Count the boxes.", q(COUNT, D("box"))),
+        ("Are all the balls soft?", q(YES, D("ball", ("soft",)), every=True)),
+        ("Is every cup on the box?", q(YES, D("cup"), R.ON, D("box"), every=True)),
+        ("What can I pick up?", q(OBJ, D(verbs=("grasp",)))),
+        ("Which cups can the robot knock over?", q(OBJ, D("cup", verbs=("knock_down",)))),
+        ("Show me the objects I can throw", q(OBJ, D(verbs=("throw",)))),
+        ("Can I pick up the tall cup?", q(YES, D("cup", ("tall",), ("grasp",)))),
+        ("Which objects that you can shake are behind the box?", q(OBJ, D(verbs=("shake",)), R.BEHIND, D("box"))),
+        ("What lies to the left of the cup?", q(OBJ, ANY, R.LEFT, D("cup"))),
+        ("What is standing on the box?", q(OBJ, ANY, R.ON, D("box"))),
+        ("Is the ball resting on the box?", q(YES, D("ball"), R.ON, D("box"))),
+        ("Which objects are near the plate?", q(OBJ, ANY, R.NEXT_TO, D("plate"))),
+        ("Is the cup close to the box?", q(YES, D("cup"), R.NEXT_TO, D("box"))),
+        ("What is the object on the box?", q(OBJ, ANY, R.ON, D("box"))),
+        ("Which is the tall cup behind the plate?", q(OBJ, D("cup", ("tall",)), R.BEHIND, D("plate"))),
+        ("What is on the table?", q(OBJ, ANY)),
+        ("Is there a ball on the table?", q(YES, D("ball"))),
+        ("Show me all the cups.", q(OBJ, D("cup"))),
     ],
 )
 def test_every_form_parses(text: str, expected: Question) -> None:
@@ -112,6 +137,17 @@ def test_every_verb_phrase_names_a_vocabulary_verb() -> None:
         assert parse_question(f"Which objects can be {phrase}?").subject.verbs == (verb,)
 
 
+def test_both_voices_read_the_same_verbs() -> None:
+    from semantic_map.vocabulary import load_tabletop_vocabulary
+    from semantic_map.web.grammar import ACTIVE_VERB_WORDS
+
+    assert set(ACTIVE_VERB_WORDS.values()) == set(load_tabletop_vocabulary().verbs)
+    assert len(ACTIVE_VERB_WORDS) == len(VERB_WORDS)  # one table: every participle has its base form
+    for phrase, verb in ACTIVE_VERB_WORDS.items():
+        assert parse_question(f"Which objects can I {phrase}?").subject.verbs == (verb,)
+        assert parse_question(f"Can the robot {phrase} the cup?").subject.verbs == (verb,)
+
+
 def test_json_form_of_a_parse() -> None:
     doc = parse_question("Are there two soft balls behind the box?").to_json_dict()
     assert doc == {
@@ -122,6 +158,7 @@ def test_json_form_of_a_parse() -> None:
         "reference": {"noun": "box", "adjectives": [], "verbs": []},
         "asked": "first",
         "count": 2,
+        "every": False,
     }
 
 
@@ -135,10 +172,14 @@ def test_json_form_of_a_parse() -> None:
         ("Which objects can be pushed?", "the sentence ends; expected a direction after it"),
         ("Which objects can be eaten?", "expected a verb after 'can be'"),
         ("Is the ball on?", "the sentence ends; expected an object after the relation"),
-        ("Cup that is near the box?", "'near' is not a noun.*expected a relation, 'can be'"),
+        ("Cup that is far from the box?", "'far' is not a noun.*expected a relation, 'can be'"),
         ("What is?", "the sentence ends; expected an object or a relation after 'is'"),
         ("Is on what?", "'on' cannot stand here; expected an object after 'is'"),
         ("Is the ball on the box behind the plate?", "'behind' cannot stand here; expected one relation per"),
+        ("What can I push?", "the sentence ends; expected a direction after it"),
+        ("Can I eat the ball?", "'eat' is not a noun.*expected a verb after 'can'"),
+        ("How many cups are purple?", "'purple' is not a noun.*expected the end of the question"),
+        ("Which is taller, the cup or the box?", "'taller' is not a noun"),
     ],
 )
 def test_bad_sentences_are_refused_on_one_line(text: str, match: str) -> None:
@@ -159,6 +200,8 @@ def test_structures_check_their_fields() -> None:
         Question(OBJ, ANY, R.ON, None)
     with pytest.raises(InputError, match="only a yes/no question counts"):
         Question(OBJ, ANY, count=2)
+    with pytest.raises(InputError, match="'every'"):
+        Question(COUNT, D("ball"), every=True)
 
 
 def test_the_top_level_api_is_the_grammar_loaded_on_first_use() -> None:

@@ -73,7 +73,7 @@ def test_agrees_with_the_dataset_wording(q: WebQuery) -> None:
     ("text", "match"),
     [
         ("", "empty query; supported: "),
-        ("Cup that is near the box?", "'near' is not a noun, adjective, relation .*expected a relation"),
+        ("Cup that is far from the box?", "'far' is not a noun, adjective, relation .*expected a relation"),
         ("Dog that is on the box?", "'dog' is not a noun"),
         ("Is on what?", "'on' cannot stand here; expected an object after 'is'"),
         ("Cup on the box and ball", "'and' is not a noun.*expected the end of the question"),
