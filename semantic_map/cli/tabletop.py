@@ -60,9 +60,10 @@ def register(top: Any, groups: dict[str, Any]) -> None:
     )
     q.add_argument(
         "text",
-        help="the question: yes/no ('Is there a cup on the plate?', 'Are there two balls?'), what/which/show "
-        "('What is to the left of the cup?', 'Show me the tall cylinders.', 'Which objects can be knocked down?') "
-        "or a Table V form ('Object(s) on the right of the box?')",
+        help="the question: yes/no ('Is there a cup on the plate?', 'Are there two balls?', 'Are all the balls "
+        "soft?'), what/which/show ('What is to the left of the cup?', 'Show me the tall cylinders.', 'What can I "
+        "pick up?'), how many ('How many cups are on the box?') or a Table V form ('Object(s) on the right of the "
+        "box?')",
     )
     q.add_argument(
         "--scene",
