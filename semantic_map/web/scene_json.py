@@ -35,8 +35,8 @@ def evidence_from_json(doc: Any, source: str = "<scene>") -> SceneEvidence:
         first_at[oid] = k
     scene_positions(doc, source)
     n = len(ids)
-    if n < 2:
-        raise DataFormatError(source, "objects", f"a scene needs at least two objects, got {n}")
+    if n < 1:
+        raise DataFormatError(source, "objects", "a scene needs at least one object, got none")
     if entity.shape != (n, voc.entity_length) or not np.isfinite(entity).all():
         raise DataFormatError(source, "objects[].entity", f"expected {voc.entity_length} finite numbers per object")
     pos = {oid: k for k, oid in enumerate(ids)}

@@ -108,7 +108,7 @@ def test_a_sentence_outside_the_grammar_gets_one_line_and_exit_2(tmp_path: Path)
 
 @pytest.mark.parametrize(
     ("content", "match"),
-    [("{not json", "not valid JSON"), ('{"objects": [], "pairs": []}', "at least two objects"), ("[]", "non-empty")],
+    [("{not json", "not valid JSON"), ('{"objects": [], "pairs": []}', "at least one object"), ("[]", "non-empty")],
 )
 def test_a_bad_scene_file_gets_one_line_and_exit_2(tmp_path: Path, content: str, match: str) -> None:
     scene = tmp_path / "scene.json"
@@ -146,3 +146,19 @@ def test_query_json_holds_the_parse_and_the_answer_the_api_gives(tmp_path: Path)
             assert f"answer: {'yes' if doc['answer']['value'] else 'no'} (belief" in r.stdout
         else:
             assert set(doc["answer"]["value"]) <= {o["id"] for o in scenes[0]["objects"]}
+
+
+@needs_data
+def test_a_scene_of_one_object_is_answered(tmp_path: Path) -> None:
+    scene = json.loads((DATA / "scenes.json").read_text())[0]
+    first = scene["objects"][0]
+    one = tmp_path / "one.json"
+    one.write_text(json.dumps({"id": "one", "objects": [first], "pairs": []}))
+    out = tmp_path / "answer.json"
+    r = run("query", "How many objects are on the table?", "--scene", str(one), "--data", str(DATA), "--json", str(out))
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    answer = doc["answer"]
+    assert answer["kind"] == "count" and answer["value"] == 1 and answer["objects"] == [first["id"]]
+    r = run("query", "What is on the box?", "--scene", str(one), "--data", str(DATA))
+    assert r.returncode == 0 and "answer: No such object" in r.stdout

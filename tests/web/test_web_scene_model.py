@@ -375,3 +375,29 @@ def test_verb_variables_are_inferred_from_the_noun_without_an_action_and_from_th
     assert sg2.verb_var[1, kd] >= 0 and (np.delete(sg2.verb_var, kd, axis=1) == -1).all()
     seen = read_interpretation(sg2, mrf.run(sg2))
     assert seen.verb_beliefs[101]["knock_down"] > 0.5 and seen.object(101).applied == ("knock_down",)
+
+
+@pytest.mark.parametrize("nouns_from_relations", [False, True])
+def test_a_scene_of_one_object_matches_brute_force_enumeration(nouns_from_relations: bool) -> None:
+    """One object, no pairs: the graph is the noun and its adjective cliques, a tree, so BP is exact; its noun
+    beliefs must be the enumeration of P(n, a_1..a_5) over every configuration."""
+    web = synthetic_web()
+    u = unaries(["cup"], strength=0.7)
+    u.adjective[0, :, :] = np.log([[0.3, 0.7], [0.6, 0.4], [0.2, 0.8], [0.5, 0.5], [0.9, 0.1]])
+    mrf = HybridMRF(nouns_from_relations=nouns_from_relations, drop_flat_cliques=False)
+    sg = mrf.build(u, web)
+    assert all(v.shape == (1, 1) and v[0, 0] == -1 for v in sg.relation_var.values())  # no pair variables
+    interp = read_interpretation(sg, mrf.run(sg))
+    tables = web.clique_tables()
+    k = len(VOC.adjective_pairs)
+    joint = np.zeros((len(NOUNS), *([2] * k)))
+    for n in range(len(NOUNS)):
+        for config in itertools.product((0, 1), repeat=k):
+            cliques = sum(u.adjective[0, j, a] + tables.noun_adjective[j][n, a] for j, a in enumerate(config))
+            score = u.noun[0, n] + cliques
+            joint[(n, *config)] = np.exp(score)
+    joint /= joint.sum()
+    got = np.array(list(interp.object(100).noun_beliefs.values()))
+    np.testing.assert_allclose(got, joint.reshape(len(NOUNS), -1).sum(1), atol=1e-9)
+    alone = np.exp(u.noun[0]) / np.exp(u.noun[0]).sum()
+    assert np.abs(got - alone).max() > 0.05  # the cliques moved the beliefs: the oracle checks them
