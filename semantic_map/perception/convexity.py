@@ -14,14 +14,18 @@ on the voxel cloud instead of supervoxels) has two steps:
    cup's floor and handle from its wall, a tool's handle from its head. Smallest first, a piece joins the
    neighbour it shares most edges with (at least ``min_shared_edges``) when
 
+   - it has fewer than ``min_object_points`` voxels (a sliver); otherwise never when one of the two *stands in*
+     the other: at least ``min_inside_share`` of its footprint (x, y) within the other's footprint hull grown
+     by ``hull_margin_m`` and its top more than ``top_clearance_m`` over the other's. That is content and
+     container (a ball in a cup, a cup on a dish's floor), and it holds whatever the crease between them looks
+     like: where an object stands on a dish the contact often folds too little to count as concave, so this
+     test comes before the noise-cut one. Else it joins when
    - fewer than ``max_concave_share`` of their shared edges are concave (a noise cut, not a crease), or
-   - it has fewer than ``min_object_points`` voxels (a sliver), or
-   - its footprint (x, y) is thin: its area (cells of ``footprint_cell_m``) over its length is below
-     ``thin_m`` (a rim arc, a wall arc, a handle) — unless one of the two stands in the other (see below)
-     and rises over its top: content and container, a ball in a cup, never join this way — or
-   - it lies in the neighbour: at least ``min_inside_share`` of its footprint within the neighbour's
-     footprint hull grown by ``hull_margin_m`` and its top no higher than ``top_clearance_m`` over the
-     neighbour's (a floor inside its walls; a ball in a cup sticks out over the rim and stays apart);
+   - its footprint is thin: its area (cells of ``footprint_cell_m``) over its length is below ``thin_m`` (a
+     rim arc, a wall arc, a handle), or
+   - it lies in the neighbour: at least ``min_inside_share`` of its footprint within the neighbour's hull
+     (grown as above) and its top no higher than ``top_clearance_m`` over the neighbour's (a floor inside its
+     walls);
 
    until no piece joins. A segment whose pieces all merge stays as it was.
 
@@ -127,10 +131,12 @@ def _stands_in(inner: np.ndarray, outer: np.ndarray, cfg: ConvexSplit) -> bool:
 
 def _joins(u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit) -> bool:
     """Whether piece ``u`` (points) joins its neighbour ``v``."""
-    if concave_share < cfg.max_concave_share or len(u) < cfg.min_object_points:
+    if len(u) < cfg.min_object_points:
         return True
     if _stands_in(u, v, cfg) or _stands_in(v, u, cfg):
         return False
+    if concave_share < cfg.max_concave_share:
+        return True
     if _mean_width_m(u[:, :2], cfg.footprint_cell_m) < cfg.thin_m:
         return True
     if u[:, 2].max() > v[:, 2].max() + cfg.top_clearance_m:

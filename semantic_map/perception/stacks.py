@@ -8,7 +8,15 @@ higher than ``h + clearance_m`` are the object on it when
 - there are at least ``min_part_points`` of them and of the rest, and
 - at least ``min_inside_share`` of them stand (in x, y) over the candidate top's footprint, the convex hull of
   its points grown by ``hull_margin_m``: a stacked object sits on its support's top, whereas the walls of a
-  cup or the rim of a plate rise *around* their flat bottom and the head of a tool lies beside its handle.
+  cup or the rim of a plate rise *around* their flat bottom and the head of a tool lies beside its handle;
+- so does each *part* of them (points closer than ``part_gap_m`` joined) of ``min_part_points`` or more: a
+  part beside the top is not on it but is the support's own rim or wall (a dish with a cup on its floor,
+  the dish partly hidden so that its rim is an arc outside the floor's hull) or a neighbour; a cut by height
+  would tear it off its object, so there is no stack at this top;
+- at most ``max_walled_share`` of the points standing over the top lie (in x, y, within ``hull_margin_m``)
+  over walls going on down below it (points lower than ``h - band_m`` that do not face up): an object resting
+  on a top ends there, whereas a post seen between two lower tops, or a cup standing on a dish's floor with
+  the dish's rim taken for the top, goes on down through it.
 
 The lowest such top splits; the upper part is split again (a stack of three). Pure numpy/scipy.
 """
@@ -18,7 +26,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 __all__ = ["StackSplit", "split_stack"]
 
@@ -34,6 +44,8 @@ class StackSplit:
     min_part_points: int = 25
     min_inside_share: float = 0.6
     hull_margin_m: float = 0.005
+    part_gap_m: float = 0.012  # points closer than this are one part (the DBSCAN neighbour distance)
+    max_walled_share: float = 0.5  # an upper part mostly over walls that go on down below the top is not on it
 
 
 def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndarray:
@@ -44,6 +56,36 @@ def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndar
         return np.zeros(len(xy), dtype=bool)
     eq = hull.equations  # a x + b y + c <= 0 inside, (a, b) unit
     return np.asarray(np.all(xy @ eq[:, :2].T + eq[:, 2] <= margin, axis=1))
+
+
+def _parts(points: np.ndarray, gap: float) -> np.ndarray:
+    """Connected-component label per point, points closer than ``gap`` joined."""
+    pairs = cKDTree(points).query_pairs(gap, output_type="ndarray").reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
+    return np.asarray(connected_components(graph, directed=False)[1])
+
+
+def _rests_on(
+    points: np.ndarray, up: np.ndarray, top: np.ndarray, above: np.ndarray, h: float, cfg: StackSplit
+) -> bool:
+    """Whether the points ``above`` the candidate top (masks over ``points``) are objects resting on it."""
+    upper, top_xy = points[above], points[top, :2]
+    part = _parts(upper, cfg.part_gap_m)
+    inside = _inside_hull(upper[:, :2], top_xy, cfg.hull_margin_m)
+    if inside.mean() < cfg.min_inside_share:
+        return False
+    for k in range(int(part.max()) + 1):
+        mine = part == k
+        # a sizeable part beside the top is the support's own rim or wall (or a neighbour): a cut tears it
+        if mine.sum() >= cfg.min_part_points and inside[mine].mean() < cfg.min_inside_share:
+            return False
+    # an object resting on a top ends there; one whose walls go on down below it (a post between two tops, a cup
+    # on a dish's floor seen past the dish's rim) stands beside or in the "top", not on it
+    wall = (points[:, 2] < h - cfg.band_m) & ~up
+    if not wall.any() or not inside.any():
+        return True
+    gap, _ = cKDTree(points[wall, :2]).query(upper[inside, :2], k=1)
+    return bool(np.mean(gap <= cfg.hull_margin_m) <= cfg.max_walled_share)
 
 
 def _split_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit) -> float | None:
@@ -67,8 +109,7 @@ def _split_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit) -> f
         above = points[:, 2] > h + cfg.clearance_m
         if above.sum() < cfg.min_part_points or (~above).sum() < cfg.min_part_points:
             continue
-        inside = _inside_hull(points[above, :2], points[top, :2], cfg.hull_margin_m)
-        if inside.mean() >= cfg.min_inside_share:
+        if _rests_on(points, up, top, above, h, cfg):
             return h + cfg.clearance_m
     return None
 

@@ -189,3 +189,53 @@ def test_bad_parameters_and_inputs_are_named() -> None:
         ConvexSplit(max_concave_share=1.5)
     with pytest.raises(InputError, match=r"\(N, 3\)"):
         split_concave(np.zeros((10, 3)), np.zeros((9, 3)))
+
+
+def _hidden_dish(cx: float, cy: float, keep_y_below: float) -> list[Surface]:
+    """A dish 14 cm across and 2.4 cm tall whose far part (y > ``keep_y_below``) a nearer object hides: its rim
+    is an arc and its floor a disc cut by a chord."""
+    whole = [
+        _disc(cx, cy, 0.062, TABLE_Z + 0.009),
+        _tube(cx, cy, 0.07, TABLE_Z, TABLE_Z + 0.024),
+        _tube(cx, cy, 0.062, TABLE_Z + 0.009, TABLE_Z + 0.024, outward=False),
+        _rim(cx, cy, 0.062, 0.07, TABLE_Z + 0.024),
+    ]
+    return [(p[p[:, 1] < keep_y_below], n[p[:, 1] < keep_y_below]) for p, n in whole]
+
+
+@pytest.mark.parametrize("hidden", [0.3, 0.4])
+def test_a_partly_hidden_dish_stays_one_piece(hidden: float) -> None:
+    # a share ``hidden`` of the dish's width is out of view
+    dish = _hidden_dish(0.65, 0.0, 0.07 - 2 * 0.07 * hidden)
+    for seed in (7, 8):
+        pts, nrm, _ = _seen(dish, seed)
+        assert split_concave(pts, nrm).max() == 0, seed
+
+
+@pytest.mark.parametrize("name", ["ball on it", "cup on it", "box beside it"])
+def test_an_object_on_or_beside_a_partly_hidden_dish_still_splits(name: str) -> None:
+    floor = TABLE_Z + 0.009
+    other = {
+        "ball on it": [_ball(0.65, -0.01, 0.03, floor)],
+        "cup on it": [
+            (p + np.array([0.0, 0.0, 0.009]), n) for p, n in _cup(0.65, -0.015, 0.03, 0.07, wall=0.005, base=0.01)
+        ],
+        "box beside it": _box(0.65, -0.115, 0.08, 0.09, 0.07),
+    }[name]
+    surfaces, group = _grouped(_hidden_dish(0.65, 0.0, 0.035), other)
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1, name
+    assert _purity(pieces, owner) > 0.85, name
+
+
+def test_content_and_container_never_join_however_weak_their_crease() -> None:
+    # where a cup stands on a dish's floor the contact may fold too little to count as concave; the pieces still
+    # stay apart, since the cup stands in the dish and rises over its rim (the noise-cut rule must not join them)
+    from semantic_map.perception.convexity import _joins
+
+    dish, _ = _disc(0.65, 0.0, 0.07, TABLE_Z + 0.024)
+    cup, _ = _tube(0.65, 0.0, 0.03, TABLE_Z + 0.009, TABLE_Z + 0.08)
+    assert not _joins(cup, dish, 0.0, ConvexSplit())
+    assert not _joins(dish, cup, 0.0, ConvexSplit())

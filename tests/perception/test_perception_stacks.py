@@ -48,3 +48,64 @@ def test_a_cup_and_a_box_alone_are_not_split() -> None:
     # the same ball on the box is not split when its bottom must clear more than the ball's height
     ball = _sphere(0.025, (0.0, 0.0, 0.086), 300, rng)
     assert split_stack(*_join(_disc(0.05, 0.06, 300, rng), ball), StackSplit(clearance_m=0.06)) == []
+
+
+def _visible(part: tuple, keep_y_below: float) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[type-arg]
+    """The points of ``part`` an occluder leaves in view: those with y below ``keep_y_below``."""
+    p, n = part
+    seen = p[:, 1] < keep_y_below
+    return p[seen], n[seen]
+
+
+def _rim(r_in: float, r_out: float, z: float, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    a, s = rng.uniform(0, 2 * np.pi, n), np.sqrt(rng.uniform(r_in**2, r_out**2, n))
+    return np.stack([s * np.cos(a), s * np.sin(a), np.full(n, z)], axis=1), np.tile([0.0, 0.0, 1.0], (n, 1))
+
+
+def _hidden_dish(rng: np.random.Generator, keep_y_below: float = 0.03) -> list[tuple[np.ndarray, np.ndarray]]:
+    """A dish 14 cm across and 2.4 cm tall (floor at 0.9 cm) with its far part (y > ``keep_y_below``) hidden:
+    its rim is an arc around part of its floor."""
+    whole = [
+        _disc(0.062, 0.009, 900, rng),
+        _wall(0.07, 0.0, 0.024, 500, rng),
+        _wall(0.062, 0.009, 0.024, 300, rng),
+        _rim(0.062, 0.07, 0.024, 200, rng),
+    ]
+    return [_visible(p, keep_y_below) for p in whole]
+
+
+def test_a_cup_on_a_partly_hidden_dish_does_not_tear_the_dish_rim_off() -> None:
+    # the dish's floor is a flat top with the cup over it, but the rim arc rises beside the floor: a cut by
+    # height at the floor would carry the rim away with the cup
+    rng = np.random.default_rng(2)
+    cup = [_wall(0.03, 0.009, 0.08, 600, rng), _rim(0.024, 0.03, 0.08, 80, rng)]
+    cup = [(p + np.array([0.0, -0.015, 0.0]), n) for p, n in cup]
+    points, normals = _join(*_hidden_dish(rng), *cup)
+    cuts = split_stack(points, normals)
+    assert all(c > 0.024 for c in cuts), cuts  # the rim (top at 2.4 cm) stays below every cut
+    # without the part rule the floor is taken for a top and the rim goes with the cup
+    loose = StackSplit(part_gap_m=1.0)
+    assert split_stack(points, normals, loose)[0] < 0.024
+
+
+def test_a_post_between_two_lower_boxes_is_not_split() -> None:
+    # the two box tops' hull spans the post, but the post's wall goes on down past them: it stands beside them
+    rng = np.random.default_rng(3)
+    left = _join(_disc(0.03, 0.05, 300, rng), _wall(0.03, 0.0, 0.05, 300, rng))
+    right = _join(_disc(0.03, 0.05, 300, rng), _wall(0.03, 0.0, 0.05, 300, rng))
+    left = (left[0] + np.array([0.0, -0.055, 0.0]), left[1])
+    right = (right[0] + np.array([0.0, 0.055, 0.0]), right[1])
+    post = _wall(0.025, 0.0, 0.15, 900, rng)
+    post = (post[0][post[0][:, 0] < 0.0], post[1][post[0][:, 0] < 0.0])  # the side facing the camera
+    points, normals = _join(left, right, post)
+    assert split_stack(points, normals) == []
+    assert split_stack(points, normals, StackSplit(max_walled_share=1.0)) != []
+
+
+def test_a_ball_on_a_box_beside_a_partly_hidden_dish_is_still_split() -> None:
+    rng = np.random.default_rng(4)
+    box = _join(_disc(0.04, 0.06, 300, rng), _wall(0.04, 0.0, 0.06, 300, rng))
+    box = (box[0] + np.array([0.0, -0.12, 0.0]), box[1])
+    ball = _sphere(0.025, (0.0, -0.12, 0.086), 300, rng)
+    cuts = split_stack(*_join(box, ball, *_hidden_dish(rng)))
+    assert len(cuts) == 1 and 0.06 < cuts[0] < 0.075
