@@ -66,6 +66,11 @@ _READABLE_FORMATS = ("semantic_map.tabletop_robot_calibration/1", CALIBRATION_FO
 CALIBRATION_FILE = "robot_calibration.json"
 #: folds (by object) of the out-of-fold readings the temperatures are fitted on
 TEMPERATURE_FOLDS = 5
+#: how many shuffled assignments of the objects to the folds are pooled: one assignment leaves the temperatures at
+#: the mercy of which objects happen to be held out together (5 folds: tall|short 0.92-1.42 over four
+#: assignments; regenerating the file with 18 of its 1431 percepts changed moved it 0.93 -> 1.42); three pooled:
+#: 0.95-1.02 over three disjoint seed triples, and that file change moves each temperature by at most 0.03
+TEMPERATURE_REPEATS = 3
 
 _log = logging.getLogger("semantic_map")
 _LOG_FLOOR = float(np.log(np.finfo(np.float64).tiny))
@@ -110,6 +115,7 @@ def refit_on_percepts(
     training_objects: Sequence[Any],
     percepts: Sequence[CalibrationPercept],
     temperature_folds: int = TEMPERATURE_FOLDS,
+    temperature_repeats: int = TEMPERATURE_REPEATS,
 ) -> TabletopWebModel:
     """Refit ``model``'s noun and adjective detectors on the training objects (``split == "train"``) and the
     calibration percepts, then fit their temperatures (:func:`fit_temperatures`; ``temperature_folds`` < 2, a
@@ -121,7 +127,7 @@ def refit_on_percepts(
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
     temps: dict[str, float] = {}
     if temperature_folds >= 2:
-        temps = fit_temperatures(model, train, percepts, temperature_folds)
+        temps = fit_temperatures(model, train, percepts, temperature_folds, temperature_repeats)
     model.calibration_temperatures_ = temps  # type: ignore[attr-defined]
     return model
 
@@ -144,10 +150,13 @@ def held_out_readings(
     training_objects: Sequence[Any],
     percepts: Sequence[CalibrationPercept],
     folds: int = TEMPERATURE_FOLDS,
+    shuffle_seed: int | None = None,
 ) -> HeldOutReadings | None:
     """The calibration percepts read out of fold (scikit-learn's ``GroupKFold`` by ``object_id``: the classifiers
     refitted on the training objects and the other folds' percepts, with ``model``'s detector options); None when
-    that cannot be done (percepts without object ids, of fewer objects than ``folds``, prototype detectors)."""
+    that cannot be done (percepts without object ids, of fewer objects than ``folds``, prototype detectors).
+    ``shuffle_seed``: the objects are assigned to the folds at random with this seed (None: GroupKFold's
+    balanced assignment by group size)."""
     from sklearn.model_selection import GroupKFold
 
     det = model.detectors
@@ -169,7 +178,8 @@ def held_out_readings(
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
         out_lp = np.empty((len(cal), len(concepts)))
-        for keep, out in GroupKFold(n_splits=folds).split(cal, groups=np.asarray(ids)):
+        splitter = GroupKFold(n_splits=folds, shuffle=shuffle_seed is not None, random_state=shuffle_seed)
+        for keep, out in splitter.split(cal, groups=np.asarray(ids)):
             rows = np.concatenate([np.arange(n_train), cal[keep]])
             fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
             out_lp[out] = fit.log_proba(x[cal[out]])[0]
@@ -188,13 +198,18 @@ def fit_temperatures(
     training_objects: Sequence[Any],
     percepts: Sequence[CalibrationPercept],
     folds: int = TEMPERATURE_FOLDS,
+    repeats: int = TEMPERATURE_REPEATS,
 ) -> dict[str, float]:
     """Fit and set the temperatures of ``model``'s noun and adjective detectors on :func:`held_out_readings`
-    (see the module docstring); returns them by group ("nouns", "hard|soft", ...), empty when they cannot be
-    fitted."""
-    r = held_out_readings(model, training_objects, percepts, folds)
-    if r is None:
+    (see the module docstring), pooled over ``repeats`` shuffled fold assignments (seeds 0, 1, ...); returns
+    them by group ("nouns", "hard|soft", ...), empty when they cannot be fitted."""
+    if repeats < 1:
+        raise InputError(f"temperature repeats must be >= 1, got {repeats!r}")
+    runs = [held_out_readings(model, training_objects, percepts, folds, shuffle_seed=seed) for seed in range(repeats)]
+    if any(run is None for run in runs):
         return {}
+    r = HeldOutReadings(*(np.concatenate([getattr(run, f) for run in runs]) for f in
+                          ("nouns", "adjectives", "noun_labels", "adjective_labels")))  # fmt: skip
     det = model.detectors
     voc = det.vocabulary
     pairs = ["|".join(pair) for pair in voc.adjective_pairs]

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from percept_fixtures import perceived_scene
 
-from semantic_map.errors import DataFormatError
+from semantic_map.errors import DataFormatError, InputError
 from semantic_map.tabletop_data import FrozenMap, default_dataset_dir, load_tabletop_dataset
 from semantic_map.web import TabletopWebModel
 from semantic_map.web.robot_calibration import (
@@ -122,3 +122,22 @@ def test_no_temperatures_without_object_ids_or_when_asked_for_none() -> None:
         model = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_folds=folds)
         assert model.calibration_temperatures_ == {}
         assert np.allclose(model.detectors.nouns_.temperatures_, 1.0)
+
+
+@pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+def test_temperatures_pool_the_readings_of_shuffled_fold_assignments() -> None:
+    from semantic_map.web.logistic_detector import fit_temperature
+
+    ds = load_tabletop_dataset(DATA)
+    train = [o for o in ds.objects if o.split == "train"]
+    fake = _box_lookalikes(ds, 10)
+    model = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_repeats=2)
+    runs = [held_out_readings(model, train, fake, shuffle_seed=seed) for seed in (0, 1)]
+    assert all(r is not None for r in runs)
+    # another assignment of the objects to the folds holds other objects out together
+    assert not np.array_equal(runs[0].nouns, runs[1].nouns)  # type: ignore[union-attr]
+    nouns = np.concatenate([r.nouns for r in runs])  # type: ignore[union-attr]
+    labels = np.concatenate([r.noun_labels for r in runs])  # type: ignore[union-attr]
+    assert model.calibration_temperatures_["nouns"] == pytest.approx(fit_temperature(nouns, labels), rel=1e-9)
+    with pytest.raises(InputError, match="temperature repeats must be >= 1, got 0"):
+        refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_repeats=0)
