@@ -20,9 +20,17 @@ on the voxel cloud instead of supervoxels) has two steps:
      container (a ball in a cup, a cup on a dish's floor), and it holds whatever the crease between them looks
      like: where an object stands on a dish the contact often folds too little to count as concave, so this
      test comes before the noise-cut one. Else it joins when
-   - fewer than ``max_concave_share`` of their shared edges are concave (a noise cut, not a crease), or
+   - fewer than ``max_concave_share`` of their shared edges are concave (a noise cut, not a crease) — unless
+     the higher of the two *towers beside* the lower: neither's footprint mostly within the other's hull, the
+     higher's top more than ``max_rise_over_low`` times the lower's height (over the segment's lowest point,
+     the table) over the lower's top, and at least ``min_piece_points`` of its points outside the lower's hull
+     and below ``foot_share`` of the lower's height (it stands on the table beside it). That is a box, a
+     standing tool or a cup set against a low dish or tray, whose contact with the rim often hardly folds;
+     the parts of one object that a noise cut separates come up to like heights (a box's faces, a dish's
+     rim and floor), and a tool lying on a dish has no foot beside it. Or it joins when
    - its footprint is thin: its area (cells of ``footprint_cell_m``) over its length is below ``thin_m`` (a
-     rim arc, a wall arc, a handle), or
+     rim arc, a wall arc, a handle) — unless it is the higher of the two and towers beside the other (as
+     above: a tool on its side, a post, set against a dish's rim arc), or
    - it lies in the neighbour: at least ``min_inside_share`` of its footprint within the neighbour's hull
      (grown as above) and its top no higher than ``top_clearance_m`` over the neighbour's (a floor inside its
      walls);
@@ -62,12 +70,22 @@ class ConvexSplit:
     min_inside_share: float = 0.6
     hull_margin_m: float = 0.005
     top_clearance_m: float = 0.01
+    # a piece beside another that rises over its top by more than this many times the other's height (over the
+    # segment's base) stands *at* a low object (a dish, a tray), it is not part of it; 0 turns the rule off
+    max_rise_over_low: float = 1.0
+    # the higher piece's foot: its points below this share of the lower piece's height (over the base)
+    foot_share: float = 0.5
 
     def __post_init__(self) -> None:
         if self.adjacency_m <= 0 or self.footprint_cell_m <= 0 or self.thin_m < 0 or self.hull_margin_m < 0:
             raise InputError(
                 f"ConvexSplit: adjacency_m and footprint_cell_m must be > 0, thin_m and hull_margin_m >= 0; got "
                 f"{self.adjacency_m}, {self.footprint_cell_m}, {self.thin_m}, {self.hull_margin_m}"
+            )
+        if self.max_rise_over_low < 0 or not 0.0 <= self.foot_share <= 1.0:
+            raise InputError(
+                f"ConvexSplit: max_rise_over_low must be >= 0 and foot_share a share in [0, 1]; got "
+                f"{self.max_rise_over_low}, {self.foot_share}"
             )
         if not 0.0 <= self.max_concave_share <= 1.0 or not 0.0 <= self.min_inside_share <= 1.0:
             raise InputError(
@@ -129,16 +147,39 @@ def _stands_in(inner: np.ndarray, outer: np.ndarray, cfg: ConvexSplit) -> bool:
     return bool(_inside_hull(inner[:, :2], outer[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
 
 
-def _joins(u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit) -> bool:
-    """Whether piece ``u`` (points) joins its neighbour ``v``."""
+def _towers_beside(u: np.ndarray, v: np.ndarray, base: float, cfg: ConvexSplit) -> bool:
+    """Whether the higher of ``u`` and ``v`` stands beside the lower one on the segment's ``base`` and towers
+    over it (step 2's *set against a low object* rule): neither's footprint mostly within the other's hull,
+    the higher's top more than ``max_rise_over_low`` times the lower's height (over ``base``) over the lower's
+    top, and at least ``min_piece_points`` of the higher's points outside the lower's hull and below
+    ``foot_share`` of the lower's height — its foot, on the table beside the dish or tray."""
+    if cfg.max_rise_over_low <= 0:  # the rule is off
+        return False
+    lo, hi = (u, v) if u[:, 2].max() <= v[:, 2].max() else (v, u)
+    low_h = float(lo[:, 2].max()) - base
+    if float(hi[:, 2].max()) - float(lo[:, 2].max()) <= max(cfg.top_clearance_m, cfg.max_rise_over_low * low_h):
+        return False
+    for a, b in ((u, v), (v, u)):
+        if _inside_hull(a[:, :2], b[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share:
+            return False
+    foot = hi[hi[:, 2] < base + cfg.foot_share * low_h]
+    if len(foot) < cfg.min_piece_points:
+        return False
+    return bool((~_inside_hull(foot[:, :2], lo[:, :2], cfg.hull_margin_m)).sum() >= cfg.min_piece_points)
+
+
+def _joins(u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit, base: float = -np.inf) -> bool:
+    """Whether piece ``u`` (points) joins its neighbour ``v``; ``base`` is the segment's lowest height."""
     if len(u) < cfg.min_object_points:
         return True
     if _stands_in(u, v, cfg) or _stands_in(v, u, cfg):
         return False
-    if concave_share < cfg.max_concave_share:
+    if concave_share < cfg.max_concave_share and not _towers_beside(u, v, base, cfg):
         return True
-    if _mean_width_m(u[:, :2], cfg.footprint_cell_m) < cfg.thin_m:
-        return True
+    if _mean_width_m(u[:, :2], cfg.footprint_cell_m) < cfg.thin_m and not (
+        u[:, 2].max() > v[:, 2].max() and _towers_beside(u, v, base, cfg)
+    ):
+        return True  # thin, and not itself the piece towering beside a lower one
     if u[:, 2].max() > v[:, 2].max() + cfg.top_clearance_m:
         return False
     return bool(_inside_hull(u[:, :2], v[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
@@ -148,6 +189,7 @@ def _merge(
     points: np.ndarray, label: np.ndarray, edges: np.ndarray, concave: np.ndarray, cfg: ConvexSplit
 ) -> np.ndarray:
     label = label.copy()
+    base = float(points[:, 2].min())
     while True:
         pieces = np.unique(label)
         if len(pieces) <= 1:
@@ -169,7 +211,7 @@ def _merge(
             )
             pu = points[label == u]
             for n, v in nbrs:
-                if _joins(pu, points[label == v], folded[(min(u, v), max(u, v))] / n, cfg):
+                if _joins(pu, points[label == v], folded[(min(u, v), max(u, v))] / n, cfg, base):
                     label[label == u] = v
                     joined = True
                     break

@@ -239,3 +239,90 @@ def test_content_and_container_never_join_however_weak_their_crease() -> None:
     cup, _ = _tube(0.65, 0.0, 0.03, TABLE_Z + 0.009, TABLE_Z + 0.08)
     assert not _joins(cup, dish, 0.0, ConvexSplit())
     assert not _joins(dish, cup, 0.0, ConvexSplit())
+
+
+def _dish(cx: float, cy: float) -> list[Surface]:
+    """A whole dish 14 cm across and 2.4 cm tall: floor, outer and inner rim walls, rim top."""
+    return _hidden_dish(cx, cy, 1.0)
+
+
+def _points(surfaces: list[Surface]) -> np.ndarray:
+    """All the surfaces' points (every side, no occlusion), at the pipeline's voxel size."""
+    return voxel_downsample(np.concatenate([p for p, _ in surfaces]), PerceptionConfig().voxel_m)
+
+
+@pytest.mark.parametrize("name", ["box", "standing tool", "cup"])
+def test_an_object_set_against_a_dish_never_joins_it_on_a_weak_crease(name: str) -> None:
+    # a box, a tool on its side or a cup stands on the table against the dish's rim: the contact may fold too little
+    # to count as concave, but the object towers beside the low dish on its own foot, so the pieces stay apart
+    from semantic_map.perception.convexity import _joins
+
+    dish = _points(_dish(0.65, 0.0))
+    other = {
+        "box": _points(_box(0.65, -0.115, 0.08, 0.09, 0.07)),
+        "standing tool": _points(_box(0.65, -0.09, 0.16, 0.04, 0.055)),
+        "cup": _points(_cup(0.65, -0.105, 0.035, 0.09)),
+    }[name]
+    cfg = ConvexSplit()
+    assert not _joins(other, dish, 0.0, cfg, TABLE_Z), name
+    assert not _joins(dish, other, 0.0, cfg, TABLE_Z), name
+    # without the rule (max_rise_over_low 0) the weak crease would count as a noise cut
+    assert _joins(other, dish, 0.0, ConvexSplit(max_rise_over_low=0.0), TABLE_Z), name
+
+
+def test_a_weak_crease_still_joins_parts_of_one_low_object_and_a_tool_lying_on_a_dish() -> None:
+    # the rule needs the higher piece to rise over the lower by more than the lower's height *and* to stand on
+    # the table beside it: a dish's rim arc and its floor, or a tool lying across a dish's rim, still join on a
+    # noise cut (the later steps, not this one, tell a tool lying on a dish apart)
+    from semantic_map.perception.convexity import _joins
+
+    dish = _dish(0.65, 0.0)
+    floor, rim = dish[0][0], _points(dish[1:])
+    tool_on_rim = _points(_box(0.65, 0.0, 0.18, 0.03, 0.03, z0=TABLE_Z + 0.024))
+    cfg = ConvexSplit()
+    assert _joins(rim, floor, 0.0, cfg, TABLE_Z)
+    assert _joins(floor, rim, 0.0, cfg, TABLE_Z)
+    assert _joins(rim[rim[:, 1] > 0.03], tool_on_rim, 0.0, cfg, TABLE_Z)
+
+
+@pytest.mark.parametrize("hidden", [0.0, 0.3])
+def test_a_lone_dish_whole_or_partly_hidden_stays_whole_with_the_beside_rule(hidden: float) -> None:
+    dish = _hidden_dish(0.65, 0.0, 0.07 - 2 * 0.07 * hidden if hidden else 1.0)
+    for seed in (7, 8, 9):
+        pts, nrm, _ = _seen(dish, seed)
+        assert split_concave(pts, nrm, ConvexSplit(max_rise_over_low=1.0)).max() == 0, seed
+
+
+@pytest.mark.parametrize("name", ["box", "cup"])
+def test_an_object_beside_a_whole_dish_splits_off(name: str) -> None:
+    other = {"box": _box(0.65, -0.115, 0.08, 0.09, 0.07), "cup": _cup(0.65, -0.105, 0.035, 0.09)}[name]
+    surfaces, group = _grouped(_dish(0.65, 0.0), other)
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1, name
+    assert _purity(pieces, owner) > 0.85, name
+
+
+def test_a_thin_piece_towering_beside_a_dish_rim_arc_stays_apart_but_a_low_handle_still_joins() -> None:
+    # the thin rule joins rim arcs, wall arcs and handles; a tool on its side set against a dish is thin too, but it
+    # is the higher piece and stands on its own foot beside the rim arc, so it stays apart. A low thin handle beside
+    # its taller head is not the higher piece and still joins.
+    from semantic_map.perception.convexity import _joins
+
+    rim = _points(_dish(0.65, 0.0)[1:])
+    rim_arc = rim[rim[:, 1] < -0.03]
+    tool = _points(_box(0.65, -0.081, 0.16, 0.02, 0.055))
+    cfg = ConvexSplit()
+    assert not _joins(tool, rim_arc, 0.5, cfg, TABLE_Z)
+    assert _joins(tool, rim_arc, 0.5, ConvexSplit(max_rise_over_low=0.0), TABLE_Z)
+    handle = _points(_box(0.55, 0.0, 0.12, 0.02, 0.02))
+    head = _points(_box(0.65, 0.0, 0.08, 0.06, 0.05))
+    assert _joins(handle, head, 0.5, cfg, TABLE_Z)
+
+
+def test_bad_beside_rule_parameters_are_named() -> None:
+    with pytest.raises(InputError, match="max_rise_over_low"):
+        ConvexSplit(max_rise_over_low=-1.0)
+    with pytest.raises(InputError, match="foot_share"):
+        ConvexSplit(foot_share=1.5)
