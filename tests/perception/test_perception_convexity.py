@@ -120,6 +120,16 @@ def _purity(pieces: np.ndarray, owner: np.ndarray) -> float:
     return ok / len(owner)
 
 
+def _assert_splits_in_two(dish: list[Surface], other: list[Surface], name: str) -> None:
+    """The dish and ``other``, seen by the camera, split into two pieces that follow the objects."""
+    surfaces, group = _grouped(dish, other)
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1, name
+    assert _purity(pieces, owner) > 0.85, name
+
+
 def _grouped(*objects: list[Surface]) -> tuple[list[Surface], list[int]]:
     surfaces: list[Surface] = []
     group: list[int] = []
@@ -222,12 +232,7 @@ def test_an_object_on_or_beside_a_partly_hidden_dish_still_splits(name: str) -> 
         ],
         "box beside it": _box(0.65, -0.115, 0.08, 0.09, 0.07),
     }[name]
-    surfaces, group = _grouped(_hidden_dish(0.65, 0.0, 0.035), other)
-    pts, nrm, who = _seen(surfaces)
-    owner = np.asarray(group)[who]
-    pieces = split_concave(pts, nrm)
-    assert pieces.max() == 1, name
-    assert _purity(pieces, owner) > 0.85, name
+    _assert_splits_in_two(_hidden_dish(0.65, 0.0, 0.035), other, name)
 
 
 def test_content_and_container_never_join_however_weak_their_crease() -> None:
@@ -296,12 +301,7 @@ def test_a_lone_dish_whole_or_partly_hidden_stays_whole_with_the_beside_rule(hid
 @pytest.mark.parametrize("name", ["box", "cup"])
 def test_an_object_beside_a_whole_dish_splits_off(name: str) -> None:
     other = {"box": _box(0.65, -0.115, 0.08, 0.09, 0.07), "cup": _cup(0.65, -0.105, 0.035, 0.09)}[name]
-    surfaces, group = _grouped(_dish(0.65, 0.0), other)
-    pts, nrm, who = _seen(surfaces)
-    owner = np.asarray(group)[who]
-    pieces = split_concave(pts, nrm)
-    assert pieces.max() == 1, name
-    assert _purity(pieces, owner) > 0.85, name
+    _assert_splits_in_two(_dish(0.65, 0.0), other, name)
 
 
 def test_a_thin_piece_towering_beside_a_dish_rim_arc_stays_apart_but_a_low_handle_still_joins() -> None:
