@@ -156,7 +156,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         queries = tuple(q for q in ds.queries if q.scene in ids)
         source = "the committed dataset"
     report = evaluate_tabletop(model, scenes, queries, show_progress=not args.quiet)
-    note = f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
+    note = _calibration_note(calibrated)
     print(f"{report.format_table()}\n(scenes: {source}{note})")
     if args.json is not None:
         doc = report.to_json_dict()
@@ -192,6 +192,11 @@ def _robot_calibration(model: Any, train: Any, args: argparse.Namespace) -> int:
     percepts = load_calibration(path)
     refit_on_percepts(model, train.objects, percepts)
     return len(percepts)
+
+
+def _calibration_note(calibrated: int) -> str:
+    """What the output says of the robot-regime calibration (empty when none was made)."""
+    return f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
 
 
 def _robot_scenes(folder: Path) -> tuple[Any, Any]:
@@ -269,7 +274,7 @@ def _query(args: argparse.Namespace) -> int:
     model = _model(train)
     if perceived is not None:  # the robot's percepts: detectors calibrated on them, as evaluate --regime robot does
         calibrated = _robot_calibration(model, train, args)
-        note = f"; nouns and adjectives calibrated on {calibrated} robot-regime training percepts" if calibrated else ""
+        note = _calibration_note(calibrated)
         print(f"robot-regime scene {record.get('id')}: {len(evidence.object_ids)} percepts{note}")
     use_web = not args.no_web
     interp = model.interpret(evidence, use_web=use_web)

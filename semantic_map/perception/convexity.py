@@ -174,12 +174,16 @@ def _joins(u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit,
         return True
     if _stands_in(u, v, cfg) or _stands_in(v, u, cfg):
         return False
-    if concave_share < cfg.max_concave_share and not _towers_beside(u, v, base, cfg):
-        return True
-    if _mean_width_m(u[:, :2], cfg.footprint_cell_m) < cfg.thin_m and not (
-        u[:, 2].max() > v[:, 2].max() and _towers_beside(u, v, base, cfg)
-    ):
-        return True  # thin, and not itself the piece towering beside a lower one
+    towers: bool | None = None  # _towers_beside(u, v), read once and only when a rule below needs it
+    if concave_share < cfg.max_concave_share:
+        towers = _towers_beside(u, v, base, cfg)
+        if not towers:
+            return True
+    if _mean_width_m(u[:, :2], cfg.footprint_cell_m) < cfg.thin_m:
+        if towers is None:
+            towers = _towers_beside(u, v, base, cfg)
+        if not (u[:, 2].max() > v[:, 2].max() and towers):
+            return True  # thin, and not itself the piece towering beside a lower one
     if u[:, 2].max() > v[:, 2].max() + cfg.top_clearance_m:
         return False
     return bool(_inside_hull(u[:, :2], v[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)

@@ -137,24 +137,25 @@ class FactorGraph:
         vars_ = np.asarray(variables, dtype=np.intp)
         if vars_.ndim != 2 or vars_.shape[1] == 0:
             raise InputError(f"factor variables must be an (F, k) index array, got shape {vars_.shape}")
+        if not len(vars_):  # an empty block (a scene of one object has no pairs): nothing to add
+            return np.zeros(0, dtype=np.intp)
         if vars_.size and (vars_.min() < 0 or vars_.max() >= len(self._variables)):
             raise InputError(f"factor {name!r}: variable index out of range 0..{len(self._variables) - 1}")
         k = vars_.shape[1]
         if k > 1 and (np.sort(vars_, axis=1)[:, 1:] == np.sort(vars_, axis=1)[:, :-1]).any():
             raise InputError(f"factor {name!r}: variables must be distinct within a factor")
         cards = np.array([v.cardinality for v in self._variables], dtype=np.intp)[vars_]
-        if len(vars_) and (cards != cards[0]).any():
+        if (cards != cards[0]).any():
             raise InputError(f"factor block {name!r}: all factors of a block must have the same shape")
-        shape = tuple(int(c) for c in cards[0]) if len(vars_) else ()
+        shape = tuple(int(c) for c in cards[0])
         table = np.asarray(log_potential, dtype=np.float64)
         if table.shape == shape:
             table = np.broadcast_to(table, (len(vars_), *shape))
         table = _as_log_table(table, (len(vars_), *shape), f"factor {name or self._n_factors!r}")
         ids = np.arange(self._n_factors, self._n_factors + len(vars_), dtype=np.intp)
-        if len(vars_):
-            self._blocks.append((vars_, table))
-            self._block_start.append(self._n_factors)
-            self._n_factors += len(vars_)
+        self._blocks.append((vars_, table))
+        self._block_start.append(self._n_factors)
+        self._n_factors += len(vars_)
         return ids
 
     # -- access -----------------------------------------------------------------------------------------

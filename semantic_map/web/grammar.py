@@ -162,11 +162,11 @@ _COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "f
                                        "nine", "ten"))}  # fmt: skip
 
 
-#: every phrase the grammar reads besides nouns and adjectives
-_GRAMMAR_WORDS = (
+#: every word of the phrases the grammar reads besides nouns and adjectives
+_GRAMMAR_WORDS = frozenset(word for phrase in (
     *RELATION_WORDS, *VERB_WORDS, *ACTIVE_VERB_WORDS, *_BE, *_WH, *_DETERMINERS, *_RELATIVE, *_SHOW, *_HEADS,
     *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, "can", "be", "there",
-)  # fmt: skip
+) for word in phrase.split())  # fmt: skip
 
 
 def _echo(text: str, limit: int = 80) -> str:
@@ -226,7 +226,7 @@ class _Reader:
         return InputError(f"cannot read {_echo(self.text)}: {got}; expected {expected}; {SUPPORTED}")
 
     def _known(self, word: str) -> bool:
-        return word in self.nouns or word in self.adjectives or any(word in p.split() for p in _GRAMMAR_WORDS)
+        return word in self.nouns or word in self.adjectives or word in _GRAMMAR_WORDS
 
     # -- phrases ----------------------------------------------------------------------------------------
     def relation(self) -> QuestionRelation | None:

@@ -157,6 +157,18 @@ def held_out_readings(
     that cannot be done (percepts without object ids, of fewer objects than ``folds``, prototype detectors).
     ``shuffle_seed``: the objects are assigned to the folds at random with this seed (None: GroupKFold's
     balanced assignment by group size)."""
+    return _pooled_readings(model, training_objects, percepts, folds, (shuffle_seed,))
+
+
+def _pooled_readings(
+    model: TabletopWebModel,
+    training_objects: Sequence[Any],
+    percepts: Sequence[CalibrationPercept],
+    folds: int,
+    shuffle_seeds: Sequence[int | None],
+) -> HeldOutReadings | None:
+    """:func:`held_out_readings` of each fold assignment in ``shuffle_seeds``, concatenated in that order (the
+    training rows built once for all of them)."""
     from sklearn.model_selection import GroupKFold
 
     det = model.detectors
@@ -177,19 +189,24 @@ def held_out_readings(
     readings = []
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
-        out_lp = np.empty((len(cal), len(concepts)))
-        splitter = GroupKFold(n_splits=folds, shuffle=shuffle_seed is not None, random_state=shuffle_seed)
-        for keep, out in splitter.split(cal, groups=np.asarray(ids)):
-            rows = np.concatenate([np.arange(n_train), cal[keep]])
-            fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
-            out_lp[out] = fit.log_proba(x[cal[out]])[0]
-        readings.append(np.maximum(out_lp, _LOG_FLOOR))  # a probability that underflowed to 0 reads as log(tiny)
+        runs = []
+        for seed in shuffle_seeds:
+            out_lp = np.empty((len(cal), len(concepts)))
+            splitter = GroupKFold(n_splits=folds, shuffle=seed is not None, random_state=seed)
+            for keep, out in splitter.split(cal, groups=np.asarray(ids)):
+                rows = np.concatenate([np.arange(n_train), cal[keep]])
+                fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
+                out_lp[out] = fit.log_proba(x[cal[out]])[0]
+            runs.append(out_lp)
+        readings.append(np.maximum(np.concatenate(runs), _LOG_FLOOR))  # an underflowed 0 reads as log(tiny)
+    repeats = len(shuffle_seeds)
     noun_member, adjective_member = members[0][cal], members[1][cal]
+    adjective_labels = np.stack([adjective_member[:, 2 * k + 1] for k in range(len(voc.adjective_pairs))], axis=1)
     return HeldOutReadings(
         readings[0],
         readings[1],
-        noun_member.argmax(axis=1),
-        np.stack([adjective_member[:, 2 * k + 1] for k in range(len(voc.adjective_pairs))], axis=1).astype(np.intp),
+        np.tile(noun_member.argmax(axis=1), repeats),
+        np.tile(adjective_labels.astype(np.intp), (repeats, 1)),
     )
 
 
@@ -205,11 +222,9 @@ def fit_temperatures(
     them by group ("nouns", "hard|soft", ...), empty when they cannot be fitted."""
     if repeats < 1:
         raise InputError(f"temperature repeats must be >= 1, got {repeats!r}")
-    runs = [held_out_readings(model, training_objects, percepts, folds, shuffle_seed=seed) for seed in range(repeats)]
-    if any(run is None for run in runs):
+    r = _pooled_readings(model, training_objects, percepts, folds, tuple(range(repeats)))
+    if r is None:
         return {}
-    r = HeldOutReadings(*(np.concatenate([getattr(run, f) for run in runs]) for f in
-                          ("nouns", "adjectives", "noun_labels", "adjective_labels")))  # fmt: skip
     det = model.detectors
     voc = det.vocabulary
     pairs = ["|".join(pair) for pair in voc.adjective_pairs]

@@ -285,8 +285,6 @@ class HybridMRF:
         tables = web.clique_tables()
 
         def add(variables: IntArray, table: FloatArray, name: str) -> IntArray:
-            if not len(variables):  # a scene of one object has no pairs: no pair cliques
-                return np.full(0, -1, dtype=np.intp)
             if self.drop_flat_cliques and np.ptp(table) == 0.0:
                 # a constant clique sends uniform messages: leaving it out changes no belief
                 return np.full(len(variables), -1, dtype=np.intp)
