@@ -18,7 +18,25 @@ higher than ``h + clearance_m`` are the object on it when
   on a top ends there, whereas a post seen between two lower tops, or a cup standing on a dish's floor with
   the dish's rim taken for the top, goes on down through it.
 
-The lowest such top splits; the upper part is split again (a stack of three). Pure numpy/scipy.
+When no top splits, a *ledge* may: a support whose top is mostly hidden under what stands on it shows that top
+only as strips beside it, a few mm wide, whose normals (estimated over neighbourhoods reaching the walls
+around them) lean off the vertical. A band of ``min_top_points`` points with normals within ``ledge_tilt_rad``
+of +z is a ledge at height h when
+
+- it stands at least ``ledge_min_height_m`` over the segment's lowest point (a support of some height);
+- at least ``ledge_min_exposed_share`` of its points lie outside the (x, y) hull of the points above it: a
+  ledge lies beside what stands on it, whereas a cup's or a dish's floor lies within the walls around it;
+- the upper part's foot (its points up to ``ledge_wall_rise_m`` over ``h + clearance_m``) is mostly walls
+  (``ledge_min_wall_share`` with normals tilted ``ledge_wall_tilt_rad`` or more): an object standing on a ledge
+  rises steeply from it, whereas a ball's or a lying cylinder's surface flattens going up through the band;
+- at most ``ledge_max_through_share`` of those foot walls lie (x, y, within ``ledge_through_m``) over walls
+  below the ledge: the walls of an object resting on the ledge begin there, whereas the head of a tool beside
+  its flat handle stands on the table, its walls running on down past the handle's top;
+
+and the points above it rest on it by the rules above, with the support's outline (its points down to
+``ledge_depth_m`` below the ledge) as the footprint instead of the ledge's own points.
+
+The lowest such top (else ledge) splits; the upper part is split again (a stack of three). Pure numpy/scipy.
 """
 
 from __future__ import annotations
@@ -46,6 +64,16 @@ class StackSplit:
     hull_margin_m: float = 0.005
     part_gap_m: float = 0.012  # points closer than this are one part (the DBSCAN neighbour distance)
     max_walled_share: float = 0.5  # an upper part mostly over walls that go on down below the top is not on it
+    # the ledge: a support's top seen only as a strip beside (or under the overhang of) what stands on it
+    ledge_tilt_rad: float | None = 0.96  # a ledge point's normal within this (55 deg) of +z; None: no ledges
+    ledge_depth_m: float = 0.02  # the support's outline: its points down to this far below the ledge
+    ledge_min_exposed_share: float = 0.4  # of the ledge's points outside the upper part's hull (x, y): beside it
+    ledge_min_height_m: float = 0.015  # the ledge stands at least this far above the segment's lowest point
+    ledge_wall_tilt_rad: float = 1.22  # a wall's normal tilts at least this far from +z (70 degrees)
+    ledge_wall_rise_m: float = 0.01  # the upper part's foot: its points up to this far over its lowest
+    ledge_min_wall_share: float = 0.8  # of the foot's points on walls: it rises steeply from the ledge
+    ledge_max_through_share: float = 0.5  # of the foot's walls over lower walls (within ledge_through_m) at most
+    ledge_through_m: float = 0.003  # a foot wall this close (x, y) to a wall below the ledge runs on through it
 
 
 def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndarray:
@@ -68,7 +96,8 @@ def _parts(points: np.ndarray, gap: float) -> np.ndarray:
 def _rests_on(
     points: np.ndarray, up: np.ndarray, top: np.ndarray, above: np.ndarray, h: float, cfg: StackSplit
 ) -> bool:
-    """Whether the points ``above`` the candidate top (masks over ``points``) are objects resting on it."""
+    """Whether the points ``above`` the candidate top (masks over ``points``; ``top`` is its footprint) are
+    objects resting on it."""
     upper, top_xy = points[above], points[top, :2]
     part = _parts(upper, cfg.part_gap_m)
     inside = _inside_hull(upper[:, :2], top_xy, cfg.hull_margin_m)
@@ -88,8 +117,33 @@ def _rests_on(
     return bool(np.mean(gap <= cfg.hull_margin_m) <= cfg.max_walled_share)
 
 
-def _split_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit) -> float | None:
-    up = normals[:, 2] >= np.cos(cfg.max_tilt_rad)
+def _is_ledge(
+    points: np.ndarray, normals: np.ndarray, top: np.ndarray, above: np.ndarray, h: float, cfg: StackSplit
+) -> bool:
+    """Whether the band ``top`` at height ``h`` is a support's ledge with a standing object's walls on it."""
+    if h - points[:, 2].min() < cfg.ledge_min_height_m:
+        return False
+    # a ledge lies beside what stands on it, a hollow's floor within its walls
+    beside = ~_inside_hull(points[top, :2], points[above, :2], 0.0)
+    if beside.mean() < cfg.ledge_min_exposed_share:
+        return False
+    # the object on it rises steeply from it (a crease), a dome or a lying cylinder flattens going up
+    foot = above & (points[:, 2] <= h + cfg.clearance_m + cfg.ledge_wall_rise_m)
+    walls = normals[foot, 2] <= np.cos(cfg.ledge_wall_tilt_rad)
+    if not foot.any() or walls.mean() < cfg.ledge_min_wall_share:
+        return False
+    # ... and its walls end there: walls running on down through the ledge are an object standing beside the
+    # support on the table (the head of a tool beside its handle)
+    below = (points[:, 2] < h - cfg.band_m) & (normals[:, 2] <= np.cos(cfg.ledge_wall_tilt_rad))
+    if not below.any() or not walls.any():
+        return True
+    gap, _ = cKDTree(points[below, :2]).query(points[foot][walls, :2], k=1)
+    return bool(np.mean(gap <= cfg.ledge_through_m) <= cfg.ledge_max_through_share)
+
+
+def _split_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit, ledge: bool = False) -> float | None:
+    tilt = cfg.ledge_tilt_rad if ledge and cfg.ledge_tilt_rad is not None else cfg.max_tilt_rad
+    up = normals[:, 2] >= np.cos(tilt)
     if up.sum() < cfg.min_top_points:
         return None
     z_up = np.sort(points[up, 2])
@@ -109,9 +163,20 @@ def _split_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit) -> f
         above = points[:, 2] > h + cfg.clearance_m
         if above.sum() < cfg.min_part_points or (~above).sum() < cfg.min_part_points:
             continue
+        if ledge:
+            if not _is_ledge(points, normals, top, above, h, cfg):
+                continue
+            top = (points[:, 2] <= h) & (points[:, 2] > h - cfg.ledge_depth_m)  # the footprint: the support's outline
         if _rests_on(points, up, top, above, h, cfg):
             return h + cfg.clearance_m
     return None
+
+
+def _cut_height(points: np.ndarray, normals: np.ndarray, cfg: StackSplit) -> float | None:
+    h = _split_height(points, normals, cfg)
+    if h is None and cfg.ledge_tilt_rad is not None:
+        h = _split_height(points, normals, cfg, ledge=True)
+    return h
 
 
 def split_stack(points: np.ndarray, normals: np.ndarray, config: StackSplit | None = None) -> list[float]:
@@ -121,7 +186,7 @@ def split_stack(points: np.ndarray, normals: np.ndarray, config: StackSplit | No
     cuts: list[float] = []
     keep = np.ones(len(points), dtype=bool)
     for _ in range(3):
-        h = _split_height(points[keep], normals[keep], cfg)
+        h = _cut_height(points[keep], normals[keep], cfg)
         if h is None:
             break
         cuts.append(h)

@@ -109,3 +109,74 @@ def test_a_ball_on_a_box_beside_a_partly_hidden_dish_is_still_split() -> None:
     ball = _sphere(0.025, (0.0, -0.12, 0.086), 300, rng)
     cuts = split_stack(*_join(box, ball, *_hidden_dish(rng)))
     assert len(cuts) == 1 and 0.06 < cuts[0] < 0.075
+
+
+def _box(x0: float, x1: float, y0: float, y1: float, z0: float, z1: float, step: float,
+         faces: str = "xXyYt") -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """A box's faces sampled on a grid of ``step``: x (x = x0, facing -x), X, y, Y and t (the top)."""
+    out = []
+    us, vs, zs = np.arange(x0, x1, step), np.arange(y0, y1, step), np.arange(z0, z1, step)
+    for f in faces:
+        if f == "t":
+            g = np.stack(np.meshgrid(us, vs, [z1]), -1).reshape(-1, 3)
+            out.append((g, np.tile([0.0, 0.0, 1.0], (len(g), 1))))
+        elif f in "xX":
+            x, s = (x0, -1.0) if f == "x" else (x1, 1.0)
+            g = np.stack(np.meshgrid([x], vs, zs), -1).reshape(-1, 3)
+            out.append((g, np.tile([s, 0.0, 0.0], (len(g), 1))))
+        else:
+            y, s = (y0, -1.0) if f == "y" else (y1, 1.0)
+            g = np.stack(np.meshgrid(us, [y], zs), -1).reshape(-1, 3)
+            out.append((g, np.tile([0.0, s, 0.0], (len(g), 1))))
+    return _join(*out)
+
+
+def _tilted(part: tuple, tilt_rad: float, toward: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[type-arg]
+    """``part`` with its normals tilted by ``tilt_rad`` toward ``toward`` (x, y): a strip's normals, estimated
+    from neighbourhoods that reach its walls, lean off the vertical."""
+    p, _ = part
+    t = np.array([toward[0], toward[1], 0.0]) / np.hypot(*toward)
+    n = np.cos(tilt_rad) * np.array([0.0, 0.0, 1.0]) + np.sin(tilt_rad) * t
+    return p, np.tile(n, (len(p), 1))
+
+
+def _cup_on_a_hidden_box(step: float = 0.004) -> tuple[np.ndarray, np.ndarray]:
+    """A box 8 x 8 x 6.5 cm seen from -x, -y: its -x and -y faces and, of its top, only strips 1.2 cm wide
+    along its -x and -y edges (the rest hidden under a cup 9 x 9 x 12 cm standing on it, overhanging it at
+    +x, +y), the strips' normals leaning 40 degrees toward the faces they border."""
+    box = _box(0.0, 0.08, 0.0, 0.08, 0.0, 0.065, step, "xy")
+    strip_x = _tilted(_box(0.0, 0.012, 0.012, 0.08, 0.0, 0.065, step, "t"), 0.7, (-1.0, 0.0))
+    strip_y = _tilted(_box(0.0, 0.08, 0.0, 0.012, 0.0, 0.065, step, "t"), 0.7, (0.0, -1.0))
+    cup = _box(0.012, 0.102, 0.012, 0.102, 0.065 + step, 0.185, step, "xyt")
+    return _join(box, strip_x, strip_y, cup)
+
+
+def test_a_cup_on_a_box_whose_top_shows_only_as_strips_is_split_at_the_ledge() -> None:
+    points, normals = _cup_on_a_hidden_box()
+    cuts = split_stack(points, normals)
+    assert len(cuts) == 1 and 0.065 < cuts[0] < 0.075, cuts
+    # without the ledge the strips' leaning normals make no top and the stack stays whole
+    assert split_stack(points, normals, StackSplit(ledge_tilt_rad=None)) == []
+
+
+def test_the_head_of_a_tool_beside_its_handle_is_not_a_stack() -> None:
+    # a flat handle 2 cm tall with a head 8 cm wide and 5 cm tall beside it on the table: the handle's top is a
+    # ledge beside the head and the head's walls rise from it, but they run on down past it to the table
+    rng = np.random.default_rng(5)
+    handle = _box(-0.12, 0.0, -0.015, 0.015, 0.0, 0.02, 0.004, "xyYt")
+    head = _box(0.0, 0.08, -0.04, 0.04, 0.0, 0.05, 0.004, "xyYt")
+    points, normals = _join(handle, head)
+    points = points + rng.normal(0.0, 1e-4, points.shape)
+    assert split_stack(points, normals) == []
+    # the through rule refuses it by itself (the head's top is a broad one, much of it over no wall) ...
+    assert split_stack(points, normals, StackSplit(max_walled_share=1.0)) == []
+    # ... and without it, the head is cut off its handle
+    assert split_stack(points, normals, StackSplit(max_walled_share=1.0, ledge_max_through_share=1.0)) != []
+
+
+def test_a_dome_is_not_cut_into_rings() -> None:
+    # a ball's upper half: every band of it leans less than a ledge's tilt, but the surface above flattens
+    rng = np.random.default_rng(6)
+    p, n = _sphere(0.045, (0.0, 0.0, 0.045), 1500, rng)
+    assert split_stack(p, n) == []
+    assert split_stack(p, n, StackSplit(ledge_min_wall_share=0.0)) != []
