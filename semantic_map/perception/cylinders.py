@@ -11,8 +11,10 @@ detection on the wall's horizontal cross-section, by votes instead of random dra
    normal's horizontal direction), binned in cells of ``vote_cell_m``.
 2. **Fit.** The ``candidates`` best-voted (radius, cell) pairs are refined: the inliers are the wall voxels
    within ``distance_tolerance_m`` of the circle (horizontally) whose normals lie within
-   ``normal_tolerance_deg`` of the radial direction; the circle is refitted (algebraic least squares) three
-   times.
+   ``normal_tolerance_deg`` of the radial direction, or within half the arc a normal patch of
+   ``normal_patch_m`` spans on the circle where that is more (on a thin wall a normal whose patch runs off the
+   wall at its silhouette or contact leans by that much); the circle is refitted (algebraic least squares)
+   three times.
 3. **Accept.** A wall is a cylinder's when, together:
 
    - it has at least ``min_wall_points`` inliers in one band up the axis (the longest run of ``band_bin_m``
@@ -22,16 +24,22 @@ detection on the wall's horizontal cross-section, by votes instead of random dra
      ``max_azimuth_gap_deg`` (a box's corner gives two strips a quarter turn apart, where a circle touches
      its two faces);
    - at least ``min_wall_share`` of the wall voxels within ``wall_reach_m`` outside the circle, over the
-     inliers' heights, are inliers (a flat face runs on past the circle's tangent);
+     inliers' heights, are inliers (a flat face runs on past the circle's tangent); with
+     ``skip_facing_walls`` the voxels outside the circle whose normals face the axis are left out (a face
+     running on past the tangent faces away from the axis; one turned towards it is a neighbour's side set
+     against the wall);
    - at least ``min_ridge_share`` of them bend one way only (the smaller principal curvature of a local
-     quadric fit under 1/(4r); a ball's equator bends both ways).
+     quadric fit under 1/(4r); a ball's equator bends both ways), and at least ``min_bend_share`` of them
+     bend by the circle's curvature (the larger principal curvature at least ``min_bend_ratio`` / r: a box's
+     vertical edge, whose two flat faces a small circle touches near its corner, does not bend).
 4. **Cut.** The cylinder is every voxel within ``piece_margin_m`` of the circle (horizontally) from the
    wall's bottom (less ``piece_margin_m``) to its top (plus ``top_margin_m``: the top's rim, whose normals
    the estimate tilts, and the top itself): its floor, rim and inside come with it. The rest falls into
    connected pieces (voxels closer than ``adjacency_m``); a small piece (under ``min_rest_points``) or a
-   handle (reaching at most ``handle_reach_m`` out of the wall, within the wall's heights) goes back to the
-   cylinder. The cut is made only when something is left; up to ``max_cylinders`` are cut out
-   of one segment, best first.
+   handle (reaching at most ``handle_reach_m`` out of the wall, within the wall's heights, its lowest point
+   more than ``handle_lift_m`` over the segment's lowest point: a handle is held up by the wall, whereas a
+   neighbour that reaches down to the table stands on it) goes back to the cylinder. The cut is made only
+   when something is left; up to ``max_cylinders`` are cut out of one segment, best first.
 
 Pure numpy/scipy; deterministic (no random draws; vote ties go to the lower radius, then the lower cell).
 """
@@ -53,7 +61,9 @@ __all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cy
 class CylinderSplit:
     """Parameters of :func:`split_cylinders` (metres, degrees; point counts are voxels of the segment's cloud)."""
 
-    min_radius_m: float = 0.009
+    # the thinnest cylinders' radius is 1 cm; a wall seen over half a turn through noisy normals fits a little
+    # smaller (a cup handle's grip, 4 mm, stays far below)
+    min_radius_m: float = 0.007
     max_radius_m: float = 0.05
     radius_step_m: float = 0.002
     vote_cell_m: float = 0.005
@@ -61,6 +71,10 @@ class CylinderSplit:
     max_wall_tilt_deg: float = 20.0
     distance_tolerance_m: float = 0.003
     normal_tolerance_deg: float = 25.0
+    # the radius of the patch the pipeline's normals are fitted over (PerceptionConfig.normal_radius_m): on a
+    # thin wall the patch turns through a wide arc and a normal near the wall's silhouette or contact, whose
+    # patch runs off the wall on one side, leans by up to half of it (see _lean_tolerance_deg); 0: no allowance
+    normal_patch_m: float = 0.015
     min_wall_points: int = 40
     min_height_m: float = 0.02
     band_bin_m: float = 0.01
@@ -69,11 +83,24 @@ class CylinderSplit:
     max_azimuth_gap_deg: float = 40.0
     wall_reach_m: float = 0.02
     min_wall_share: float = 0.7
+    # the wall share leaves out the wall voxels outside the circle whose normals face the axis: no face
+    # continuing past the circle's tangent turns back towards it, so such a face is a neighbour's side set
+    # against the cylinder (inside the circle everything still counts); False counts them too
+    skip_facing_walls: bool = True
     min_ridge_share: float = 0.4
+    # the wall bends by its circle's curvature: at least min_bend_share of the inliers have a larger principal
+    # curvature of min_bend_ratio / r or more (the flat faces at a box's vertical edge, near the tangent points of
+    # a small circle set into the corner, do not bend at all); min_bend_share = 0 turns the test off
+    min_bend_ratio: float = 0.5
+    min_bend_share: float = 0.7
     piece_margin_m: float = 0.004
     top_margin_m: float = 0.012
     adjacency_m: float = 0.008
     handle_reach_m: float = 0.035
+    # a handle is held up by the wall: its lowest point lies more than this over the segment's lowest point (the
+    # table); a piece reaching down to the table stands beside the cylinder (another object), never a handle;
+    # 0 turns the test off
+    handle_lift_m: float = 0.01
     min_rest_points: int = 40
     max_cylinders: int = 3
 
@@ -91,6 +118,11 @@ class CylinderSplit:
             raise InputError(
                 "CylinderSplit: max_wall_tilt_deg and normal_tolerance_deg must lie in (0, 90); got "
                 f"{self.max_wall_tilt_deg}, {self.normal_tolerance_deg}"
+            )
+        if self.normal_patch_m < 0 or self.min_bend_ratio < 0 or not 0.0 <= self.min_bend_share <= 1.0:
+            raise InputError(
+                "CylinderSplit: normal_patch_m and min_bend_ratio must be >= 0 and min_bend_share a share in [0, 1]; "
+                f"got {self.normal_patch_m}, {self.min_bend_ratio}, {self.min_bend_share}"
             )
         if self.candidates < 1 or self.max_cylinders < 1:
             raise InputError(
@@ -117,15 +149,27 @@ def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
     return fit_round(p, "fit_circle")
 
 
+def _lean_tolerance_deg(radius: float, cfg: CylinderSplit) -> float:
+    """How far an inlier's normal may lean off the radial direction on a wall of ``radius``: the larger of
+    ``normal_tolerance_deg`` and half the arc a normal patch of ``normal_patch_m`` spans there (patch / (2 r),
+    the lean of a normal whose patch runs off the wall on one side)."""
+    return max(cfg.normal_tolerance_deg, float(np.degrees(cfg.normal_patch_m / (2.0 * radius))))
+
+
 def _inliers(xy: np.ndarray, h: np.ndarray, centre: np.ndarray, radius: float, cfg: CylinderSplit) -> np.ndarray:
-    return round_inliers(xy, h, centre, radius, cfg.distance_tolerance_m, cfg.normal_tolerance_deg)
+    return round_inliers(xy, h, centre, radius, cfg.distance_tolerance_m, _lean_tolerance_deg(radius, cfg))
 
 
-def _ridge_share(points: np.ndarray, normals: np.ndarray, inliers: np.ndarray, radius: float) -> float:
+def _curvature_shares(
+    points: np.ndarray, normals: np.ndarray, inliers: np.ndarray, radius: float, cfg: CylinderSplit
+) -> tuple[float, float]:
+    """(ridge share, bend share) of the inliers: those whose smaller principal curvature is under 1/(4r) (they
+    bend one way only), and those whose larger one reaches ``min_bend_ratio`` / r (they bend by the circle's
+    own curvature)."""
     from .shape_index import principal_curvatures
 
-    _, k2 = principal_curvatures(points, normals, neighbours=30, query=inliers)
-    return float(np.mean(np.abs(k2) < 0.25 / radius))
+    k1, k2 = principal_curvatures(points, normals, neighbours=30, query=inliers)
+    return float(np.mean(np.abs(k2) < 0.25 / radius)), float(np.mean(k1 >= cfg.min_bend_ratio / radius))
 
 
 def _band(z: np.ndarray, cfg: CylinderSplit) -> npt.NDArray[np.bool_]:
@@ -157,11 +201,15 @@ def _accept(
     inner = az[(az >= a_lo) & (az <= a_hi)]
     if a_hi - a_lo < cfg.min_azimuth_span_deg or (len(inner) > 1 and np.diff(inner).max() > cfg.max_azimuth_gap_deg):
         return False
-    dist = np.linalg.norm(p[wall, :2] - centre, axis=1)
+    out = p[wall, :2] - centre
+    dist = np.linalg.norm(out, axis=1)
     near = (dist <= radius + cfg.wall_reach_m) & (p[wall, 2] >= z.min()) & (p[wall, 2] <= z.max())
+    if cfg.skip_facing_walls:  # a face outside the circle turned towards the axis is a neighbour's
+        near &= (dist <= radius + cfg.distance_tolerance_m) | (np.einsum("ij,ij->i", n[wall, :2], out) > 0)
     if len(idx) < cfg.min_wall_share * int(near.sum()):
         return False
-    return _ridge_share(p, n, wall[idx], radius) >= cfg.min_ridge_share
+    ridge, bend = _curvature_shares(p, n, wall[idx], radius, cfg)
+    return ridge >= cfg.min_ridge_share and bend >= cfg.min_bend_share
 
 
 def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None) -> Cylinder | None:
@@ -215,6 +263,7 @@ def split_cylinders(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit 
     if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
         raise InputError(f"split_cylinders needs (N, 3) points and normals, got {p.shape} and {n.shape}")
     pieces = np.zeros(len(p), dtype=np.intp)
+    base = float(p[:, 2].min()) if len(p) else 0.0  # the segment's lowest point: the table it stands on
     for label in range(1, cfg.max_cylinders + 1):
         rest = np.flatnonzero(pieces == 0)
         cyl = best_cylinder(p[rest], n[rest], cfg)
@@ -229,8 +278,10 @@ def split_cylinders(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit 
             for c in np.unique(comp):
                 member = out[comp == c]
                 reach = np.linalg.norm(q[member, :2] - cyl.axis_xy, axis=1).max() - cyl.radius_m
-                within = q[member, 2].min() >= cyl.bottom_m - cfg.piece_margin_m and q[member, 2].max() <= cyl.top_m
-                if len(member) < cfg.min_rest_points or (reach <= cfg.handle_reach_m and within):
+                low, high = float(q[member, 2].min()), float(q[member, 2].max())
+                within = cyl.bottom_m - cfg.piece_margin_m <= low and high <= cyl.top_m
+                lifted = cfg.handle_lift_m <= 0 or low > base + cfg.handle_lift_m
+                if len(member) < cfg.min_rest_points or (reach <= cfg.handle_reach_m and within and lifted):
                     inside[member] = True  # a sliver, or a handle: part of the cylinder
         if inside.all():
             break
