@@ -34,6 +34,7 @@ from .factor_graph import FloatArray
 from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading_invariant
 from .logistic_detector import LogisticDetector
 from .scene_evidence import SceneEvidence, SceneUnaries, effects_array
+from .sight_bias import SightBias
 from .training_labels import AXES, FormationLabels, designed_axes
 from .verb_effects import VerbEffectRule
 
@@ -176,7 +177,13 @@ class ConceptDetectors:
         behaviour that had its effect; its calibration learns from every training effect, a member where the rule
         reads the verb's effect in it.
     vocabulary : the tabletop vocabulary (default: shipped).
+
+    Learned state beyond ``fit``: ``sight_bias_`` — the line-of-sight bias of robot-regime percept centres
+    (:mod:`semantic_map.web.sight_bias`, set by the robot calibration; None: centres read as measured).
     """
+
+    #: set by :func:`semantic_map.web.robot_calibration.refit_on_percepts`; None: no correction
+    sight_bias_: SightBias | None = None
 
     def __init__(
         self,
@@ -364,6 +371,19 @@ class ConceptDetectors:
         )
         return self
 
+    def _pair_features(self, evidence: SceneEvidence, noun: FloatArray) -> FloatArray:
+        """The scene's pair features, their relative xyz corrected for the line-of-sight bias under the noun
+        unaries when the detectors carry one (``sight_bias_``, set by the robot calibration)."""
+        bias = self.sight_bias_
+        if bias is None:
+            return evidence.pair_features
+        r0, r1 = self.vocabulary.spatial_blocks["relative_xyz"]
+        p = np.exp(noun - noun.max(axis=1, keepdims=True))
+        out = np.array(evidence.pair_features, dtype=np.float64)
+        centres = evidence.entity[:, slice(*self.vocabulary.entity_blocks["position_xyz"])]
+        out[:, :, r0:r1] = bias.corrected_relative_xyz(out[:, :, r0:r1], centres, p / p.sum(axis=1, keepdims=True))
+        return out
+
     def unaries(self, evidence: SceneEvidence) -> SceneUnaries:
         if not hasattr(self, "relations_"):
             raise ModelError("ConceptDetectors are not fitted; call fit(train_objects, formations) first")
@@ -381,7 +401,7 @@ class ConceptDetectors:
             adjective = np.stack([ap[:, :, 0], ap[:, :, 1]], axis=2)
         else:
             adjective = np.stack([ap[:, :, 0] + aq[:, :, 1], ap[:, :, 1] + aq[:, :, 0]], axis=2)
-        flat = evidence.pair_features.reshape(n * n, -1)[:, self.spatial_columns_]
+        flat = self._pair_features(evidence, noun).reshape(n * n, -1)[:, self.spatial_columns_]
         rp, rq = self.relations_.log_proba(flat)
         rp, rq = rp.reshape(n, n, -1), rq.reshape(n, n, -1)
         rels = {r: i for i, r in enumerate(voc.spatial_relations)}

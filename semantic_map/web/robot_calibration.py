@@ -5,8 +5,10 @@ hidden, far and near, through the scene's own segmentation. Calibration percepts
 the *training* objects (calibration seeds, never test seeds or test objects): every percept that is one
 object — it hosts exactly one true object and at least ``min_share`` of its pixels are that object's —
 joins the training objects as another instance of its noun and adjectives. :func:`refit_on_percepts` then
-refits the noun and adjective detectors (prototypes and calibration) on both; relations and verbs are left
-as they are.
+refits the noun and adjective detectors (prototypes and calibration) on both, and fits the line-of-sight bias
+of the percepts' centres (:mod:`semantic_map.web.sight_bias`: the relation detectors then read pair offsets
+with each centre moved back along its sight line); the relation and verb detectors themselves are left as they
+are.
 
 Temperatures (:func:`fit_temperatures`). Fitted on the percepts it is then asked about, a classifier's
 probabilities say how sure it is of objects it has seen; a robot's test objects are new instances. So the
@@ -21,9 +23,11 @@ Development seeds 101-130 (robot regime, 1581 objects, 3000 queries; 1431 percep
 thin/thick pair right 87 % of the time), the nouns less sure than they were right.
 
 File (``robot_calibration.json`` in a dataset folder, written by ``tools/make_robot_calibration.py``):
-``{"format": "semantic_map.tabletop_robot_calibration/2", "seeds": [...], "percepts": [{"noun",
-"adjectives": {"hard|soft": "hard", ...}, "object": id, "entity": [91]}]}`` (``object``: the training object the
-percept shows; format ``/1`` files, without it, are read too and get no temperatures).
+``{"format": "semantic_map.tabletop_robot_calibration/3", "seeds": [...], "percepts": [{"noun",
+"adjectives": {"hard|soft": "hard", ...}, "object": id, "centre_offset": [dx, dy, dz], "entity": [91]}]}``
+(``object``: the training object the percept shows; ``centre_offset``: the percept's bounding-box centre minus
+the object's, m, robot frame). Format ``/2`` files (no offsets) are read too and get no sight bias; format ``/1``
+files (no objects either) no temperatures.
 """
 
 from __future__ import annotations
@@ -45,6 +49,7 @@ from ..tabletop_data.percepts import PerceivedScene
 from ..vocabulary import load_tabletop_vocabulary
 from .interpret import TabletopWebModel
 from .logistic_detector import LogisticDetector, fit_temperature
+from .sight_bias import SightBias, fit_sight_bias
 
 __all__ = [
     "CALIBRATION_FILE",
@@ -61,8 +66,12 @@ __all__ = [
     "refit_on_percepts",
 ]
 
-CALIBRATION_FORMAT = "semantic_map.tabletop_robot_calibration/2"
-_READABLE_FORMATS = ("semantic_map.tabletop_robot_calibration/1", CALIBRATION_FORMAT)
+CALIBRATION_FORMAT = "semantic_map.tabletop_robot_calibration/3"
+_READABLE_FORMATS = (
+    "semantic_map.tabletop_robot_calibration/1",
+    "semantic_map.tabletop_robot_calibration/2",
+    CALIBRATION_FORMAT,
+)
 CALIBRATION_FILE = "robot_calibration.json"
 #: folds (by object) of the out-of-fold readings the temperatures are fitted on
 TEMPERATURE_FOLDS = 5
@@ -76,6 +85,11 @@ _log = logging.getLogger("semantic_map")
 _LOG_FLOOR = float(np.log(np.finfo(np.float64).tiny))
 
 
+def _position() -> slice:
+    """The entity vector's ``position_xyz`` columns."""
+    return slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
+
+
 @dataclass(frozen=True)
 class CalibrationPercept:
     """One percept of a training object seen in a robot-regime scene."""
@@ -84,6 +98,8 @@ class CalibrationPercept:
     adjectives: Mapping[str, str]  # "hard|soft" -> "hard"
     entity: np.ndarray  # 91
     object_id: int | None = None  # the training object it shows (None: not recorded, a format /1 file)
+    #: perceived minus true centre (m, robot frame; None: not recorded, a format /1 or /2 file)
+    centre_offset_m: np.ndarray | None = None
 
     @property
     def adjective_labels(self) -> tuple[str, ...]:
@@ -106,7 +122,8 @@ def calibration_percepts(scenes: Iterable[PerceivedScene], min_share: float = 0.
                 continue
             t = s.truth.object(oid)
             entity = np.asarray(p.entity, dtype=np.float64)
-            out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity, int(oid)))
+            offset = entity[_position()] - np.asarray(t.position, dtype=np.float64)
+            out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity, int(oid), offset))
     return tuple(out)
 
 
@@ -124,12 +141,28 @@ def refit_on_percepts(
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
     train = [o for o in training_objects if getattr(o, "split", "train") == "train"]
     model.detectors.fit_entity_detectors([*train, *percepts])
+    model.detectors.sight_bias_ = _sight_bias(percepts, model.detectors.vocabulary.nouns)
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
     temps: dict[str, float] = {}
     if temperature_folds >= 2:
         temps = fit_temperatures(model, train, percepts, temperature_folds, temperature_repeats)
     model.calibration_temperatures_ = temps  # type: ignore[attr-defined]
     return model
+
+
+def _sight_bias(percepts: Sequence[CalibrationPercept], nouns: Sequence[str]) -> SightBias | None:
+    """The line-of-sight bias of the percepts' centres (:mod:`semantic_map.web.sight_bias`); None when a percept
+    has no recorded offset (a format /1 or /2 file)."""
+    if any(p.centre_offset_m is None for p in percepts):
+        _log.info("robot calibration: percepts without centre offsets; relations read uncorrected centres")
+        return None
+    centres = np.stack([p.entity[_position()] for p in percepts])
+    offsets = np.stack([np.asarray(p.centre_offset_m) for p in percepts])
+    bias = fit_sight_bias([p.noun for p in percepts], centres, offsets, nouns)
+    _log.info(
+        "robot calibration: line-of-sight bias (mm) %s", {k: round(1e3 * v, 2) for k, v in bias.as_dict().items()}
+    )
+    return bias
 
 
 @dataclass(frozen=True)
@@ -249,6 +282,11 @@ def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int
                 "noun": p.noun,
                 "adjectives": dict(p.adjectives),
                 **({} if p.object_id is None else {"object": int(p.object_id)}),
+                **(
+                    {}
+                    if p.centre_offset_m is None
+                    else {"centre_offset": [round(float(v), FLOAT_DECIMALS) + 0.0 for v in p.centre_offset_m]}
+                ),
                 "entity": [round(float(v), FLOAT_DECIMALS) + 0.0 for v in p.entity],
             }
             for p in percepts
@@ -270,19 +308,24 @@ def load_calibration(path: str | Path) -> tuple[CalibrationPercept, ...]:
     where = str(path)
     if not isinstance(doc, dict) or doc.get("format") not in _READABLE_FORMATS:
         raise DataFormatError(where, "format", f"expected {CALIBRATION_FORMAT!r}; regenerate the file")
-    needs_object = doc["format"] == CALIBRATION_FORMAT
+    version = _READABLE_FORMATS.index(doc["format"]) + 1
+    needs_object, needs_offset = version >= 2, version >= 3
     out = []
     for k, raw in enumerate(doc.get("percepts", [])):
         try:
             entity = np.asarray(raw["entity"], dtype=np.float64)
             noun, adjectives = str(raw["noun"]), FrozenMap({str(a): str(v) for a, v in raw["adjectives"].items()})
             object_id = int(raw["object"]) if needs_object else None
+            offset = np.asarray(raw["centre_offset"], dtype=np.float64) if needs_offset else None
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
-            fields = "noun, adjectives, object and entity" if needs_object else "noun, adjectives and entity"
+            fields = ", ".join(["noun", "adjectives", *(["object"] if needs_object else [])])
+            fields += ", centre_offset and entity" if needs_offset else " and entity"
             raise DataFormatError(where, f"percepts[{k}]", f"expected {fields}: {exc!r}") from exc
         if entity.shape != (voc.entity_length,) or not np.all(np.isfinite(entity)):
             raise DataFormatError(where, f"percepts[{k}].entity", f"expected {voc.entity_length} finite numbers")
+        if offset is not None and (offset.shape != (3,) or not np.all(np.isfinite(offset))):
+            raise DataFormatError(where, f"percepts[{k}].centre_offset", "expected 3 finite numbers (m)")
         if noun not in voc.nouns:
             raise DataFormatError(where, f"percepts[{k}].noun", f"unknown noun {noun!r}; expected one of {voc.nouns}")
-        out.append(CalibrationPercept(noun, adjectives, entity, object_id))
+        out.append(CalibrationPercept(noun, adjectives, entity, object_id, offset))
     return tuple(out)

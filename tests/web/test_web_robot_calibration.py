@@ -33,23 +33,35 @@ def test_only_percepts_that_are_one_object_teach() -> None:
 
 
 def test_the_file_round_trips_and_bad_files_are_named(tmp_path: Path) -> None:
-    p = CalibrationPercept("ball", FrozenMap({"hard|soft": "soft"}), np.linspace(0, 1, 91), 7)
+    offset = np.array([-0.004, 0.001, 0.006])
+    p = CalibrationPercept("ball", FrozenMap({"hard|soft": "soft"}), np.linspace(0, 1, 91), 7, offset)
     path = tmp_path / "robot_calibration.json"
     path.write_text(json.dumps(dump_calibration([p], [5001])))
     (back,) = load_calibration(path)
     assert back.noun == "ball" and dict(back.adjectives) == {"hard|soft": "soft"} and back.object_id == 7
-    assert np.allclose(back.entity, p.entity)
-    # a format /1 file (no object ids) is still read; its percepts carry no object
+    assert np.allclose(back.entity, p.entity) and np.allclose(back.centre_offset_m, offset)
+    # a format /2 file (no centre offsets) is still read; its percepts carry no offset
     old = dump_calibration([p], [5001])
-    old["format"] = "semantic_map.tabletop_robot_calibration/1"
+    old["format"] = "semantic_map.tabletop_robot_calibration/2"
+    del old["percepts"][0]["centre_offset"]
+    path.write_text(json.dumps(old))
+    assert load_calibration(path)[0].centre_offset_m is None and load_calibration(path)[0].object_id == 7
+    # a format /1 file (no object ids) is still read; its percepts carry no object
     del old["percepts"][0]["object"]
+    old["format"] = "semantic_map.tabletop_robot_calibration/1"
     path.write_text(json.dumps(old))
     assert load_calibration(path)[0].object_id is None
-    # format /2 needs the object
+    # format /3 needs the object and the offset
+    for field in ("object", "centre_offset"):
+        doc = dump_calibration([p], [5001])
+        del doc["percepts"][0][field]
+        path.write_text(json.dumps(doc))
+        with pytest.raises(DataFormatError, match=r"percepts\[0\].*expected noun, adjectives, object, centre_offset"):
+            load_calibration(path)
     doc = dump_calibration([p], [5001])
-    del doc["percepts"][0]["object"]
+    doc["percepts"][0]["centre_offset"] = [0.0, 0.0]
     path.write_text(json.dumps(doc))
-    with pytest.raises(DataFormatError, match=r"percepts\[0\].*expected noun, adjectives, object and entity"):
+    with pytest.raises(DataFormatError, match=r"centre_offset.*3 finite numbers"):
         load_calibration(path)
     doc = dump_calibration([p], [5001])
     doc["percepts"][0]["noun"] = "spoon"
