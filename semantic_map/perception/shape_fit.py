@@ -18,11 +18,20 @@ __all__ = ["azimuths_deg", "fit_round", "round_inliers", "spread", "vote_peaks"]
 
 
 def vote_peaks(
-    votes: np.ndarray, radii: np.ndarray, cell_m: float, count: int, min_votes: int
+    votes: np.ndarray,
+    radii: np.ndarray,
+    cell_m: float,
+    count: int,
+    min_votes: int,
+    places: int = 0,
+    min_separation_m: float = 0.0,
 ) -> list[tuple[np.ndarray, float]]:
     """Up to ``count`` (centre, radius) starting points: the mean vote and the radius of each of the best-voted
     bins (cells of ``cell_m`` per radius), most votes first; bins with fewer than ``min_votes`` are left out.
-    ``votes`` is (R, N, D): for each radius of ``radii`` (R,), the N voters' centres in D dimensions."""
+    Then up to ``places`` more, the best bins whose mean vote lies outside every sphere (circle) taken, and at
+    least ``min_separation_m`` from its centre: a large shape's many bins fill the first ``count``, these
+    leave room for a smaller shape elsewhere. ``votes`` is (R, N, D): for each radius of ``radii`` (R,), the N
+    voters' centres in D dimensions."""
     n_radii, n_voters, dim = votes.shape
     flat = votes.reshape(-1, dim)
     cells = np.floor(flat / cell_m).astype(np.int64)
@@ -34,11 +43,19 @@ def vote_peaks(
     uniq, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
     inverse = inverse.ravel()
     per_radius = int(np.prod(span))
-    out: list[tuple[np.ndarray, float]] = []
-    for k in np.lexsort((uniq, -counts))[:count]:
-        if counts[k] < min_votes:
+    order = np.lexsort((uniq, -counts))
+    head = order[:count][counts[order[:count]] >= min_votes]  # counts fall along order: a prefix
+    out = [(flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])) for k in head]
+    if places <= 0 or len(out) < count:
+        return out
+    means = np.column_stack([np.bincount(inverse, weights=flat[:, d]) for d in range(dim)]) / counts[:, None]
+    for k in order[count:]:
+        if counts[k] < min_votes or len(out) == count + places:
             break
-        out.append((flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])))
+        taken = np.array([c for c, _ in out])
+        reach = np.maximum([r for _, r in out], min_separation_m)
+        if np.all(np.linalg.norm(taken - means[k], axis=1) >= reach):
+            out.append((flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])))
     return out
 
 

@@ -10,9 +10,15 @@ least-squares sphere fit — the sphere model of RANSAC shape detection, without
    ``min_radius_m`` to ``max_radius_m`` (step ``radius_step_m``), for the centre x − r n, binned in cells of
    ``vote_cell_m``. A ball's cap puts most of its votes in one cell at its radius; a plane or a cylinder
    spreads them along a line or a surface.
-2. **Fit.** The ``candidates`` best-voted (radius, cell) pairs are refined: the inliers are the voxels
-   within ``distance_tolerance_m`` of the sphere whose normals lie within ``normal_tolerance_deg`` of the
-   sphere's; the sphere is refitted to them (algebraic least squares) three times.
+2. **Fit.** The ``candidates`` best-voted (radius, cell) pairs are refined, and then up to ``places`` more,
+   each the best bin whose centre lies outside every sphere taken (and ``place_separation_m`` off its
+   centre): a cup's or a box's many bins fill the first candidates, and a small ball beside it gets its own.
+   The inliers are the voxels within ``distance_tolerance_m`` of the sphere whose normals lie within
+   ``normal_tolerance_deg`` of the sphere's, or within half the arc a normal patch of ``normal_patch_m``
+   spans on it where that is more (on a small ball the patch turns through a wide arc, and a normal near the
+   ball's silhouette or contact, whose patch runs off the ball on one side, leans by that much; without the
+   allowance the inliers shrink to the cap's middle and the refit radius with them); the sphere is refitted
+   to them (algebraic least squares) three times.
 3. **Accept.** A sphere is a ball when, together:
 
    - it has at least ``min_ball_points`` inliers, filling at least ``min_coverage`` of a hemisphere's
@@ -24,16 +30,22 @@ least-squares sphere fit — the sphere model of RANSAC shape detection, without
    - at least ``min_curved_share`` of the inliers bend both ways as a ball of that radius does (the smaller
      principal curvature of a local quadric fit at least 1/(2r)): the normal estimate rounds the edges of a
      cylinder's or a box's top into something sphere-like, but their faces stay flat or bend one way;
-   - no vertical wall of its radius continues it downwards (``wall_points`` voxels off the sphere, below its
-     centre, at its horizontal radius, with outward normals, around ``wall_azimuth_span_deg``): the top of
-     a cylinder.
+   - no tube of its radius continues it (``wall_points`` voxels off the sphere, at its radius from an axis
+     through the centre, with normals pointing away from the axis, around ``wall_azimuth_span_deg`` of it):
+     straight down (3 radii) that is the top of a cylinder; across, every ``rod_axis_step_deg`` of azimuth
+     within ``rod_max_tilt_deg`` of the horizontal (``rod_reach`` radii, filling ``rod_min_fill`` of the side
+     it spans), the rounded end of a tool's handle or another rod lying on the table. A ball's own surface
+     turns back in past its equator.
 4. **Cut.** The ball is every voxel within ``piece_margin_m`` of the sphere or inside it; the rest is what
    it touched. The cut is made only when at least ``min_rest_points`` voxels lie more than
    ``rest_clearance_m`` off the sphere (a segment that *is* one ball, with a few stray voxels around its
    foot, stays whole); up to ``max_balls`` balls are cut out of one segment, best first.
 
 The parameters were set on the depth frames of development seeds 101-110 (robot regime, 50 scenes): a
-segment holding a ball and another object 22 -> 17, no object split.
+segment holding a ball and another object 22 -> 17, no object split; the lean allowance, the extra places
+and the rod test on seeds 101-130 (130 frames): merged segments 23 -> 17, fragments 7 -> 7, no frame worse.
+Balls of about 1 cm showing under ~40 voxels (their voxel cloud fits a radius under ``min_radius_m``) and a
+ball sitting in a cup of its own radius (the cup's wall reads as the ball's cylinder) still stay merged.
 
 Pure numpy/scipy; deterministic (no random draws; vote ties go to the lower radius, then the lower cell).
 """
@@ -59,14 +71,32 @@ class SphereSplit:
     radius_step_m: float = 0.002
     vote_cell_m: float = 0.006
     candidates: int = 6
+    # after the best candidates, up to `places` more bins, each the best whose centre lies outside every
+    # candidate's sphere taken and at least place_separation_m from its centre: a large neighbour's many bins
+    # fill the first ones, and a small ball beside it still gets tried (0: none)
+    places: int = 3
+    place_separation_m: float = 0.02
     distance_tolerance_m: float = 0.003
     normal_tolerance_deg: float = 25.0
+    # the span of the patch a normal is estimated from (PerceptionConfig.normal_radius_m): on a small ball the
+    # patch turns through a wide arc and a normal near the ball's silhouette or contact, whose patch runs off the
+    # ball on one side, leans by up to half of it (see _lean_tolerance_deg); 0: no allowance
+    normal_patch_m: float = 0.015
     min_ball_points: int = 30
     min_coverage: float = 0.25
     min_inlier_share: float = 0.7
     min_curved_share: float = 0.3
     wall_points: int = 8
     wall_azimuth_span_deg: float = 60.0
+    # a lying rod's axes tried by _on_a_tube besides straight down: every rod_axis_step_deg of azimuth, at
+    # elevations within rod_max_tilt_deg of the horizontal (0: no rod test, only an upright cylinder's top);
+    # the rod's side is looked for within rod_reach radii of the centre along the axis, and its points must fill
+    # rod_min_fill of the side they span (a rod's side is one surface: ~0.4 on a tool's handle; a cup's rim or a
+    # wall crossing the tube grazes it, ~0.1)
+    rod_axis_step_deg: float = 15.0
+    rod_max_tilt_deg: float = 15.0
+    rod_reach: float = 2.0
+    rod_min_fill: float = 0.25
     min_elevation_span_deg: float = 45.0
     min_azimuth_span_deg: float = 60.0
     min_rest_points: int = 40
@@ -86,6 +116,19 @@ class SphereSplit:
             )
         if not 0 < self.normal_tolerance_deg < 90:
             raise InputError(f"SphereSplit: normal_tolerance_deg must lie in (0, 90), got {self.normal_tolerance_deg}")
+        if self.normal_patch_m < 0 or self.rod_axis_step_deg < 0 or not 0 <= self.rod_max_tilt_deg < 90:
+            raise InputError(
+                "SphereSplit: need normal_patch_m >= 0, rod_axis_step_deg >= 0 and rod_max_tilt_deg in [0, 90); got "
+                f"{self.normal_patch_m}, {self.rod_axis_step_deg}, {self.rod_max_tilt_deg}"
+            )
+        if self.rod_reach <= 0 or self.rod_min_fill < 0:
+            raise InputError(
+                f"SphereSplit: need rod_reach > 0 and rod_min_fill >= 0, got {self.rod_reach}, {self.rod_min_fill}"
+            )
+        if self.places < 0 or self.place_separation_m < 0:
+            raise InputError(
+                f"SphereSplit: places and place_separation_m must be >= 0; got {self.places}, {self.place_separation_m}"
+            )
         if self.candidates < 1 or self.max_balls < 1:
             raise InputError(
                 f"SphereSplit: candidates and max_balls must be >= 1; got {self.candidates}, {self.max_balls}"
@@ -109,10 +152,18 @@ def fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
     return fit_round(p, "fit_sphere")
 
 
+def _lean_tolerance_deg(radius: float, cfg: SphereSplit) -> float:
+    """How far an inlier's normal may lean off the radial direction on a ball of ``radius``: the larger of
+    ``normal_tolerance_deg`` and half the arc a normal patch of ``normal_patch_m`` spans there (patch / (2 r),
+    the lean of a normal whose patch runs off the ball on one side)."""
+    return max(cfg.normal_tolerance_deg, float(np.degrees(cfg.normal_patch_m / (2.0 * radius))))
+
+
 def _inliers(
     points: np.ndarray, normals: np.ndarray, centre: np.ndarray, radius: float, cfg: SphereSplit
 ) -> np.ndarray:
-    return round_inliers(points, normals, centre, radius, cfg.distance_tolerance_m, cfg.normal_tolerance_deg)
+    tolerance = _lean_tolerance_deg(radius, cfg)
+    return round_inliers(points, normals, centre, radius, cfg.distance_tolerance_m, tolerance)
 
 
 def _refine(
@@ -151,22 +202,49 @@ def _covers(sphere: Sphere, voxel_m: float, cfg: SphereSplit) -> bool:
     return len(sphere.inliers) >= cfg.min_coverage * 2.0 * np.pi * sphere.radius_m**2 / voxel_m**2
 
 
-def _on_a_wall(points: np.ndarray, normals: np.ndarray, sphere: Sphere, cfg: SphereSplit) -> bool:
-    """The cap tops a vertical wall of its own radius: points below the centre, at the sphere's horizontal
-    radius (−2 to +1 tolerance), with outward horizontal normals, around at least ``wall_azimuth_span_deg`` —
-    the top of a cylinder, whose edge the normal estimate rounds. A cup's inner wall around a ball faces
-    inwards; a neighbour beside a ball touches it at one azimuth."""
+def _tube_axes(cfg: SphereSplit) -> list[tuple[np.ndarray, float]]:
+    """(axis, reach in radii) for :func:`_on_a_tube`: straight down, 3 radii (an upright cylinder), then the
+    axes of a rod lying on the table, every ``rod_axis_step_deg`` of azimuth at elevations up to
+    ``rod_max_tilt_deg`` either way, ``rod_reach`` radii (none when ``rod_axis_step_deg`` is 0)."""
+    axes = [(np.array([0.0, 0.0, -1.0]), 3.0)]
+    step = cfg.rod_axis_step_deg
+    if step > 0:
+        n_tilts = int(np.floor(cfg.rod_max_tilt_deg / step + 1e-9))
+        for el in np.radians(step * np.arange(-n_tilts, n_tilts + 1)):
+            for az in np.radians(np.arange(0.0, 360.0 - 0.5 * step, step)):
+                axes.append((np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)]), cfg.rod_reach))
+    return axes
+
+
+def _on_a_tube(points: np.ndarray, normals: np.ndarray, sphere: Sphere, voxel_m: float, cfg: SphereSplit) -> bool:
+    """The cap ends a tube of its own radius: along an axis a from the centre (:func:`_tube_axes`), points off
+    the sphere, up to the axis' reach along a, at the sphere's radius from the axis (−2 to +1 tolerance),
+    with normals pointing away from the axis, around at least ``wall_azimuth_span_deg`` of it. Straight down
+    that is the top of an upright cylinder, whose edge the normal estimate rounds (a cup's inner wall around
+    a ball faces inwards, a neighbour beside a ball touches it at one azimuth). Across, it is the rounded end
+    of a rod or handle lying on the table, whose side runs on from the cap as one surface: its points must
+    also fill ``rod_min_fill`` of the side they span (their azimuth spread times the reach, in voxels), where
+    a cup's rim or a wall crossing the tube only grazes it."""
     d = points - sphere.centre_xyz
-    rxy = np.hypot(d[:, 0], d[:, 1])
-    tol = cfg.distance_tolerance_m
-    band = np.linalg.norm(d, axis=1) > sphere.radius_m + tol  # not the ball's own surface
-    band &= (rxy >= sphere.radius_m - 2 * tol) & (rxy <= sphere.radius_m + tol)
-    band &= (d[:, 2] < 0.0) & (d[:, 2] > -3.0 * sphere.radius_m)
-    radial = d[:, :2] / np.maximum(rxy, 1e-12)[:, None]
-    band &= np.einsum("ij,ij->i", normals[:, :2], radial) >= np.cos(np.radians(30.0))
-    if band.sum() < cfg.wall_points:
-        return False
-    return bool(spread(azimuths_deg(radial[band])) >= cfg.wall_azimuth_span_deg)
+    r, tol = sphere.radius_m, cfg.distance_tolerance_m
+    off = np.linalg.norm(d, axis=1) > r + tol  # not the ball's own surface
+    for k, (axis, reach) in enumerate(_tube_axes(cfg)):
+        along = d @ axis
+        across = d - along[:, None] * axis
+        rho = np.linalg.norm(across, axis=1)
+        band = off & (along > 0.0) & (along < reach * r) & (rho >= r - 2 * tol) & (rho <= r + tol)
+        radial = across / np.maximum(rho, 1e-12)[:, None]
+        band &= np.einsum("ij,ij->i", normals, radial) >= np.cos(np.radians(30.0))
+        if band.sum() < cfg.wall_points:
+            continue
+        e1 = np.cross(axis, [0.0, 1.0, 0.0] if abs(axis[1]) < 0.9 else [1.0, 0.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        around = spread(azimuths_deg(radial[band] @ np.column_stack([e1, np.cross(axis, e1)])))
+        if around < cfg.wall_azimuth_span_deg:
+            continue
+        if k == 0 or band.sum() >= cfg.rod_min_fill * np.radians(around) * r * reach * r / voxel_m**2:
+            return True
+    return False
 
 
 def curved_share(points: np.ndarray, normals: np.ndarray, sphere: Sphere, neighbours: int = 30) -> float:
@@ -199,12 +277,14 @@ def best_sphere(points: np.ndarray, normals: np.ndarray, cfg: SphereSplit | None
     votes = p[None, :, :] - radii[:, None, None] * n[None, :, :]  # (R, N, 3) centres
     best: Sphere | None = None
     voxel_m = _spacing_m(p)
-    for centre, radius in vote_peaks(votes, radii, cfg.vote_cell_m, cfg.candidates, cfg.min_ball_points // 3):
+    for centre, radius in vote_peaks(
+        votes, radii, cfg.vote_cell_m, cfg.candidates, cfg.min_ball_points // 3, cfg.places, cfg.place_separation_m
+    ):
         sphere = _refine(p, n, centre, radius, cfg)
         if sphere is None or not _is_cap(p, sphere, cfg) or not _covers(sphere, voxel_m, cfg):
             continue
         inside = np.linalg.norm(p - sphere.centre_xyz, axis=1) <= sphere.radius_m + cfg.distance_tolerance_m
-        if len(sphere.inliers) < cfg.min_inlier_share * int(inside.sum()) or _on_a_wall(p, n, sphere, cfg):
+        if len(sphere.inliers) < cfg.min_inlier_share * int(inside.sum()) or _on_a_tube(p, n, sphere, voxel_m, cfg):
             continue  # points inside the sphere that are not on it: the sphere is inscribed in something
         if cfg.min_curved_share > 0 and curved_share(p, n, sphere) < cfg.min_curved_share:
             continue

@@ -24,3 +24,17 @@ def test_bins_under_the_vote_floor_are_left_out_and_ties_go_to_the_lower_radius(
     peaks = vote_peaks(votes, np.array([0.02, 0.04]), 0.005, 5, 1)
     assert [r for _, r in peaks] == [0.02, 0.04]
     assert vote_peaks(votes, np.array([0.02, 0.04]), 0.005, 5, 5) == []
+
+
+def test_further_places_go_to_bins_outside_the_spheres_taken() -> None:
+    radii = np.array([0.02, 0.04])
+    # a large shape's 30 voters spread over three neighbouring cells at each radius, a small shape's 8 far off
+    big = np.repeat(np.array([[0.0, 0.0, 0.0], [0.006, 0.0, 0.0], [0.012, 0.0, 0.0]]), 10, axis=0)
+    small = np.tile([0.2, 0.0, 0.0], (8, 1))
+    votes = np.stack([np.concatenate([big, small])] * 2)  # (R, N, 3): the same centres at both radii
+    first = vote_peaks(votes, radii, 0.005, 2, 5)
+    assert all(np.linalg.norm(c) < 0.02 for c, _ in first)  # the best bins are all the large shape's
+    more = vote_peaks(votes, radii, 0.005, 2, 5, places=3, min_separation_m=0.01)
+    assert [np.round(c, 6).tolist() for c, _ in more[:2]] == [np.round(c, 6).tolist() for c, _ in first]
+    extra = more[2:]
+    assert len(extra) == 1 and np.allclose(extra[0][0], [0.2, 0.0, 0.0])  # within 4 cm of (0, 0, 0): skipped
