@@ -52,7 +52,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
-from .shape_fit import azimuths_deg, fit_round, round_inliers, spread, vote_peaks
+from .shape_fit import azimuths_deg, fit_round, lean_tolerance_deg, round_inliers, spread, vote_peaks
 
 __all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cylinders"]
 
@@ -73,7 +73,7 @@ class CylinderSplit:
     normal_tolerance_deg: float = 25.0
     # the radius of the patch the pipeline's normals are fitted over (PerceptionConfig.normal_radius_m): on a
     # thin wall the patch turns through a wide arc and a normal near the wall's silhouette or contact, whose
-    # patch runs off the wall on one side, leans by up to half of it (see _lean_tolerance_deg); 0: no allowance
+    # patch runs off the wall on one side, leans by up to half of it (see shape_fit.lean_tolerance_deg); 0: no allowance
     normal_patch_m: float = 0.015
     min_wall_points: int = 40
     min_height_m: float = 0.02
@@ -149,15 +149,9 @@ def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
     return fit_round(p, "fit_circle")
 
 
-def _lean_tolerance_deg(radius: float, cfg: CylinderSplit) -> float:
-    """How far an inlier's normal may lean off the radial direction on a wall of ``radius``: the larger of
-    ``normal_tolerance_deg`` and half the arc a normal patch of ``normal_patch_m`` spans there (patch / (2 r),
-    the lean of a normal whose patch runs off the wall on one side)."""
-    return max(cfg.normal_tolerance_deg, float(np.degrees(cfg.normal_patch_m / (2.0 * radius))))
-
-
 def _inliers(xy: np.ndarray, h: np.ndarray, centre: np.ndarray, radius: float, cfg: CylinderSplit) -> np.ndarray:
-    return round_inliers(xy, h, centre, radius, cfg.distance_tolerance_m, _lean_tolerance_deg(radius, cfg))
+    tolerance = lean_tolerance_deg(radius, cfg.normal_tolerance_deg, cfg.normal_patch_m)
+    return round_inliers(xy, h, centre, radius, cfg.distance_tolerance_m, tolerance)
 
 
 def _curvature_shares(

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["azimuths_deg", "fit_round", "round_inliers", "spread", "vote_peaks"]
+__all__ = ["azimuths_deg", "fit_round", "lean_tolerance_deg", "round_inliers", "spread", "vote_peaks"]
 
 
 def vote_peaks(
@@ -82,6 +82,14 @@ def round_inliers(
     radial = d / np.maximum(dist, 1e-12)[:, None]
     cos_ok = np.einsum("ij,ij->i", radial, normals) >= np.cos(np.radians(max_angle_deg))
     return np.flatnonzero((np.abs(dist - radius) <= tolerance_m) & cos_ok)
+
+
+def lean_tolerance_deg(radius_m: float, tolerance_deg: float, patch_m: float) -> float:
+    """How far an inlier's normal may lean off the radial direction on a round surface of ``radius_m``: the larger
+    of ``tolerance_deg`` and half the arc a normal patch of ``patch_m`` spans there (``patch / (2 r)``: on a small
+    ball or a thin wall a normal near the silhouette or a contact, whose patch runs off the surface on one side,
+    leans by that much); ``patch_m`` 0: ``tolerance_deg``."""
+    return max(tolerance_deg, float(np.degrees(patch_m / (2.0 * radius_m))))
 
 
 def azimuths_deg(directions: np.ndarray) -> np.ndarray:

@@ -57,7 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .shape_fit import azimuths_deg, fit_round, round_inliers, spread, vote_peaks
+from .shape_fit import azimuths_deg, fit_round, lean_tolerance_deg, round_inliers, spread, vote_peaks
 
 __all__ = ["Sphere", "SphereSplit", "fit_sphere", "split_spheres"]
 
@@ -80,7 +80,7 @@ class SphereSplit:
     normal_tolerance_deg: float = 25.0
     # the span of the patch a normal is estimated from (PerceptionConfig.normal_radius_m): on a small ball the
     # patch turns through a wide arc and a normal near the ball's silhouette or contact, whose patch runs off the
-    # ball on one side, leans by up to half of it (see _lean_tolerance_deg); 0: no allowance
+    # ball on one side, leans by up to half of it (see shape_fit.lean_tolerance_deg); 0: no allowance
     normal_patch_m: float = 0.015
     min_ball_points: int = 30
     min_coverage: float = 0.25
@@ -152,17 +152,10 @@ def fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float]:
     return fit_round(p, "fit_sphere")
 
 
-def _lean_tolerance_deg(radius: float, cfg: SphereSplit) -> float:
-    """How far an inlier's normal may lean off the radial direction on a ball of ``radius``: the larger of
-    ``normal_tolerance_deg`` and half the arc a normal patch of ``normal_patch_m`` spans there (patch / (2 r),
-    the lean of a normal whose patch runs off the ball on one side)."""
-    return max(cfg.normal_tolerance_deg, float(np.degrees(cfg.normal_patch_m / (2.0 * radius))))
-
-
 def _inliers(
     points: np.ndarray, normals: np.ndarray, centre: np.ndarray, radius: float, cfg: SphereSplit
 ) -> np.ndarray:
-    tolerance = _lean_tolerance_deg(radius, cfg)
+    tolerance = lean_tolerance_deg(radius, cfg.normal_tolerance_deg, cfg.normal_patch_m)
     return round_inliers(points, normals, centre, radius, cfg.distance_tolerance_m, tolerance)
 
 

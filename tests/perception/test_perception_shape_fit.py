@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from semantic_map.perception.shape_fit import vote_peaks
+from semantic_map.perception.shape_fit import lean_tolerance_deg, vote_peaks
 
 
 def test_the_voters_of_a_circle_peak_at_its_centre_and_radius() -> None:
@@ -38,3 +38,11 @@ def test_further_places_go_to_bins_outside_the_spheres_taken() -> None:
     assert [np.round(c, 6).tolist() for c, _ in more[:2]] == [np.round(c, 6).tolist() for c, _ in first]
     extra = more[2:]
     assert len(extra) == 1 and np.allclose(extra[0][0], [0.2, 0.0, 0.0])  # within 4 cm of (0, 0, 0): skipped
+
+
+def test_the_lean_allowance_is_half_the_arc_a_normal_patch_spans() -> None:
+    # a 1 cm ball or wall under a 1.5 cm patch: the patch spans 1.5 rad of it, a normal may lean 0.75 rad
+    assert lean_tolerance_deg(0.01, 25.0, 0.015) == pytest.approx(np.degrees(0.75))
+    # a 3 cm one: 14.3 degrees, under the base tolerance, which holds
+    assert lean_tolerance_deg(0.03, 25.0, 0.015) == 25.0
+    assert lean_tolerance_deg(0.01, 25.0, 0.0) == 25.0  # no patch, no allowance
