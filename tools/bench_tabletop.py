@@ -120,30 +120,65 @@ def bench_full(workers: int) -> None:
 
 def bench_robot(seeds: list[int]) -> None:
     """One robot-regime scene per seed (layout, physics, render, perception, interaction), with the segmentation's
-    steps added one by one; median seconds per scene and the ratio to DBSCAN with the stack and concave splits and
-    the join (the regime before the shape cuts), all in one run."""
+    steps added one by one, and the default with this release's rules switched off (the ledge; the small-ball
+    allowance, extra places and tube guard; the cylinder cut's handle lift, lean allowance, facing walls and bend
+    test); median seconds per scene, median segmentation CPU per frame (``perceive_frame``, every layout tried),
+    and the ratios to DBSCAN with the stack and concave splits and the join, all in one run."""
     from dataclasses import replace
 
+    from semantic_map.sim.tabletop import robot_scenes
     from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes, robot_regime
 
     full = robot_regime()
+    assert full.stacks is not None and full.spheres is not None and full.cylinders is not None
+    before = replace(
+        full,
+        stacks=replace(full.stacks, ledge_tilt_rad=None),
+        spheres=replace(full.spheres, normal_patch_m=0.0, places=0, rod_axis_step_deg=0.0),
+        cylinders=replace(
+            full.cylinders,
+            min_radius_m=0.009,
+            normal_patch_m=0.0,
+            skip_facing_walls=False,
+            min_bend_share=0.0,
+            handle_lift_m=0.0,
+        ),
+    )
     variants = [
         ("stack + concave split + join", replace(full, spheres=None, cylinders=None)),
         ("+ ball cut", replace(full, cylinders=None)),
+        ("+ cylinder cut, this release off", before),
         ("+ cylinder cut (default)", full),
     ]
+    segmenting: list[float] = []
+    perceive = robot_scenes.perceive_frame
+
+    def timed(*args: object, **kwargs: object) -> object:
+        t = time.process_time()
+        out = perceive(*args, **kwargs)  # type: ignore[arg-type]
+        segmenting.append(time.process_time() - t)
+        return out
+
     print(f"robot-regime scene generation, one scene per seed of {seeds} (median of the seeds)")
-    base = 0.0
-    for name, regime in variants:
-        wall, cpu = [], []
-        for seed in seeds:
-            t, c = time.perf_counter(), time.process_time()
-            generate_robot_scenes(seed, 1, queries_per_scene=0, regime=regime)
-            wall.append(time.perf_counter() - t)
-            cpu.append(time.process_time() - c)
-        w, c_med = statistics.median(wall), statistics.median(cpu)
-        base = base or c_med
-        print(f"  {name:30s} {w:6.2f} s wall  {c_med:6.2f} s CPU  CPU ratio {c_med / base:.2f}")
+    base = seg_base = 0.0
+    robot_scenes.perceive_frame = timed  # type: ignore[assignment]
+    try:
+        for name, regime in variants:
+            wall, cpu = [], []
+            segmenting.clear()
+            for seed in seeds:
+                t, c = time.perf_counter(), time.process_time()
+                generate_robot_scenes(seed, 1, queries_per_scene=0, regime=regime)
+                wall.append(time.perf_counter() - t)
+                cpu.append(time.process_time() - c)
+            w, c_med, seg = statistics.median(wall), statistics.median(cpu), statistics.median(segmenting)
+            base, seg_base = base or c_med, seg_base or seg
+            print(
+                f"  {name:34s} {w:6.2f} s wall  {c_med:6.2f} s CPU  CPU ratio {c_med / base:.2f}   "
+                f"segmentation {seg:5.3f} s CPU per frame ({len(segmenting)} frames)  ratio {seg / seg_base:.2f}"
+            )
+    finally:
+        robot_scenes.perceive_frame = perceive
 
 
 def _load() -> str:
