@@ -63,7 +63,8 @@ def _build(regime: RobotRegime) -> object:
 def test_a_stack_is_one_dbscan_percept_unless_split() -> None:
     specs, _ = _stack_layout()
     box, ball, cup, tool = (s.id for s in specs)
-    merged = _build(RobotRegime(stacks=None, convexity=None))  # DBSCAN alone
+    # DBSCAN alone (the ball cut would part this small ball from the box's top by itself)
+    merged = _build(RobotRegime(stacks=None, convexity=None, amodal=None, spheres=None, cylinders=None))
     assert merged.truth.pair(ball, box).value(Axis.VERTICAL, ball) == "on"  # type: ignore[attr-defined]
     hosts = merged.hosts()  # type: ignore[attr-defined]
     assert hosts[ball] == hosts[box] is not None  # the ball touches the box's top: DBSCAN joins them
