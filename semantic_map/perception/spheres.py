@@ -53,6 +53,7 @@ Pure numpy/scipy; deterministic (no random draws; vote ties go to the lower radi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -195,10 +196,12 @@ def _covers(sphere: Sphere, voxel_m: float, cfg: SphereSplit) -> bool:
     return len(sphere.inliers) >= cfg.min_coverage * 2.0 * np.pi * sphere.radius_m**2 / voxel_m**2
 
 
-def _tube_axes(cfg: SphereSplit) -> list[tuple[np.ndarray, float]]:
+@lru_cache(maxsize=8)
+def _tube_axes(cfg: SphereSplit) -> tuple[tuple[np.ndarray, float], ...]:
     """(axis, reach in radii) for :func:`_on_a_tube`: straight down, 3 radii (an upright cylinder), then the
     axes of a rod lying on the table, every ``rod_axis_step_deg`` of azimuth at elevations up to
-    ``rod_max_tilt_deg`` either way, ``rod_reach`` radii (none when ``rod_axis_step_deg`` is 0)."""
+    ``rod_max_tilt_deg`` either way, ``rod_reach`` radii (none when ``rod_axis_step_deg`` is 0). Built once per
+    parameter set (every candidate sphere of every segment reads the same axes)."""
     axes = [(np.array([0.0, 0.0, -1.0]), 3.0)]
     step = cfg.rod_axis_step_deg
     if step > 0:
@@ -206,7 +209,7 @@ def _tube_axes(cfg: SphereSplit) -> list[tuple[np.ndarray, float]]:
         for el in np.radians(step * np.arange(-n_tilts, n_tilts + 1)):
             for az in np.radians(np.arange(0.0, 360.0 - 0.5 * step, step)):
                 axes.append((np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)]), cfg.rod_reach))
-    return axes
+    return tuple(axes)
 
 
 def _on_a_tube(points: np.ndarray, normals: np.ndarray, sphere: Sphere, voxel_m: float, cfg: SphereSplit) -> bool:

@@ -85,11 +85,6 @@ _log = logging.getLogger("semantic_map")
 _LOG_FLOOR = float(np.log(np.finfo(np.float64).tiny))
 
 
-def _position() -> slice:
-    """The entity vector's ``position_xyz`` columns."""
-    return slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
-
-
 @dataclass(frozen=True)
 class CalibrationPercept:
     """One percept of a training object seen in a robot-regime scene."""
@@ -110,6 +105,7 @@ def calibration_percepts(scenes: Iterable[PerceivedScene], min_share: float = 0.
     """The percepts of ``scenes`` that are one object (see the module docstring), in scene and percept order."""
     if not 0.5 < min_share <= 1.0:
         raise InputError(f"min_share must lie in (0.5, 1], got {min_share!r}")
+    position = slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
     out = []
     for s in scenes:
         for p in s.percepts.objects:
@@ -122,7 +118,7 @@ def calibration_percepts(scenes: Iterable[PerceivedScene], min_share: float = 0.
                 continue
             t = s.truth.object(oid)
             entity = np.asarray(p.entity, dtype=np.float64)
-            offset = entity[_position()] - np.asarray(t.position, dtype=np.float64)
+            offset = entity[position] - np.asarray(t.position, dtype=np.float64)
             out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity, int(oid), offset))
     return tuple(out)
 
@@ -156,7 +152,8 @@ def _sight_bias(percepts: Sequence[CalibrationPercept], nouns: Sequence[str]) ->
     if any(p.centre_offset_m is None for p in percepts):
         _log.info("robot calibration: percepts without centre offsets; relations read uncorrected centres")
         return None
-    centres = np.stack([p.entity[_position()] for p in percepts])
+    position = slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
+    centres = np.stack([p.entity[position] for p in percepts])
     offsets = np.stack([np.asarray(p.centre_offset_m) for p in percepts])
     bias = fit_sight_bias([p.noun for p in percepts], centres, offsets, nouns)
     _log.info(

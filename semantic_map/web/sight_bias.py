@@ -20,7 +20,7 @@ Pure numpy.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,9 +91,7 @@ def fit_sight_bias(
         raise InputError(
             f"fit_sight_bias needs (n, 3) centres and offsets for {len(nouns)} percepts; got {c.shape}, {off.shape}"
         )
-    pull = np.einsum("ij,ij->i", off[:, :2], sight_directions(c)) if len(nouns) else np.zeros(0)
+    pull = np.einsum("ij,ij->i", off[:, :2], sight_directions(c))
     labels = np.asarray(nouns)
-    per: Mapping[str, float] = {
-        n: float(np.median(pull[labels == n])) if np.any(labels == n) else 0.0 for n in vocabulary_nouns
-    }
-    return SightBias(tuple(vocabulary_nouns), tuple(per[n] for n in vocabulary_nouns))
+    bias = (float(np.median(pull[labels == n])) if np.any(labels == n) else 0.0 for n in vocabulary_nouns)
+    return SightBias(tuple(vocabulary_nouns), tuple(bias))
