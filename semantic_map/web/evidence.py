@@ -380,8 +380,12 @@ class ConceptDetectors:
         r0, r1 = self.vocabulary.spatial_blocks["relative_xyz"]
         p = np.exp(noun - noun.max(axis=1, keepdims=True))
         out = np.array(evidence.pair_features, dtype=np.float64)
-        centres = evidence.entity[:, slice(*self.vocabulary.entity_blocks["position_xyz"])]
-        out[:, :, r0:r1] = bias.corrected_relative_xyz(out[:, :, r0:r1], centres, p / p.sum(axis=1, keepdims=True))
+        blocks = self.vocabulary.entity_blocks
+        centres = evidence.entity[:, slice(*blocks["position_xyz"])]
+        dims = evidence.entity[:, slice(*blocks["dimensions_whd"])]
+        out[:, :, r0:r1] = bias.corrected_relative_xyz(
+            out[:, :, r0:r1], centres, p / p.sum(axis=1, keepdims=True), dims
+        )
         return out
 
     def unaries(self, evidence: SceneEvidence) -> SceneUnaries:

@@ -152,13 +152,19 @@ def _sight_bias(percepts: Sequence[CalibrationPercept], nouns: Sequence[str]) ->
     if any(p.centre_offset_m is None for p in percepts):
         _log.info("robot calibration: percepts without centre offsets; relations read uncorrected centres")
         return None
-    position = slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
-    centres = np.stack([p.entity[position] for p in percepts])
+    blocks = load_tabletop_vocabulary().entity_blocks
+    entity = np.stack([p.entity for p in percepts])
+    centres, dims = entity[:, slice(*blocks["position_xyz"])], entity[:, slice(*blocks["dimensions_whd"])]
     offsets = np.stack([np.asarray(p.centre_offset_m) for p in percepts])
-    bias = fit_sight_bias([p.noun for p in percepts], centres, offsets, nouns)
-    _log.info(
-        "robot calibration: line-of-sight bias (mm) %s", {k: round(1e3 * v, 2) for k, v in bias.as_dict().items()}
-    )
+    labels = [p.noun for p in percepts]
+    bias = fit_sight_bias(labels, centres, offsets, nouns, dims)
+    pulls = bias.pulls_m(dims, len(percepts))
+    typical = {
+        n: round(1e3 * float(np.median(pulls[[lab == n for lab in labels], k])), 2)
+        for k, n in enumerate(nouns)
+        if n in labels
+    }
+    _log.info("robot calibration: line-of-sight bias of the calibration percepts, median (mm) %s", typical)
     return bias
 
 

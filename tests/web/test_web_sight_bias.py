@@ -82,6 +82,51 @@ def test_the_fit_is_the_median_pull_along_the_sight_line_per_noun() -> None:
     assert got["cup"] == 0.0  # no percepts: no correction
 
 
+def test_a_size_dependent_pull_is_linear_in_the_dimensions_and_clipped() -> None:
+    # a ball pulls 1 mm plus a tenth of its height; a box a constant 2 mm; the ball's pull never passes 8 mm
+    slopes = ((0.0, 0.0, 0.0), (0.0, -0.1, 0.0)) + ((0.0, 0.0, 0.0),) * 4
+    bounds = ((-1.0, 1.0), (-0.008, 0.0)) + ((-1.0, 1.0),) * 4
+    bias = SightBias(NOUNS, (-0.002, -0.001, 0.0, 0.0, 0.0, 0.0), slopes, bounds)
+    dims = np.array([[0.05, 0.04, 0.05], [0.1, 0.1, 0.1]])  # a 4 cm ball, a 10 cm one
+    got = bias.pulls_m(dims, 2)
+    assert got[:, 0] == pytest.approx([-0.002, -0.002])
+    assert got[:, 1] == pytest.approx([-0.001 - 0.004, -0.008])  # 11 mm clipped to 8
+    # the correction reads them under the noun probabilities, along each percept's line of sight
+    centres = np.array([[0.8, 0.0, 0.85], [1.0, 0.0, 0.85]])
+    p = np.array([[0.0, 1.0, 0, 0, 0, 0], [0.5, 0.5, 0, 0, 0, 0]])
+    rel = bias.corrected_relative_xyz(_relative(centres), centres, p, dims)
+    assert rel[0, 1, 0] == pytest.approx(-0.2 - (-0.005 - 0.5 * (-0.002 - 0.008)))
+    with pytest.raises(InputError, match="pass the percepts' dimensions_whd"):
+        bias.corrected_relative_xyz(_relative(centres), centres, p)
+
+
+def test_the_size_fit_recovers_a_linear_pull_and_shrugs_off_outliers() -> None:
+    rng = np.random.default_rng(5)
+    n = 120
+    centres = np.column_stack([rng.uniform(0.5, 1.1, n), rng.uniform(-0.4, 0.4, n), np.full(n, 0.85)])
+    u = sight_directions(centres)
+    size = rng.uniform(0.02, 0.1, n)
+    dims = np.column_stack([size, size, size]) + rng.normal(0, 0.001, (n, 3))
+    pull = -0.001 - 0.1 * size + rng.normal(0, 0.0003, n)  # balls: a tenth of their size
+    pull[:5] = 0.05  # five badly segmented ones
+    offsets = np.column_stack([pull[:, None] * u, np.zeros(n)])
+    nouns = ["ball"] * 100 + ["box"] * 20
+    pull[100:] = -0.002  # boxes: constant
+    offsets[100:, :2] = -0.002 * u[100:]
+    bias = fit_sight_bias(nouns, centres, offsets, NOUNS, dims)
+    pred = bias.pulls_m(np.array([[0.05, 0.05, 0.05]]), 1)[0]
+    assert pred[NOUNS.index("ball")] == pytest.approx(-0.006, abs=3e-4)
+    assert pred[NOUNS.index("box")] == pytest.approx(-0.002, abs=2e-4)
+    assert pred[NOUNS.index("cup")] == 0.0  # no percepts, no pull
+    # clipped to the noun's percentiles: a 30 cm ball is not pulled 3 cm
+    assert bias.pulls_m(np.full((1, 3), 0.3), 1)[0, 1] >= np.percentile(pull[5:100], 1) - 1e-12
+    # 19 percepts of a noun, under min_percepts = 20: their median pull, no size term
+    few = ["ball"] * 100 + ["cup"] * 19
+    median_only = fit_sight_bias(few, centres[:119], offsets[:119], NOUNS, dims[:119], min_percepts=20)
+    assert median_only.per_dimension[NOUNS.index("cup")] == (0.0, 0.0, 0.0)
+    assert median_only.bias_m[NOUNS.index("cup")] == pytest.approx(-0.002)
+
+
 def test_bad_inputs_are_named() -> None:
     with pytest.raises(InputError, match="one finite bias per noun"):
         SightBias(NOUNS, (0.0,))
@@ -90,6 +135,14 @@ def test_bad_inputs_are_named() -> None:
     bias = SightBias(NOUNS, (0.0,) * 6)
     with pytest.raises(InputError, match=r"noun probabilities \(2, 6\)"):
         bias.corrected_relative_xyz(np.zeros((2, 2, 3)), np.ones((2, 3)), np.ones((2, 5)) / 5)
+    with pytest.raises(InputError, match=r"3 finite slopes \(width, height, depth\) per noun \(6\)"):
+        SightBias(NOUNS, (0.0,) * 6, ((0.0, 0.0),) * 6)  # type: ignore[arg-type]
+    with pytest.raises(InputError, match=r"one \(low, high\) pair with low <= high"):
+        SightBias(NOUNS, (0.0,) * 6, (), ((0.01, -0.01),) * 6)
+    with pytest.raises(InputError, match=r"dimensions_whd must be \(2, 3\) metres"):
+        SightBias(NOUNS, (0.0,) * 6, ((0.0, 0.0, 0.0),) * 6).pulls_m(np.zeros((3, 3)), 2)
+    with pytest.raises(InputError, match=r"\(n, 3\) dimensions for 2 percepts"):
+        fit_sight_bias(["ball", "box"], np.ones((2, 3)), np.ones((2, 3)), NOUNS, np.ones((2, 2)))
     with pytest.raises(InputError, match=r"\(n, 3\) centres and offsets for 2 percepts"):
         fit_sight_bias(["ball", "box"], np.ones((2, 3)), np.ones((3, 3)), NOUNS)
 
@@ -134,7 +187,7 @@ def test_the_relation_unaries_read_the_corrected_centres() -> None:
     noun_p = np.exp(got.noun - got.noun.max(axis=1, keepdims=True))
     noun_p /= noun_p.sum(axis=1, keepdims=True)
     pf = np.array(ev.pair_features)
-    pf[:, :, 0:3] = bias.corrected_relative_xyz(pf[:, :, 0:3], ev.entity[:, 0:3], noun_p)
+    pf[:, :, 0:3] = bias.corrected_relative_xyz(pf[:, :, 0:3], ev.entity[:, 0:3], noun_p, ev.entity[:, 3:6])
     model.detectors.sight_bias_ = None
     oracle = model.detectors.unaries(SceneEvidence(ev.object_ids, ev.entity, pf, ev.effects))
     for axis in got.relation:
