@@ -22,6 +22,25 @@ meets all the time:
    are at most ``max_piece_gap_m`` apart. A ball in a cup sticks out over the rim and stays apart; an object
    beside another is set at least a DBSCAN radius away and stays apart unless it is small, behind, lower and
    touching.
+3. **A handle beside its body.** A cup's handle is a finger-thick bar held out from the cup's wall by two
+   stubs. Where the stubs are hidden (behind the wall) or too thin for the DBSCAN radius, and the view through
+   the handle's loop shows the table between bar and wall, the bar is a segment of its own — too large for
+   rule 2 when the cup is near, not touching the wall in the image when it is seen beside it. With
+   ``join_handles``, a segment joins its nearest segment (3-D nearest points, at most ``max_piece_gap_m``
+   apart) when
+
+   - its horizontal footprint is a bar's: at most ``max_handle_width_m`` across its narrow principal axis and
+     ``max_handle_length_m`` along its long one (a tool lying about is longer, a box's or a ball's visible top
+     wider);
+   - it floats: its lowest point lies more than ``handle_lift_m`` over the neighbour's lowest point (the table
+     the neighbour stands on), and its top lies under the neighbour's top (it is held out from the
+     neighbour's side, not set on it); an object on the table reaches down to it;
+   - it is held out from the neighbour's side: its footprint's centre lies outside the neighbour's footprint
+     (the convex hull of its points on the table; a ball lying in a cup, seen through the cup's mouth, is
+     inside it);
+   - it has fewer pixels than the neighbour.
+
+   The nearest segment of a bar lying on a box is the box, whose top it is over: it stays apart.
 
 Joins are transitive (union-find); a joined segment keeps the smallest label. Pure numpy/scipy;
 deterministic (pairs in label order, no random draws).
@@ -51,10 +70,18 @@ class AmodalJoin:
     max_piece_px: int = 250
     adjacent_px: float = 1.5
     max_piece_gap_m: float = 0.025
+    # rule 3, a handle beside its body: a bar's footprint (a cup's handle is an 8 mm bar sticking out 2-3 cm;
+    # its footprint seen through depth noise stays under 2 cm across) floating over the table next to a taller
+    # neighbour joins it; False turns the rule off
+    join_handles: bool = True
+    max_handle_width_m: float = 0.02
+    max_handle_length_m: float = 0.05
+    handle_lift_m: float = 0.01
 
     def __post_init__(self) -> None:
-        values = (self.occluder_margin_m, self.max_depth_step_m, self.max_height_step_m, self.max_gap_m)
-        if min(values) < 0 or self.max_piece_gap_m < 0 or self.adjacent_px < 1 or self.max_image_gap_px < 1:
+        values = [self.occluder_margin_m, self.max_depth_step_m, self.max_height_step_m, self.max_gap_m]
+        values += [self.max_piece_gap_m, self.max_handle_width_m, self.max_handle_length_m, self.handle_lift_m]
+        if min(values) < 0 or self.adjacent_px < 1 or self.max_image_gap_px < 1:
             raise InputError(f"AmodalJoin: distances must be >= 0 and adjacent_px, max_image_gap_px >= 1; got {self}")
 
 
@@ -145,7 +172,66 @@ def join_pieces(
             if joins:
                 ra, rb = _find(parent, a), _find(parent, b)
                 parent[max(ra, rb)] = min(ra, rb)
+    if cfg.join_handles:
+        for small, big in _handles(parts, points, labels, cfg):
+            ra, rb = _find(parent, small), _find(parent, big)
+            parent[max(ra, rb)] = min(ra, rb)
     groups: dict[int, list[int]] = {k: [k] for k in parts if not len(parts[k])}
     for label in labels:
         groups.setdefault(_find(parent, label), []).append(label)
     return {root: np.sort(np.concatenate([parts[k] for k in members])) for root, members in groups.items()}
+
+
+def _bar_footprint(xy: np.ndarray, cfg: AmodalJoin) -> bool:
+    """Whether horizontal points ``xy`` (N, 2) span at most ``max_handle_width_m`` across their narrow principal
+    axis and ``max_handle_length_m`` along their long one."""
+    if len(xy) < 3:
+        return False
+    centred = xy - xy.mean(axis=0)
+    _, axes = np.linalg.eigh(np.cov(centred.T))  # columns: narrow axis, long axis
+    extent = np.ptp(centred @ axes, axis=0)
+    return bool(extent[0] <= cfg.max_handle_width_m and extent[1] <= cfg.max_handle_length_m)
+
+
+def _inside_footprint(xy: np.ndarray, footprint: np.ndarray) -> bool:
+    """Whether the point ``xy`` lies in the convex hull of the points ``footprint`` (N, 2)."""
+    from scipy.spatial import ConvexHull, Delaunay, QhullError
+
+    try:
+        hull = footprint[ConvexHull(footprint).vertices]
+        return bool(Delaunay(hull).find_simplex(xy[None, :])[0] >= 0)
+    except QhullError:  # a flat (collinear) footprint has no inside
+        return False
+
+
+def _handles(
+    parts: dict[int, np.ndarray], points: np.ndarray, labels: list[int], cfg: AmodalJoin
+) -> list[tuple[int, int]]:
+    """Rule 3: (handle, body) pairs — a bar-shaped segment floating beside its nearest segment, under its top."""
+    low = {k: float(points[parts[k], 2].min()) for k in labels}
+    high = {k: float(points[parts[k], 2].max()) for k in labels}
+    lo_xyz = {k: points[parts[k]].min(axis=0) for k in labels}
+    hi_xyz = {k: points[parts[k]].max(axis=0) for k in labels}
+    pairs = []
+    for s in labels:
+        piece = points[parts[s]]
+        if len(labels) < 2 or not _bar_footprint(piece[:, :2], cfg):
+            continue
+        near: list[tuple[float, int]] = []
+        for b in labels:  # bounding boxes first: only the segments within the gap are measured
+            apart = np.maximum(lo_xyz[b] - hi_xyz[s], lo_xyz[s] - hi_xyz[b])
+            if b == s or np.any(apart > cfg.max_piece_gap_m):
+                continue
+            near.append((float(cKDTree(points[parts[b]]).query(piece, k=1)[0].min()), b))
+        if not near:
+            continue
+        gap, b = min(near)
+        if (
+            gap <= cfg.max_piece_gap_m
+            and len(parts[s]) < len(parts[b])
+            and low[s] > low[b] + cfg.handle_lift_m
+            and high[s] < high[b]
+            and not _inside_footprint(piece[:, :2].mean(axis=0), points[parts[b], :2])
+        ):
+            pairs.append((s, b))
+    return pairs

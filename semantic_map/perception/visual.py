@@ -202,8 +202,8 @@ def perceive_frame(
     get new labels after the DBSCAN ones. ``convexity`` (DBSCAN segments only, after ``stacks``) splits a
     segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
     its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, next) joins the segments that are pieces
-    of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind its
-    cup); a joined segment keeps its smallest label. ``spheres`` then cuts the balls out of the segments
+    of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind or
+    beside its cup); a joined segment keeps its smallest label. ``spheres`` then cuts the balls out of the segments
     (:func:`~.spheres.split_spheres`), and ``cylinders`` the upright cylinders and cups
     (:func:`~.cylinders.split_cylinders`); their pieces get new labels too.
     """

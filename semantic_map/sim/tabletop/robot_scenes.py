@@ -7,7 +7,7 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
   stack split (``stacks``) and the concave-boundary split (``convexity``,
   :func:`semantic_map.perception.convexity.split_concave`), then the join of the pieces of one object
   (``amodal``, :func:`semantic_map.perception.amodal.join_pieces`: a partly hidden object seen on both sides
-  of its occluder, a cup's handle behind its wall), then the ball cut (``spheres``,
+  of its occluder, a cup's handle behind or beside its wall), then the ball cut (``spheres``,
   :func:`semantic_map.perception.spheres.split_spheres`: a ball in a cup, on a plate or against another
   object, found by its sphere) and the cylinder cut (``cylinders``,
   :func:`semantic_map.perception.cylinders.split_cylinders`: an upright cylinder or cup against a neighbour or
