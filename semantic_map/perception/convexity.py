@@ -20,7 +20,9 @@ on the voxel cloud instead of supervoxels) has two steps:
      container (a ball in a cup, a cup on a dish's floor), and it holds whatever the crease between them looks
      like: where an object stands on a dish the contact often folds too little to count as concave, so this
      test comes before the noise-cut one. Else it joins when
-   - fewer than ``max_concave_share`` of their shared edges are concave (a noise cut, not a crease) — unless
+   - fewer than ``max_concave_share`` of their shared edges are concave (a noise cut, not a crease) and they
+     share at least ``min_seam_edges`` edges (a noise cut runs across one surface and leaves a seam; an object
+     standing at a plate whose rim it hides touches the plate's floor at a few voxels) — unless
      the higher of the two *towers beside* the lower: neither's footprint mostly within the other's hull, the
      higher's top more than ``max_rise_over_low`` times the lower's height (over the segment's lowest point,
      the table) over the lower's top, and at least ``min_piece_points`` of its points outside the lower's hull
@@ -75,6 +77,9 @@ class ConvexSplit:
     max_rise_over_low: float = 1.0
     # the higher piece's foot: its points below this share of the lower piece's height (over the base)
     foot_share: float = 0.5
+    # a noise cut runs across one surface and leaves a seam: the rule needs at least this many shared edges (a
+    # centimetre of seam); a neighbour touching at a few voxels is no noise cut; 0 turns the test off
+    min_seam_edges: int = 20
 
     def __post_init__(self) -> None:
         if self.adjacency_m <= 0 or self.footprint_cell_m <= 0 or self.thin_m < 0 or self.hull_margin_m < 0:
@@ -82,6 +87,8 @@ class ConvexSplit:
                 f"ConvexSplit: adjacency_m and footprint_cell_m must be > 0, thin_m and hull_margin_m >= 0; got "
                 f"{self.adjacency_m}, {self.footprint_cell_m}, {self.thin_m}, {self.hull_margin_m}"
             )
+        if self.min_seam_edges < 0:
+            raise InputError(f"ConvexSplit: min_seam_edges must be >= 0; got {self.min_seam_edges}")
         if self.max_rise_over_low < 0 or not 0.0 <= self.foot_share <= 1.0:
             raise InputError(
                 f"ConvexSplit: max_rise_over_low must be >= 0 and foot_share a share in [0, 1]; got "
@@ -168,14 +175,17 @@ def _towers_beside(u: np.ndarray, v: np.ndarray, base: float, cfg: ConvexSplit) 
     return bool((~_inside_hull(foot[:, :2], lo[:, :2], cfg.hull_margin_m)).sum() >= cfg.min_piece_points)
 
 
-def _joins(u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit, base: float = -np.inf) -> bool:
-    """Whether piece ``u`` (points) joins its neighbour ``v``; ``base`` is the segment's lowest height."""
+def _joins(
+    u: np.ndarray, v: np.ndarray, concave_share: float, cfg: ConvexSplit, base: float = -np.inf, shared: int = 1 << 30
+) -> bool:
+    """Whether piece ``u`` (points) joins its neighbour ``v``; ``base`` is the segment's lowest height, ``shared``
+    the number of edges between them."""
     if len(u) < cfg.min_object_points:
         return True
     if _stands_in(u, v, cfg) or _stands_in(v, u, cfg):
         return False
     towers: bool | None = None  # _towers_beside(u, v), read once and only when a rule below needs it
-    if concave_share < cfg.max_concave_share:
+    if concave_share < cfg.max_concave_share and shared >= cfg.min_seam_edges:
         towers = _towers_beside(u, v, base, cfg)
         if not towers:
             return True
@@ -215,7 +225,7 @@ def _merge(
             )
             pu = points[label == u]
             for n, v in nbrs:
-                if _joins(pu, points[label == v], folded[(min(u, v), max(u, v))] / n, cfg, base):
+                if _joins(pu, points[label == v], folded[(min(u, v), max(u, v))] / n, cfg, base, n):
                     label[label == u] = v
                     joined = True
                     break

@@ -326,3 +326,16 @@ def test_bad_beside_rule_parameters_are_named() -> None:
         ConvexSplit(max_rise_over_low=-1.0)
     with pytest.raises(InputError, match="foot_share"):
         ConvexSplit(foot_share=1.5)
+
+
+@pytest.mark.parametrize("dy, gap", [(0.0, 0.003), (0.04, 0.0)])
+def test_a_ball_touching_a_dish_at_a_few_voxels_is_no_noise_cut(dy: float, gap: float) -> None:
+    # a 4 cm ball on the table at the dish's rim, on the camera's side: DBSCAN joins them, the cut parts them, and
+    # their few shared edges (a contact, not the seam a noise cut leaves across one surface) keep them apart;
+    # without the seam test (min_seam_edges 0) the ball joins the dish as a noise cut
+    surfaces, group = _grouped(_dish(0.65, 0.0), [_ball(0.65 - 0.07 - 0.02 - gap, dy, 0.02, TABLE_Z)])
+    pts, nrm, who = _seen(surfaces)
+    owner = np.asarray(group)[who]
+    pieces = split_concave(pts, nrm)
+    assert pieces.max() == 1 and _purity(pieces, owner) > 0.95
+    assert split_concave(pts, nrm, ConvexSplit(min_seam_edges=0)).max() == 0
