@@ -7,21 +7,25 @@ The grammar (case-insensitive; ``?``, ``.``, ``!`` and ``,`` are ignored; "what'
     question := how_many | yes_no | wh | show | phrase
     how_many := ("how many" | "count") [ADJECTIVE* HEAD] post [THERE post]   How many cups are on the box?
     yes_no   := BE "there" [COUNT] np                 Is there a cup on the plate?  Are there two balls?
-              | BE [EVERY] np [RELATION np | ADJECTIVE]   Is the ball on the box?  Are all the balls soft?
+              | BE [EVERY] np [RELATION np | ADJ]     Is the ball on the box?  Are all the balls soft?
               | "can" np "be" VERB                    Can the cup be knocked down?
               | "can" AGENT ACTIVE_VERB np            Can I pick up the cup?
     wh       := WH [ADJECTIVE* HEAD] post             What is on the box?  What can I pick up?
               | WH BE np RELATION                     What is the cup on?             (asks the reference)
               | WH BE np RELATION np                  What is the object on the box?  (asks the subject)
+              | WH BE np                              Which is the tall cup?          (the np's objects)
               | np BE RELATION WH [HEAD]              Box is on the right of what?    (Table V)
     show     := ("show" ["me"] | "find" | "list" | "give me" | "point to") np     Show me the tall cylinders.
     phrase   := np                                    the soft ball behind the plate  Cup that is on another object?
     np       := DETERMINER* [COUNT] ADJECTIVE* HEAD post*
     post     := ["that" | "which"] [BE] [POSTURE] RELATION np | ["that" | "which"] "can be" VERB
-              | ["that"] ("can" AGENT | AGENT "can") ACTIVE_VERB | "that" BE ADJECTIVE | [BE] "on the table"
-    HEAD     := a noun (singular or plural) | object(s) | thing(s) | anything | something | another object
+              | ["that"] ("can" AGENT | AGENT "can") ACTIVE_VERB | "that" BE ADJ | [BE] "on the table"
+    HEAD     := ["other" | "another"] (a noun (singular or plural) | object(s) | thing(s) | anything | something)
+    ADJ      := ["not"] ADJECTIVE                     not round = edgy: the adjectives come in antonym pairs
 
-``BE`` is "is"/"are", ``WH`` "what"/"which", ``COUNT`` a number ("two", "3"), ``EVERY`` "all"/"every"/"each"
+``BE`` is "is"/"are", ``WH`` "what"/"which", ``DETERMINER`` "the", "a", "any", "all", "another", "other" ...
+("the other ball", "another cup": an object never stands in a relation to itself, so "other" adds nothing to
+the noun), ``COUNT`` a number ("two", "3"), ``EVERY`` "all"/"every"/"each"
 (the question holds for every object of the noun), ``AGENT`` "I"/"we"/"you"/"the robot", ``POSTURE``
 "lies", "sits", "stands", "rests", "is lying" ... (read as "is"), ``THERE`` "are there", "do you see" ....
 "On the table" is where every object is: it is no relation ("How many objects are on the table?" counts them
@@ -139,7 +143,11 @@ SUPPORTED = (
 
 _BE = ("is", "are")
 _WH = ("what", "which")
-_DETERMINERS = ("the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both")
+_DETERMINERS = (
+    "the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both", "another", "other",
+)  # fmt: skip
+_OTHER = ("another", "other")  # before a head the question word reads directly ("Which other cups ...")
+_NOT = "not"  # before an adjective: its antonym (the adjectives are exclusive pairs)
 _EVERY = ("all", "every", "each", "both")
 _POSTURES = (
     "lying", "sitting", "standing", "resting", "placed", "located", "lies", "lie", "sits", "sit", "stands",
@@ -165,7 +173,7 @@ _COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "f
 #: every word of the phrases the grammar reads besides nouns and adjectives
 _GRAMMAR_WORDS = frozenset(word for phrase in (
     *RELATION_WORDS, *VERB_WORDS, *ACTIVE_VERB_WORDS, *_BE, *_WH, *_DETERMINERS, *_RELATIVE, *_SHOW, *_HEADS,
-    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, "can", "be", "there",
+    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, "can", "be", "there", _NOT,
 ) for word in phrase.split())  # fmt: skip
 
 
@@ -193,6 +201,7 @@ class _Reader:
         voc = load_tabletop_vocabulary()
         self.nouns = {n: n for n in voc.nouns} | {n + ("es" if n.endswith("x") else "s"): n for n in voc.nouns}
         self.adjectives = {a for pair in voc.adjective_pairs for a in pair}
+        self.antonyms = {a: b for x, y in voc.adjective_pairs for a, b in ((x, y), (y, x))}
 
     # -- words ------------------------------------------------------------------------------------------
     def peek(self, k: int = 0) -> str | None:
@@ -215,7 +224,8 @@ class _Reader:
     def fail(self, expected: str) -> InputError:
         word = self.peek()
         after = self.peek(1)
-        if word in _BE and after is not None and not self._known(after):  # "are purple": the unknown word is news
+        if (word in _BE or word == _NOT) and after is not None and not self._known(after):
+            # "are purple", "not purple": the unknown word is the news
             word = after
         if word is None:
             got = "the sentence ends"
@@ -238,6 +248,19 @@ class _Reader:
             self.pos -= len(ph.split())
             raise self.fail("one relation per question")
         return RELATION_WORDS[ph]
+
+    def at_adjective(self) -> bool:
+        """Whether an adjective, or "not" and an adjective, starts here."""
+        return self.peek() in self.adjectives or (self.peek() == _NOT and self.peek(1) in self.adjectives)
+
+    def adjective(self) -> str | None:
+        """Reads an adjective, or "not" and an adjective as its antonym ("not round" -> "edgy")."""
+        if not self.at_adjective():
+            return None
+        negated = self.take(_NOT) is not None
+        word = str(self.peek())
+        self.pos += 1
+        return self.antonyms[word] if negated else word
 
     def verb(self, active: bool = False) -> str:
         words = ACTIVE_VERB_WORDS if active else VERB_WORDS
@@ -273,6 +296,7 @@ class _Reader:
 
     def head(self, adjectives: list[str]) -> tuple[str | None, bool]:
         """(noun or None, whether a head word was read)."""
+        self.take(*_OTHER)
         while self.peek() in self.adjectives:
             adjectives.append(str(self.peek()))
             self.pos += 1
@@ -314,9 +338,8 @@ class _Reader:
             if self.active_can():
                 verbs.append(self.verb(active=True))
                 continue
-            if be and self.peek() in self.adjectives:
-                adjectives.append(str(self.peek()))
-                self.pos += 1
+            if be and self.at_adjective():
+                adjectives.append(str(self.adjective()))
                 continue
             if self.take(*_TABLE):
                 self.table = True
@@ -385,12 +408,16 @@ def _wh(r: _Reader, text: str) -> Question:
     if (
         r.take(*_BE)
         and not r.at(*RELATION_WORDS, *_TABLE, *_POSTURES, "can be")
-        and r.peek() not in r.adjectives
+        and not r.at_adjective()
         and not r.active_can()
     ):
         # "What is the cup on?": the wh-word is the reference; "What is the object on the box?": the subject
         subject, clause = r.np("an object or a relation after 'is'", False)
         rel = r.relation()
+        if rel is None and r.peek() is None and (subject.noun is not None or subject.has_filters):
+            # "Which is the tall cup?": the wh-word asks for the objects the noun phrase describes
+            subject = Description(subject.noun or noun, (*adjectives, *subject.adjectives), subject.verbs)
+            return _question(AnswerKind.OBJECTS, subject, None, text)
         if rel is None:
             raise r.fail("a relation at the end (e.g. 'What is the cup on?')")
         if r.peek() is not None:
@@ -427,9 +454,8 @@ def parse_question(text: str) -> Question:
             return _question(AnswerKind.YES_NO, subject, clause, text, count)
         every = r.at(*_EVERY) is not None
         subject, clause = r.np("an object after 'is' (e.g. 'Is the ball on the box?')")
-        if clause is None and r.peek() in r.adjectives:
-            subject = Description(subject.noun, (*subject.adjectives, str(r.peek())), subject.verbs)
-            r.pos += 1
+        if clause is None and r.at_adjective():
+            subject = Description(subject.noun, (*subject.adjectives, str(r.adjective())), subject.verbs)
         elif clause is None and not r.table:
             raise r.fail(
                 "a relation (on, in, under, left of, right of, in front of, behind, next to, ...) or an adjective "

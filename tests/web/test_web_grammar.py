@@ -101,6 +101,15 @@ def q(kind: AnswerKind, subject: D, rel: R | None = None, ref: D | None = None, 
         ("What is on the table?", q(OBJ, ANY)),
         ("Is there a ball on the table?", q(YES, D("ball"))),
         ("Show me all the cups.", q(OBJ, D("cup"))),
+        # "other", negated adjectives, "which is the ..."
+        ("Which ball is left of the other ball?", q(OBJ, D("ball"), R.LEFT, D("ball"))),
+        ("Is the cup on another cup?", q(YES, D("cup"), R.ON, D("cup"))),
+        ("Which other cups are behind the box?", q(OBJ, D("cup"), R.BEHIND, D("box"))),
+        ("Which objects are not round?", q(OBJ, D(adjectives=("edgy",)))),
+        ("Is the ball not soft?", q(YES, D("ball", ("hard",)))),
+        ("Show me the cups that are not tall", q(OBJ, D("cup", ("short",)))),
+        ("Which is the tall cup?", q(OBJ, D("cup", ("tall",)))),
+        ("What is the soft object?", q(OBJ, D(adjectives=("soft",)))),
     ],
 )
 def test_every_form_parses(text: str, expected: Question) -> None:
@@ -180,6 +189,8 @@ def test_json_form_of_a_parse() -> None:
         ("Can I eat the ball?", "'eat' is not a noun.*expected a verb after 'can'"),
         ("How many cups are purple?", "'purple' is not a noun.*expected the end of the question"),
         ("Which is taller, the cup or the box?", "'taller' is not a noun"),
+        ("Is the ball not purple?", "'purple' is not a noun.*expected a relation"),
+        ("Which is the object?", "the sentence ends; expected a relation at the end"),
     ],
 )
 def test_bad_sentences_are_refused_on_one_line(text: str, match: str) -> None:
