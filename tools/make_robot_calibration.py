@@ -3,8 +3,11 @@ seeds (never test seeds), their one-object percepts with the noun and adjectives
 
 .venv/bin/python tools/make_robot_calibration.py --out datasets/tabletop/robot_calibration.json
 
-(defaults: calibration seeds 5001-5030, 5 scenes each; about 6 minutes on one core). Each percept records the
-training object it shows, so that the temperatures can be fitted on objects the detectors were fitted without.
+(defaults: the training objects of the default model's training dataset, ``datasets/tabletop_large``, 225
+objects; calibration seeds 5001-5030, 5 scenes each; about 7 minutes on one core; seeds can be split over runs
+and the files joined in seed order). The objects are rebuilt from the dataset's catalogue (its manifest's
+``seed`` and ``objects_per_noun``), so each percept records the training object it shows and the temperatures
+can be fitted on objects the detectors were fitted without.
 """
 
 from __future__ import annotations
@@ -19,12 +22,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(5001, 5031)))
     parser.add_argument("--scenes", type=int, default=5, help="scenes per seed")
-    parser.add_argument("--catalogue-seed", type=int, default=0, help="the training catalogue (default 0)")
+    parser.add_argument(
+        "--train",
+        type=Path,
+        default=None,
+        help="the training dataset whose training objects the scenes show (default: the default model's, "
+        "datasets/tabletop_large)",
+    )
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     from semantic_map.atomic import atomic_write_text
-    from semantic_map.sim.tabletop.objects import build_catalogue
+    from semantic_map.sim.tabletop.objects import OBJECTS_PER_NOUN, build_catalogue
     from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes
+    from semantic_map.tabletop_data import default_training_dir, load_tabletop_dataset
     from semantic_map.web.robot_calibration import (
         CalibrationPercept,
         calibration_percepts,
@@ -32,12 +42,23 @@ def main(argv: list[str] | None = None) -> int:
         dump_calibration,
     )
 
-    train = tuple(s for s in build_catalogue(args.catalogue_seed) if s.split == "train")
+    directory = args.train if args.train is not None else default_training_dir()
+    dataset = load_tabletop_dataset(directory)
+    seed = int(dataset.manifest.get("seed", 0))
+    per_noun = int(dataset.manifest.get("parameters", {}).get("objects_per_noun", OBJECTS_PER_NOUN))
+    train = tuple(s for s in build_catalogue(seed, objects_per_noun=per_noun) if s.split == "train")
+    if {s.id: s.noun for s in train} != {o.id: o.noun for o in dataset.split("train")}:
+        print(
+            f"error: the catalogue of seed {seed} with {per_noun} objects per noun is not the training split of "
+            f"{directory}; pass the dataset the catalogue was generated for",
+            file=sys.stderr,
+        )
+        return 2
     percepts: list[CalibrationPercept] = []
-    for seed in args.seeds:
-        scenes, _ = generate_robot_scenes(seed, args.scenes, objects=train, queries_per_scene=0)
+    for s in args.seeds:
+        scenes, _ = generate_robot_scenes(s, args.scenes, objects=train, queries_per_scene=0)
         percepts += calibration_percepts(scenes)
-        print(json.dumps({"seed": seed, "percepts": len(percepts)}), flush=True)
+        print(json.dumps({"seed": s, "percepts": len(percepts)}), flush=True)
     atomic_write_text(args.out, calibration_text(dump_calibration(percepts, args.seeds)))
     return 0
 

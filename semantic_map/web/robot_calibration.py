@@ -2,7 +2,8 @@
 
 The training objects are measured alone at the table centre; a robot sees them in a crowded scene, partly
 hidden, far and near, through the scene's own segmentation. Calibration percepts are robot-regime scenes of
-the *training* objects (calibration seeds, never test seeds or test objects): every percept that is one
+the *training* objects (the default model's, ``datasets/tabletop_large``; calibration seeds, never test seeds or
+test objects): every percept that is one
 object — it hosts exactly one true object and at least ``min_share`` of its pixels are that object's —
 joins the training objects as another instance of its noun and adjectives. :func:`refit_on_percepts` then
 refits the noun and adjective detectors (prototypes and calibration) on both, and fits the line-of-sight bias
@@ -189,7 +190,9 @@ def held_out_readings(
     shuffle_seed: int | None = None,
 ) -> HeldOutReadings | None:
     """The calibration percepts read out of fold (scikit-learn's ``GroupKFold`` by ``object_id``: the classifiers
-    refitted on the training objects and the other folds' percepts, with ``model``'s detector options); None when
+    refitted on the training objects and the other folds' percepts, with ``model``'s detector options; a training
+    object a held-out percept shows — same id and noun, the file made from this training set — is left out with
+    it, so the readings are of objects the classifiers have not seen in any form); None when
     that cannot be done (percepts without object ids, of fewer objects than ``folds``, prototype detectors).
     ``shuffle_seed``: the objects are assigned to the folds at random with this seed (None: GroupKFold's
     balanced assignment by group size)."""
@@ -222,6 +225,10 @@ def _pooled_readings(
     members = [noun_rows, adjective_rows]
     n_train = len(train)
     cal = np.arange(n_train, len(x))
+    # a training record of the object a percept shows (same id and noun: the file was made from this training
+    # set's catalogue) is that object too, so a fold leaves it out with its percepts
+    record_of = {(getattr(o, "id", None), getattr(o, "noun", None)): i for i, o in enumerate(train)}
+    shown = [record_of.get((p.object_id, p.noun)) for p in percepts]
     readings = []
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
@@ -230,7 +237,9 @@ def _pooled_readings(
             out_lp = np.empty((len(cal), len(concepts)))
             splitter = GroupKFold(n_splits=folds, shuffle=seed is not None, random_state=seed)
             for keep, out in splitter.split(cal, groups=np.asarray(ids)):
-                rows = np.concatenate([np.arange(n_train), cal[keep]])
+                left_out = {shown[k] for k in out} - {None}
+                records = np.asarray([i for i in range(n_train) if i not in left_out], dtype=np.intp)
+                rows = np.concatenate([records, cal[keep]])
                 fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
                 out_lp[out] = fit.log_proba(x[cal[out]])[0]
             runs.append(out_lp)

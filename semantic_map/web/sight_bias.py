@@ -3,8 +3,9 @@
 A depth camera sees the side of an object that faces it. The centre of a segment's bounding box
 (``position_xyz`` of the entity vector) is therefore pulled towards the camera along the line of sight, the
 more so the less of the back the camera sees: a ball shows its near cap only, a cup its inside as well
-(the committed robot-regime calibration percepts of the training objects: median pull 6.3 mm for a ball,
-1.2-1.4 mm for a box, a cylinder or a cup, 0.5-0.7 mm for a tool or a plate). The relation truth reads the
+(the robot-regime calibration percepts of the previous release's file, the committed dataset's training objects:
+median pull 6.3 mm for a ball, 1.2-1.4 mm for a box, a cylinder or a cup, 0.5-0.7 mm for a tool or a plate; the
+committed file, of the default model's 225 training objects: 4.7 mm for a ball, the others alike). The relation truth reads the
 offset between the objects' true centres against a 4 cm margin, and most robot-regime relation errors lie within
 a few millimetres of it, so a ball just in front of a box by the truth reads as beside it.
 

@@ -153,3 +153,35 @@ def test_temperatures_pool_the_readings_of_shuffled_fold_assignments() -> None:
     assert model.calibration_temperatures_["nouns"] == pytest.approx(fit_temperature(nouns, labels), rel=1e-9)
     with pytest.raises(InputError, match="temperature repeats must be >= 1, got 0"):
         refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_repeats=0)
+
+
+@pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
+def test_a_fold_leaves_out_the_training_records_of_its_objects(monkeypatch: pytest.MonkeyPatch) -> None:
+    from semantic_map.web.logistic_detector import LogisticDetector
+
+    ds = load_tabletop_dataset(DATA)
+    train = list(ds.split("train"))
+    model = TabletopWebModel.from_dataset(ds)
+    shown = train[:10]  # percepts of training objects: three views each, named by the object's id and noun
+    fake = [
+        CalibrationPercept(o.noun, o.adjectives, np.asarray(o.entity) + 1e-3 * (j + 1), o.id)
+        for o in shown
+        for j in range(3)
+    ]
+    # one more object whose id is a training object's but whose noun is not: another catalogue, no record left out
+    other = next(o for o in train[10:] if o.noun != "ball")
+    fake += [CalibrationPercept("ball", other.adjectives, np.asarray(other.entity), other.id) for _ in range(3)]
+    sizes: list[int] = []
+    fit = LogisticDetector.fit
+
+    def spy(self: LogisticDetector, x: np.ndarray, *args: object, **kwargs: object) -> LogisticDetector:
+        sizes.append(len(x))
+        return fit(self, x, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(LogisticDetector, "fit", spy)
+    assert held_out_readings(model, train, fake) is not None
+    assert len(sizes) == 10  # 5 folds, nouns and adjectives
+    # each fold holds out its objects' percepts and, for the ten shown objects, their training records: over the
+    # folds every shown object is out once, with 3 percepts and its record; the eleventh with its 3 percepts only
+    per_family = sizes[:5]
+    assert sum(per_family) == 5 * (len(train) + len(fake)) - 10 * 4 - 3
