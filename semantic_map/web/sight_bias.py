@@ -5,9 +5,10 @@ A depth camera sees the side of an object that faces it. The centre of a segment
 more so the less of the back the camera sees: a ball shows its near cap only, a cup its inside as well
 (the robot-regime calibration percepts of the previous release's file, the committed dataset's training objects:
 median pull 6.3 mm for a ball, 1.2-1.4 mm for a box, a cylinder or a cup, 0.5-0.7 mm for a tool or a plate; the
-committed file, of the default model's 225 training objects: 4.7 mm for a ball, the others alike). The relation truth reads the
-offset between the objects' true centres against a 4 cm margin, and most robot-regime relation errors lie within
-a few millimetres of it, so a ball just in front of a box by the truth reads as beside it.
+committed file, of the default model's 225 training objects: 4.7 mm for a ball, the others alike). The
+relation truth reads the offset between the objects' true centres against a 4 cm margin, and most robot-regime
+relation errors lie within a few millimetres of it, so a ball just in front of a box by the truth reads as beside
+it.
 
 The pull grows with the part of the object the camera cannot see, so with its size: of the calibration
 percepts, balls under 4 cm high read a median 2.7 mm near, balls over 8 cm 9.3 mm (all balls: 2.4-10.1 mm,
