@@ -229,6 +229,8 @@ class _Reader:
             word = after
         if word is None:
             got = "the sentence ends"
+        elif word == _NOT:
+            got = "'not' negates an adjective only (not round: edgy); it cannot stand here"
         elif word in self.nouns or word in self.adjectives or word in _BE or self.at(*RELATION_WORDS):
             got = f"{word!r} cannot stand here"
         else:

@@ -191,6 +191,7 @@ def test_json_form_of_a_parse() -> None:
         ("Which is taller, the cup or the box?", "'taller' is not a noun"),
         ("Is the ball not purple?", "'purple' is not a noun.*expected a relation"),
         ("Which is the object?", "the sentence ends; expected a relation at the end"),
+        ("Which objects are not on the box?", "'not' negates an adjective only.*expected an object or a relation"),
     ],
 )
 def test_bad_sentences_are_refused_on_one_line(text: str, match: str) -> None:
