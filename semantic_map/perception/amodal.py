@@ -54,6 +54,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..errors import InputError
+from .convexity import _inside_hull
 
 __all__ = ["AmodalJoin", "join_pieces"]
 
@@ -193,29 +194,18 @@ def _bar_footprint(xy: np.ndarray, cfg: AmodalJoin) -> bool:
     return bool(extent[0] <= cfg.max_handle_width_m and extent[1] <= cfg.max_handle_length_m)
 
 
-def _inside_footprint(xy: np.ndarray, footprint: np.ndarray) -> bool:
-    """Whether the point ``xy`` lies in the convex hull of the points ``footprint`` (N, 2)."""
-    from scipy.spatial import ConvexHull, Delaunay, QhullError
-
-    try:
-        hull = footprint[ConvexHull(footprint).vertices]
-        return bool(Delaunay(hull).find_simplex(xy[None, :])[0] >= 0)
-    except QhullError:  # a flat (collinear) footprint has no inside
-        return False
-
-
 def _handles(
     parts: dict[int, np.ndarray], points: np.ndarray, labels: list[int], cfg: AmodalJoin
 ) -> list[tuple[int, int]]:
     """Rule 3: (handle, body) pairs — a bar-shaped segment floating beside its nearest segment, under its top."""
-    low = {k: float(points[parts[k], 2].min()) for k in labels}
-    high = {k: float(points[parts[k], 2].max()) for k in labels}
+    if len(labels) < 2:
+        return []
     lo_xyz = {k: points[parts[k]].min(axis=0) for k in labels}
     hi_xyz = {k: points[parts[k]].max(axis=0) for k in labels}
     pairs = []
     for s in labels:
         piece = points[parts[s]]
-        if len(labels) < 2 or not _bar_footprint(piece[:, :2], cfg):
+        if not _bar_footprint(piece[:, :2], cfg):
             continue
         near: list[tuple[float, int]] = []
         for b in labels:  # bounding boxes first: only the segments within the gap are measured
@@ -229,9 +219,9 @@ def _handles(
         if (
             gap <= cfg.max_piece_gap_m
             and len(parts[s]) < len(parts[b])
-            and low[s] > low[b] + cfg.handle_lift_m
-            and high[s] < high[b]
-            and not _inside_footprint(piece[:, :2].mean(axis=0), points[parts[b], :2])
+            and lo_xyz[s][2] > lo_xyz[b][2] + cfg.handle_lift_m
+            and hi_xyz[s][2] < hi_xyz[b][2]
+            and not _inside_hull(piece[None, :, :2].mean(axis=1), points[parts[b], :2], 0.0)[0]
         ):
             pairs.append((s, b))
     return pairs

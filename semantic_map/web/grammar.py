@@ -23,9 +23,9 @@ The grammar (case-insensitive; ``?``, ``.``, ``!`` and ``,`` are ignored; "what'
     HEAD     := ["other" | "another"] (a noun (singular or plural) | object(s) | thing(s) | anything | something)
     ADJ      := ["not"] ADJECTIVE                     not round = edgy: the adjectives come in antonym pairs
 
-``BE`` is "is"/"are", ``WH`` "what"/"which", ``DETERMINER`` "the", "a", "any", "all", "another", "other" ...
-("the other ball", "another cup": an object never stands in a relation to itself, so "other" adds nothing to
-the noun), ``COUNT`` a number ("two", "3"), ``EVERY`` "all"/"every"/"each"
+``BE`` is "is"/"are", ``WH`` "what"/"which", ``DETERMINER`` "the", "a", "any", "all" ... ("the other ball",
+"another cup": an object never stands in a relation to itself, so "other" adds nothing to the noun), ``COUNT``
+a number ("two", "3"), ``EVERY`` "all"/"every"/"each"
 (the question holds for every object of the noun), ``AGENT`` "I"/"we"/"you"/"the robot", ``POSTURE``
 "lies", "sits", "stands", "rests", "is lying" ... (read as "is"), ``THERE`` "are there", "do you see" ....
 "On the table" is where every object is: it is no relation ("How many objects are on the table?" counts them
@@ -143,10 +143,8 @@ SUPPORTED = (
 
 _BE = ("is", "are")
 _WH = ("what", "which")
-_DETERMINERS = (
-    "the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both", "another", "other",
-)  # fmt: skip
-_OTHER = ("another", "other")  # before a head the question word reads directly ("Which other cups ...")
+_DETERMINERS = ("the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both")
+_OTHER = ("another", "other")  # before any head ("the other ball", "another object", "Which other cups ...")
 _NOT = "not"  # before an adjective: its antonym (the adjectives are exclusive pairs)
 _EVERY = ("all", "every", "each", "both")
 _POSTURES = (
@@ -163,8 +161,8 @@ _TABLE = ("on the table", "on the tabletop", "on the desk")  # where every objec
 _RELATIVE = ("that", "which", "who")
 _SHOW = ("show me", "show", "find me", "find", "list", "give me", "point to", "point at", "where are", "where is")
 _HEADS = (
-    "another object", "an other object", "other objects", "other object", "any object", "any objects",
-    "objects", "object", "things", "thing", "ones", "one", "anything", "something", "everything",
+    "any object", "any objects", "objects", "object", "things", "thing", "ones", "one", "anything", "something",
+    "everything",
 )  # fmt: skip
 _COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven", "eight",
                                        "nine", "ten"))}  # fmt: skip
@@ -173,7 +171,7 @@ _COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "f
 #: every word of the phrases the grammar reads besides nouns and adjectives
 _GRAMMAR_WORDS = frozenset(word for phrase in (
     *RELATION_WORDS, *VERB_WORDS, *ACTIVE_VERB_WORDS, *_BE, *_WH, *_DETERMINERS, *_RELATIVE, *_SHOW, *_HEADS,
-    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, "can", "be", "there", _NOT,
+    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, *_OTHER, "can", "be", "there", _NOT,
 ) for word in phrase.split())  # fmt: skip
 
 
@@ -256,7 +254,8 @@ class _Reader:
         return self.peek() in self.adjectives or (self.peek() == _NOT and self.peek(1) in self.adjectives)
 
     def adjective(self) -> str | None:
-        """Reads an adjective, or "not" and an adjective as its antonym ("not round" -> "edgy")."""
+        """Reads an adjective, or "not" and an adjective as its antonym ("not round" -> "edgy"); None (nothing
+        read) when neither starts here."""
         if not self.at_adjective():
             return None
         negated = self.take(_NOT) is not None
@@ -340,8 +339,9 @@ class _Reader:
             if self.active_can():
                 verbs.append(self.verb(active=True))
                 continue
-            if be and self.at_adjective():
-                adjectives.append(str(self.adjective()))
+            adjective = self.adjective() if be else None
+            if adjective is not None:
+                adjectives.append(adjective)
                 continue
             if self.take(*_TABLE):
                 self.table = True
@@ -456,8 +456,9 @@ def parse_question(text: str) -> Question:
             return _question(AnswerKind.YES_NO, subject, clause, text, count)
         every = r.at(*_EVERY) is not None
         subject, clause = r.np("an object after 'is' (e.g. 'Is the ball on the box?')")
-        if clause is None and r.at_adjective():
-            subject = Description(subject.noun, (*subject.adjectives, str(r.adjective())), subject.verbs)
+        adjective = r.adjective() if clause is None else None
+        if adjective is not None:
+            subject = Description(subject.noun, (*subject.adjectives, adjective), subject.verbs)
         elif clause is None and not r.table:
             raise r.fail(
                 "a relation (on, in, under, left of, right of, in front of, behind, next to, ...) or an adjective "

@@ -227,19 +227,24 @@ def _pooled_readings(
     cal = np.arange(n_train, len(x))
     # a training record of the object a percept shows (same id and noun: the file was made from this training
     # set's catalogue) is that object too, so a fold leaves it out with its percepts
-    record_of = {(getattr(o, "id", None), getattr(o, "noun", None)): i for i, o in enumerate(train)}
-    shown = [record_of.get((p.object_id, p.noun)) for p in percepts]
+    record_of = {(o.id, o.noun): i for i, o in enumerate(train)}
+    shown = np.asarray([record_of.get((p.object_id, p.noun), -1) for p in percepts], dtype=np.intp)
+    assignments = []  # per fold assignment, each fold's (training rows, held-out percepts), for both families
+    for seed in shuffle_seeds:
+        splitter = GroupKFold(n_splits=folds, shuffle=seed is not None, random_state=seed)
+        assignments.append(
+            [
+                (np.concatenate([np.setdiff1d(np.arange(n_train), shown[out]), cal[keep]]), out)
+                for keep, out in splitter.split(cal, groups=np.asarray(ids))
+            ]
+        )
     readings = []
     for family, member, concepts in zip(families, members, (voc.nouns, adjectives), strict=True):
         assert isinstance(family, LogisticDetector)
         runs = []
-        for seed in shuffle_seeds:
+        for assignment in assignments:
             out_lp = np.empty((len(cal), len(concepts)))
-            splitter = GroupKFold(n_splits=folds, shuffle=seed is not None, random_state=seed)
-            for keep, out in splitter.split(cal, groups=np.asarray(ids)):
-                left_out = {shown[k] for k in out} - {None}
-                records = np.asarray([i for i in range(n_train) if i not in left_out], dtype=np.intp)
-                rows = np.concatenate([records, cal[keep]])
+            for rows, out in assignment:
                 fit = copy.deepcopy(family).fit(x[rows], member[rows], concepts)
                 out_lp[out] = fit.log_proba(x[cal[out]])[0]
             runs.append(out_lp)
