@@ -12,8 +12,9 @@ per unordered pair 3 ternary axis variables, the noun-adjective factors and both
 (first noun, relation) and (relation, second noun), random tables, exactly 50 sweeps — against the targets
 of issue 15 (<= 6 ms for 6 objects, <= 140 ms for 30: within 2x of PGMax 0.6.1 jitted, 2.7 / 69 ms measured
 on that graph). ``--reference`` also times the engine before the state-major rewrite (the tests' oracle,
-``tests/web/lbp_reference.py``) in the same run, alternating, and prints old / new. Last, a 20-object
-scene's interpretation plus ten queries, as patterns and as sentences of the grammar (target <= 1 s).
+``tests/web/lbp_reference.py``) in the same run, in a block of its own after the new engine's, and prints
+old / new. Last, a 20-object scene's interpretation plus ten queries, as patterns and as sentences of the
+grammar (target <= 1 s).
 
     .venv/bin/python tools/bench_web.py [--repeats 7] [--sizes 3,6,10,20,30] [--seed 0] [--reference]
 """
@@ -152,13 +153,17 @@ def bench_lbp(repeats: int, rng: np.random.Generator, reference: bool) -> None:
     for n, (target, pgmax) in LBP_TARGETS.items():
         graph = lbp_graph(n, rng)
         cpu, wall, old_cpu = [], [], []
+        # The engines are timed in separate blocks, not alternated: the reference engine's dense matrix
+        # product leaves the BLAS worker threads spinning on the other core for a while after each call,
+        # which slowed the engine timed right after it by about 1.8x (6.96 against 3.71 ms for 6 objects).
         for _ in range(repeats):
             t0, c0 = time.perf_counter(), time.process_time()
             res = engine.run(graph)
             cpu.append(time.process_time() - c0)
             wall.append(time.perf_counter() - t0)
             assert res.iterations == 50
-            if old is not None:
+        if old is not None:
+            for _ in range(repeats):
                 c0 = time.process_time()
                 old.run(graph)
                 old_cpu.append(time.process_time() - c0)
