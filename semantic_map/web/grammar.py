@@ -50,11 +50,31 @@ expected there, which a generated parser (lark, pyparsing) reports only as a pos
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
-from types import MappingProxyType
 
 from ..errors import InputError
 from ..vocabulary import load_tabletop_vocabulary
+from .lexicon import (
+    ACTIVE_VERB_WORDS,
+    AGENTS,
+    BE,
+    COUNTS,
+    DETERMINERS,
+    EVERY,
+    GRAMMAR_WORDS,
+    HEADS,
+    HOW_MANY,
+    NOT,
+    OTHER,
+    POSTURES,
+    RELATION_WORDS,
+    RELATIVE,
+    SHOW,
+    SUPPORTED,
+    TABLE,
+    THERE,
+    VERB_WORDS,
+    WH,
+)
 from .question import AnswerKind, Asked, Description, Question, QuestionRelation
 
 __all__ = [
@@ -69,110 +89,6 @@ __all__ = [
     "QuestionRelation",
     "parse_question",
 ]
-
-
-#: Relation phrase -> relation; the longest phrase at a position is read.
-RELATION_WORDS: Mapping[str, QuestionRelation] = MappingProxyType(
-    {
-        **dict.fromkeys(
-            ("on", "on top of", "onto", "upon", "in", "inside", "inside of", "into", "within", "above", "over"),
-            QuestionRelation.ON,
-        ),
-        **dict.fromkeys(("below", "below of", "under", "underneath", "beneath"), QuestionRelation.BELOW),
-        **dict.fromkeys(
-            ("left of", "to the left of", "on the left of", "at the left of", "on the left side of"),
-            QuestionRelation.LEFT,
-        ),
-        **dict.fromkeys(
-            ("right of", "to the right of", "on the right of", "at the right of", "on the right side of"),
-            QuestionRelation.RIGHT,
-        ),
-        **dict.fromkeys(("in front of",), QuestionRelation.IN_FRONT_OF),
-        **dict.fromkeys(("behind", "in back of"), QuestionRelation.BEHIND),
-        **dict.fromkeys(
-            ("next to", "beside", "alongside", "near", "near to", "close to", "adjacent to", "by the side of"),
-            QuestionRelation.NEXT_TO,
-        ),
-    }
-)
-
-_DIRECTIONS = {
-    "left": "left", "to the left": "left", "right": "right", "to the right": "right", "forward": "forward",
-    "forwards": "forward", "ahead": "forward", "backward": "backward", "backwards": "backward", "back": "backward",
-}  # fmt: skip
-
-
-#: (base form, past participle, verb or verb stem): the one table both voices are read from; "push" and
-#: "move" take a direction after them (``push_left`` ...).
-_VERB_FORMS = (
-    ("grasp", "grasped", "grasp"), ("grab", "grabbed", "grasp"), ("pick up", "picked up", "grasp"),
-    ("lift", "lifted", "grasp"), ("knock down", "knocked down", "knock_down"),
-    ("knock over", "knocked over", "knock_down"), ("topple", "toppled", "knock_down"),
-    ("tip over", "tipped over", "knock_down"), ("throw", "thrown", "throw"), ("toss", "tossed", "throw"),
-    ("drop", "dropped", "drop"), ("shake", "shaken", "shake"), ("push", "pushed", "push"), ("move", "moved", "move"),
-)  # fmt: skip
-_DIRECTED_STEMS = ("push", "move")
-
-
-def _verb_words(form: int) -> dict[str, str]:
-    """Phrase -> verb for one column of :data:`_VERB_FORMS` (0: base form, 1: past participle)."""
-    words: dict[str, str] = {}
-    for entry in _VERB_FORMS:
-        phrase, stem = entry[form], entry[2]
-        if stem in _DIRECTED_STEMS:
-            for direction_phrase, direction in _DIRECTIONS.items():
-                words[f"{phrase} {direction_phrase}"] = f"{stem}_{direction}"
-        else:
-            words[phrase] = stem
-    return words
-
-
-#: Verb phrase (after "can be") -> verb of the vocabulary.
-VERB_WORDS: Mapping[str, str] = MappingProxyType(_verb_words(1))
-
-#: Verb phrase in the active voice (after "can I", "that you can") -> verb of the vocabulary.
-ACTIVE_VERB_WORDS: Mapping[str, str] = MappingProxyType(_verb_words(0))
-
-#: The one-line summary of the grammar that an unreadable sentence is answered with.
-SUPPORTED = (
-    "supported: 'Is the ball on the box?', 'Is there a cup on the plate?', 'Are there two balls?', "
-    "'How many cups are on the box?', 'Are all the balls soft?', 'What is on the box?', "
-    "'Show me the tall cylinders.', 'Which objects can be knocked down?', 'What can I pick up?', "
-    "'Cup that is on another object?'"
-)
-
-_BE = ("is", "are")
-_WH = ("what", "which")
-_DETERMINERS = ("the", "a", "an", "any", "some", "all", "every", "each", "all of the", "each of the", "both")
-_OTHER = ("another", "other")  # before any head ("the other ball", "another object", "Which other cups ...")
-_NOT = "not"  # before an adjective: its antonym (the adjectives are exclusive pairs)
-_EVERY = ("all", "every", "each", "both")
-_POSTURES = (
-    "lying", "sitting", "standing", "resting", "placed", "located", "lies", "lie", "sits", "sit", "stands",
-    "stand", "rests", "rest",
-)  # fmt: skip
-_AGENTS = ("i", "we", "you", "the robot", "a robot", "the arm")
-_HOW_MANY = ("how many", "count the number of", "count all the", "count all", "count the", "count")
-_THERE = (
-    "are there", "is there", "there are", "there is", "do you see", "can you see", "do i see", "can i see",
-    "do we see", "are visible", "is visible", "are present", "exist",
-)  # fmt: skip
-_TABLE = ("on the table", "on the tabletop", "on the desk")  # where every object is: not a relation
-_RELATIVE = ("that", "which", "who")
-_SHOW = ("show me", "show", "find me", "find", "list", "give me", "point to", "point at", "where are", "where is")
-_HEADS = (
-    "any object", "any objects", "objects", "object", "things", "thing", "ones", "one", "anything", "something",
-    "everything",
-)  # fmt: skip
-_COUNTS = {w: k for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven", "eight",
-                                       "nine", "ten"))}  # fmt: skip
-
-
-#: every word of the phrases the grammar reads besides nouns and adjectives
-_GRAMMAR_WORDS = frozenset(word for phrase in (
-    *RELATION_WORDS, *VERB_WORDS, *ACTIVE_VERB_WORDS, *_BE, *_WH, *_DETERMINERS, *_RELATIVE, *_SHOW, *_HEADS,
-    *_POSTURES, *_AGENTS, *_HOW_MANY, *_THERE, *_TABLE, *_COUNTS, *_OTHER, "can", "be", "there", _NOT,
-) for word in phrase.split())  # fmt: skip
 
 
 def _echo(text: str, limit: int = 80) -> str:
@@ -222,21 +138,21 @@ class _Reader:
     def fail(self, expected: str) -> InputError:
         word = self.peek()
         after = self.peek(1)
-        if (word in _BE or word == _NOT) and after is not None and not self._known(after):
+        if (word in BE or word == NOT) and after is not None and not self._known(after):
             # "are purple", "not purple": the unknown word is the news
             word = after
         if word is None:
             got = "the sentence ends"
-        elif word == _NOT:
+        elif word == NOT:
             got = "'not' negates an adjective only (not round: edgy); it cannot stand here"
-        elif word in self.nouns or word in self.adjectives or word in _BE or self.at(*RELATION_WORDS):
+        elif word in self.nouns or word in self.adjectives or word in BE or self.at(*RELATION_WORDS):
             got = f"{word!r} cannot stand here"
         else:
             got = f"{_echo(word, 24)} is not a noun, adjective, relation or question word of the grammar"
         return InputError(f"cannot read {_echo(self.text)}: {got}; expected {expected}; {SUPPORTED}")
 
     def _known(self, word: str) -> bool:
-        return word in self.nouns or word in self.adjectives or word in _GRAMMAR_WORDS
+        return word in self.nouns or word in self.adjectives or word in GRAMMAR_WORDS
 
     # -- phrases ----------------------------------------------------------------------------------------
     def relation(self) -> QuestionRelation | None:
@@ -251,14 +167,14 @@ class _Reader:
 
     def at_adjective(self) -> bool:
         """Whether an adjective, or "not" and an adjective, starts here."""
-        return self.peek() in self.adjectives or (self.peek() == _NOT and self.peek(1) in self.adjectives)
+        return self.peek() in self.adjectives or (self.peek() == NOT and self.peek(1) in self.adjectives)
 
     def adjective(self) -> str | None:
         """Reads an adjective, or "not" and an adjective as its antonym ("not round" -> "edgy"); None (nothing
         read) when neither starts here."""
         if not self.at_adjective():
             return None
-        negated = self.take(_NOT) is not None
+        negated = self.take(NOT) is not None
         word = str(self.peek())
         self.pos += 1
         return self.antonyms[word] if negated else word
@@ -280,24 +196,24 @@ class _Reader:
     def active_can(self) -> bool:
         """Reads "can I" / "I can" (any agent: we, you, the robot ...) before an active verb."""
         start = self.pos
-        if self.take("can") and self.take(*_AGENTS):
+        if self.take("can") and self.take(*AGENTS):
             return True
         self.pos = start
-        if self.take(*_AGENTS) and self.take("can"):
+        if self.take(*AGENTS) and self.take("can"):
             return True
         self.pos = start
         return False
 
     def count(self) -> int | None:
         w = self.peek()
-        if w is not None and (w in _COUNTS or w.isdigit()) and self.peek(1) not in (None, *_BE):
+        if w is not None and (w in COUNTS or w.isdigit()) and self.peek(1) not in (None, *BE):
             self.pos += 1
-            return _COUNTS[w] if w in _COUNTS else int(w)
+            return COUNTS[w] if w in COUNTS else int(w)
         return None
 
     def head(self, adjectives: list[str]) -> tuple[str | None, bool]:
         """(noun or None, whether a head word was read)."""
-        self.take(*_OTHER)
+        self.take(*OTHER)
         while self.peek() in self.adjectives:
             adjectives.append(str(self.peek()))
             self.pos += 1
@@ -305,14 +221,14 @@ class _Reader:
         if w in self.nouns:
             self.pos += 1
             return self.nouns[str(w)], True
-        if self.take(*_HEADS):
+        if self.take(*HEADS):
             return None, True
         return None, bool(adjectives)
 
     def np(self, what: str, allow_relation: bool = True) -> tuple[Description, tuple[QuestionRelation, Description]
                                                                   | None]:  # fmt: skip
         """A noun phrase and its relation clause, if it has one."""
-        while self.take(*_DETERMINERS):
+        while self.take(*DETERMINERS):
             pass
         adjectives: list[str] = []
         noun, read = self.head(adjectives)
@@ -327,12 +243,12 @@ class _Reader:
         clause: tuple[QuestionRelation, Description] | None = None
         while True:
             start = self.pos
-            relative = self.take(*_RELATIVE) is not None
+            relative = self.take(*RELATIVE) is not None
             if not allow_relation and not relative:  # a bare "can be ..." after the reference is the subject's
                 self.pos = start
                 return Description(noun, tuple(adjectives), tuple(verbs)), clause
-            be = self.take(*_BE) is not None
-            be = self.take(*_POSTURES) is not None or be  # "lies on", "is standing on"
+            be = self.take(*BE) is not None
+            be = self.take(*POSTURES) is not None or be  # "lies on", "is standing on"
             if self.take("can be"):
                 verbs.append(self.verb())
                 continue
@@ -343,7 +259,7 @@ class _Reader:
             if adjective is not None:
                 adjectives.append(adjective)
                 continue
-            if self.take(*_TABLE):
+            if self.take(*TABLE):
                 self.table = True
                 continue
             if allow_relation and self.at(*RELATION_WORDS) and not self._relation_then_wh():
@@ -360,7 +276,7 @@ class _Reader:
     def _relation_then_wh(self) -> bool:
         """Whether a relation phrase here is followed by 'what'/'which' (Table V's "Box is on what?")."""
         ph = self.at(*RELATION_WORDS)
-        return ph is not None and self.peek(len(ph.split())) in _WH
+        return ph is not None and self.peek(len(ph.split())) in WH
 
     def end(self) -> None:
         if self.peek() is not None:
@@ -379,7 +295,7 @@ def _how_many(r: _Reader, text: str) -> Question:
     adjectives: list[str] = []
     noun, _ = r.head(adjectives)
     subject, clause = r.post(noun, adjectives, True)
-    if r.take(*_THERE) and clause is None:  # "How many balls are there on the plate?"
+    if r.take(*THERE) and clause is None:  # "How many balls are there on the plate?"
         more, clause = r.post(subject.noun, list(subject.adjectives), True)
         subject = Description(more.noun, more.adjectives, (*subject.verbs, *more.verbs))
     r.end()
@@ -389,7 +305,7 @@ def _how_many(r: _Reader, text: str) -> Question:
 def _can(r: _Reader, text: str) -> Question:
     """After "can": "Can I pick up the cup?" (an agent, an active verb, the object) or "Can the cup be knocked
     down?" (the object, "be", a verb)."""
-    if r.take(*_AGENTS):
+    if r.take(*AGENTS):
         verb = r.verb(active=True)
         subject, clause = r.np("an object after the verb (e.g. 'Can I pick up the cup?')", True)
     else:
@@ -408,8 +324,8 @@ def _wh(r: _Reader, text: str) -> Question:
     noun, _ = r.head(adjectives)
     at_be = r.pos
     if (
-        r.take(*_BE)
-        and not r.at(*RELATION_WORDS, *_TABLE, *_POSTURES, "can be")
+        r.take(*BE)
+        and not r.at(*RELATION_WORDS, *TABLE, *POSTURES, "can be")
         and not r.at_adjective()
         and not r.active_can()
     ):
@@ -444,17 +360,17 @@ def parse_question(text: str) -> Question:
     r = _Reader(text)
     if not r.words:
         raise InputError(f"empty query; {SUPPORTED}")
-    if r.take(*_HOW_MANY):
+    if r.take(*HOW_MANY):
         return _how_many(r, text)
     if r.take("can"):
         return _can(r, text)
-    if r.take(*_BE):  # yes/no
+    if r.take(*BE):  # yes/no
         if r.take("there"):
             count = r.count()
             subject, clause = r.np("an object after 'is there' (a noun, adjectives, 'objects')")
             r.end()
             return _question(AnswerKind.YES_NO, subject, clause, text, count)
-        every = r.at(*_EVERY) is not None
+        every = r.at(*EVERY) is not None
         subject, clause = r.np("an object after 'is' (e.g. 'Is the ball on the box?')")
         adjective = r.adjective() if clause is None else None
         if adjective is not None:
@@ -466,13 +382,13 @@ def parse_question(text: str) -> Question:
             )
         r.end()
         return _question(AnswerKind.YES_NO, subject, clause, text, every=every)
-    if r.take(*_WH):
+    if r.take(*WH):
         return _wh(r, text)
-    r.take(*_SHOW)
+    r.take(*SHOW)
     subject, clause = r.np("a question word (is, are, what, which, show) or an object (a noun, 'objects', ...)")
-    if clause is None and r.take(*_BE):  # "Box is on the right of what?"
+    if clause is None and r.take(*BE):  # "Box is on the right of what?"
         rel = r.relation()
-        if rel is None or not r.take(*_WH):
+        if rel is None or not r.take(*WH):
             raise r.fail("a relation and 'what' (e.g. 'Box is on the right of what?')")
         ref_adjectives: list[str] = []
         ref_noun, _ = r.head(ref_adjectives)
