@@ -69,10 +69,11 @@ committed dataset and development seeds < 1000):
 
 from .ask import Answer, RelationMatch, answer_question, object_concept_beliefs
 from .calibration import ConceptDetector, LogisticCalibrator
+from .compiled_graph import LOG_ZERO, CompiledGraph, Variable
 from .concept_web import ConceptWeb, NeitherPotential
 from .evaluation import PAPER, Rates, TabletopReport, evaluate_tabletop
 from .evidence import ConceptDetectors, SceneEvidence, SceneUnaries, reverse_spatial
-from .factor_graph import LOG_ZERO, CompiledGraph, FactorGraph, Variable
+from .factor_graph import FactorGraph
 from .grammar import parse_question
 from .heading import AzimuthFeatures, azimuth_spectrum, heading_invariant
 from .interpret import ObjectReading, RelationReading, SceneInterpretation, TabletopWebModel, read_interpretation

@@ -1,4 +1,4 @@
-"""Loopy belief propagation on a :class:`~semantic_map.web.factor_graph.CompiledGraph`.
+"""Loopy belief propagation on a :class:`~semantic_map.web.compiled_graph.CompiledGraph`.
 
 Two semirings, both computed in log space:
 
@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
-from .factor_graph import LOG_ZERO, CompiledGraph, FloatArray, IntArray
+from .compiled_graph import LOG_ZERO, CompiledGraph, FloatArray, IntArray
 
 __all__ = ["BPResult", "LoopyBP", "Method"]
 
