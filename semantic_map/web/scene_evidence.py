@@ -10,10 +10,25 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
-from ..vocabulary import load_tabletop_vocabulary
+from ..vocabulary import TabletopVocabulary, load_tabletop_vocabulary
 from .factor_graph import FloatArray
 
-__all__ = ["SceneEvidence", "SceneUnaries", "effects_array"]
+__all__ = ["SceneEvidence", "SceneUnaries", "effects_array", "reverse_spatial"]
+
+
+def reverse_spatial(features: npt.ArrayLike, vocabulary: TabletopVocabulary | None = None) -> FloatArray:
+    """The spatial vector of the same pair read the other way: relative xyz negated, the two visual
+    blocks swapped."""
+    voc = vocabulary if vocabulary is not None else load_tabletop_vocabulary()
+    x = np.asarray(features, dtype=np.float64)
+    r0, r1 = voc.spatial_blocks["relative_xyz"]
+    a0, a1 = voc.spatial_blocks["visual_first"]
+    b0, b1 = voc.spatial_blocks["visual_second"]
+    out = x.copy()
+    out[..., r0:r1] = -x[..., r0:r1]
+    out[..., a0:a1] = x[..., b0:b1]
+    out[..., b0:b1] = x[..., a0:a1]
+    return out
 
 
 @dataclass(frozen=True)
@@ -53,9 +68,7 @@ class SceneEvidence:
         return len(self.object_ids)
 
     @classmethod
-    def from_scene(
-        cls, scene: Any, effects: Mapping[int, Mapping[str, npt.ArrayLike]] | None = None
-    ) -> SceneEvidence:
+    def from_scene(cls, scene: Any, effects: Mapping[int, Mapping[str, npt.ArrayLike]] | None = None) -> SceneEvidence:
         """From a :class:`semantic_map.tabletop_data.Scene` (objects with ``entity``; pairs with both orders);
         ``effects``: object id -> {verb: the effect vector of that behaviour applied to it}."""
         ids = tuple(int(o.id) for o in scene.objects)

@@ -13,7 +13,7 @@ import pytest
 from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes
 from semantic_map.tabletop_data import default_dataset_dir, load_tabletop_dataset
 from semantic_map.web import ConceptDetectors, TabletopWebModel
-from semantic_map.web.evidence import FAMILY_DEFAULTS
+from semantic_map.web.detector_defaults import FAMILY_DEFAULTS
 
 #: the prototype detectors for nouns (one shared calibration law) and adjectives
 PROTOTYPE_FAMILIES = {

@@ -12,7 +12,7 @@ import pytest
 from semantic_map.sim.tabletop.robot_scenes import generate_robot_scenes
 from semantic_map.tabletop_data import default_dataset_dir, default_training_dir, load_tabletop_dataset
 from semantic_map.web import ConceptDetectors, TabletopWebModel
-from semantic_map.web.evidence import FAMILY_DEFAULTS
+from semantic_map.web.detector_defaults import FAMILY_DEFAULTS
 from semantic_map.web.robot_calibration import CALIBRATION_FILE, load_calibration, refit_on_percepts
 
 TRAIN, CALIBRATION = default_training_dir(), default_dataset_dir() / CALIBRATION_FILE
