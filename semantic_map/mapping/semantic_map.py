@@ -322,7 +322,7 @@ class SemanticMap:
     def from_json(cls, text: str, models: ModelsArg = None, *, source: str = "<map>") -> SemanticMap:
         """Rebuild a map from ``to_json`` text. ``models`` as in the constructor; None loads the shipped
         bundle of the variant the map records. Malformed text raises DataFormatError naming the field."""
-        from .serialization import map_from_json
+        from .map_reader import map_from_json
 
         return map_from_json(text, models, source=source)
 
