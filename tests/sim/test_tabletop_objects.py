@@ -8,7 +8,8 @@ from dataclasses import replace
 import pytest
 
 from semantic_map.errors import InputError
-from semantic_map.sim.tabletop.mjcf import Placement, effective_stiffness_n_per_m, solref_for, world_xml
+from semantic_map.sim.tabletop.mjcf import Placement, effective_stiffness_n_per_m, world_xml
+from semantic_map.sim.tabletop.mjcf_objects import solref_for
 from semantic_map.sim.tabletop.objects import AdjectiveRule, adjectives_of, build_catalogue
 from semantic_map.vocabulary import load_tabletop_vocabulary
 

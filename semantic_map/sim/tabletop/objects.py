@@ -208,7 +208,7 @@ def _geometry(noun: str, tall: bool, thin: bool, rng: np.random.Generator) -> di
 
 
 def _cage_min_half_m(noun: str, g: dict[str, float]) -> float:
-    """Smallest half-extent of the rattle cage the MJCF builder will make (see mjcf.cage_box)."""
+    """Smallest half-extent of the rattle cage the MJCF builder will make (see mjcf_objects.cage_box)."""
     if noun == "box":
         return 0.3 * min(g["length_m"], g["width_m"], g["height_m"])
     if noun == "ball":
