@@ -54,7 +54,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..errors import InputError
-from .convexity import _inside_hull
+from .hulls import inside_hull_xy
 
 __all__ = ["AmodalJoin", "join_pieces"]
 
@@ -221,7 +221,7 @@ def _handles(
             and len(parts[s]) < len(parts[b])
             and lo_xyz[s][2] > lo_xyz[b][2] + cfg.handle_lift_m
             and hi_xyz[s][2] < hi_xyz[b][2]
-            and not _inside_hull(piece[None, :, :2].mean(axis=1), points[parts[b], :2], 0.0)[0]
+            and not inside_hull_xy(piece[:, :2].mean(axis=0)[None, :], points[parts[b], :2], 0.0)[0]
         ):
             pairs.append((s, b))
     return pairs

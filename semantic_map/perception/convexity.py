@@ -50,9 +50,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import ConvexHull, QhullError, cKDTree
+from scipy.spatial import cKDTree
 
 from ..errors import InputError
+from .hulls import inside_hull_xy
 
 __all__ = ["ConvexSplit", "split_concave"]
 
@@ -101,15 +102,6 @@ class ConvexSplit:
             )
 
 
-def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndarray:
-    try:
-        hull = ConvexHull(hull_pts)
-    except (QhullError, ValueError):
-        return np.zeros(len(xy), dtype=bool)
-    eq = hull.equations
-    return np.asarray(np.all(xy @ eq[:, :2].T + eq[:, 2] <= margin, axis=1))
-
-
 def _mean_width_m(xy: np.ndarray, cell_m: float) -> float:
     """Mean width of a footprint: its area (occupied ``cell_m`` cells) over its length along its long axis."""
     if len(xy) < 3:
@@ -151,7 +143,7 @@ def _stands_in(inner: np.ndarray, outer: np.ndarray, cfg: ConvexSplit) -> bool:
     """Whether ``inner`` stands within ``outer``'s footprint and rises over its top (a ball in a cup)."""
     if inner[:, 2].max() <= outer[:, 2].max() + cfg.top_clearance_m:
         return False
-    return bool(_inside_hull(inner[:, :2], outer[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
+    return bool(inside_hull_xy(inner[:, :2], outer[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
 
 
 def _towers_beside(u: np.ndarray, v: np.ndarray, base: float, cfg: ConvexSplit) -> bool:
@@ -167,12 +159,12 @@ def _towers_beside(u: np.ndarray, v: np.ndarray, base: float, cfg: ConvexSplit) 
     if float(hi[:, 2].max()) - float(lo[:, 2].max()) <= max(cfg.top_clearance_m, cfg.max_rise_over_low * low_h):
         return False
     for a, b in ((u, v), (v, u)):
-        if _inside_hull(a[:, :2], b[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share:
+        if inside_hull_xy(a[:, :2], b[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share:
             return False
     foot = hi[hi[:, 2] < base + cfg.foot_share * low_h]
     if len(foot) < cfg.min_piece_points:
         return False
-    return bool((~_inside_hull(foot[:, :2], lo[:, :2], cfg.hull_margin_m)).sum() >= cfg.min_piece_points)
+    return bool((~inside_hull_xy(foot[:, :2], lo[:, :2], cfg.hull_margin_m)).sum() >= cfg.min_piece_points)
 
 
 def _joins(
@@ -196,7 +188,7 @@ def _joins(
             return True  # thin, and not itself the piece towering beside a lower one
     if u[:, 2].max() > v[:, 2].max() + cfg.top_clearance_m:
         return False
-    return bool(_inside_hull(u[:, :2], v[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
+    return bool(inside_hull_xy(u[:, :2], v[:, :2], cfg.hull_margin_m).mean() >= cfg.min_inside_share)
 
 
 def _merge(

@@ -46,7 +46,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import ConvexHull, QhullError, cKDTree
+from scipy.spatial import cKDTree
+
+from .hulls import inside_hull_xy
 
 __all__ = ["StackSplit", "split_stack"]
 
@@ -76,16 +78,6 @@ class StackSplit:
     ledge_through_m: float = 0.003  # a foot wall this close (x, y) to a wall below the ledge runs on through it
 
 
-def _inside_hull(xy: np.ndarray, hull_pts: np.ndarray, margin: float) -> np.ndarray:
-    """Whether each point of ``xy`` lies within ``margin`` of the convex hull of ``hull_pts`` (2-D)."""
-    try:
-        hull = ConvexHull(hull_pts)
-    except (QhullError, ValueError):
-        return np.zeros(len(xy), dtype=bool)
-    eq = hull.equations  # a x + b y + c <= 0 inside, (a, b) unit
-    return np.asarray(np.all(xy @ eq[:, :2].T + eq[:, 2] <= margin, axis=1))
-
-
 def _parts(points: np.ndarray, gap: float) -> np.ndarray:
     """Connected-component label per point, points closer than ``gap`` joined."""
     pairs = cKDTree(points).query_pairs(gap, output_type="ndarray").reshape(-1, 2)
@@ -100,7 +92,7 @@ def _rests_on(
     objects resting on it."""
     upper, top_xy = points[above], points[top, :2]
     part = _parts(upper, cfg.part_gap_m)
-    inside = _inside_hull(upper[:, :2], top_xy, cfg.hull_margin_m)
+    inside = inside_hull_xy(upper[:, :2], top_xy, cfg.hull_margin_m)
     if inside.mean() < cfg.min_inside_share:
         return False
     for k in range(int(part.max()) + 1):
@@ -124,7 +116,7 @@ def _is_ledge(
     if h - points[:, 2].min() < cfg.ledge_min_height_m:
         return False
     # a ledge lies beside what stands on it, a hollow's floor within its walls
-    beside = ~_inside_hull(points[top, :2], points[above, :2], 0.0)
+    beside = ~inside_hull_xy(points[top, :2], points[above, :2], 0.0)
     if beside.mean() < cfg.ledge_min_exposed_share:
         return False
     # the object on it rises steeply from it (a crease), a dome or a lying cylinder flattens going up
