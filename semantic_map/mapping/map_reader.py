@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from ..bounds import coordinate_m
@@ -55,29 +56,25 @@ class _Reader:
             raise self.fail(field, f"expected a finite number, got {v!r}")
         return float(v)
 
-    def int_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
+    def _typed(
+        self, d: Any, key: str, where: str, nullable: bool, kind: type, expected: str, shown: Callable[[Any], str]
+    ) -> Any:
+        """The field if it is a ``kind`` (never a bool: JSON's true is no integer), None if it is null and may be."""
         v = self.get(d, key, where)
         if v is None and nullable:
             return None
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise self.fail(_join(where, key), f"expected an integer, got {v!r}")
+        if isinstance(v, bool) or not isinstance(v, kind):
+            raise self.fail(_join(where, key), f"expected {expected}, got {shown(v)}")
         return v
+
+    def int_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
+        return self._typed(d, key, where, nullable, int, "an integer", repr)
 
     def str_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
-        v = self.get(d, key, where)
-        if v is None and nullable:
-            return None
-        if not isinstance(v, str):
-            raise self.fail(_join(where, key), f"expected a string, got {v!r}")
-        return v
+        return self._typed(d, key, where, nullable, str, "a string", repr)
 
     def list_(self, d: Any, key: str, where: str, *, nullable: bool = False) -> Any:
-        v = self.get(d, key, where)
-        if v is None and nullable:
-            return None
-        if not isinstance(v, list):
-            raise self.fail(_join(where, key), f"expected a list, got {type(v).__name__}")
-        return v
+        return self._typed(d, key, where, nullable, list, "a list", lambda v: type(v).__name__)
 
     def vec(self, d: Any, key: str, where: str, n: int, *, nullable: bool = False) -> Any:
         v = self.get(d, key, where)
