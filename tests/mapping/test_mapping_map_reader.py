@@ -37,3 +37,19 @@ def test_a_format_it_cannot_read_is_named_with_the_ones_it_can() -> None:
     message = str(err.value)
     assert "semantic_map.map/9" in message and "m.json" in message
     assert all(f in message for f in READABLE_FORMATS)
+
+
+@pytest.mark.parametrize(
+    ("edit", "field", "problem"),
+    [
+        (lambda doc: doc.update(objects={"a": 1}), "objects", "expected a list, got dict"),
+        (lambda doc: doc["objects"][0].update(id=True), "objects[0].id", "expected an integer, got True"),
+        (lambda doc: doc["objects"][0].update(label=3), "objects[0].label", "expected a string, got 3"),
+    ],
+)
+def test_a_field_of_the_wrong_kind_is_named(edit, field, problem) -> None:  # type: ignore[no-untyped-def]
+    doc = json.loads(map_to_json(_map()))
+    edit(doc)
+    with pytest.raises(DataFormatError) as err:
+        map_from_json(json.dumps(doc), MODELS, source="m.json")
+    assert field in str(err.value) and problem in str(err.value)
