@@ -46,6 +46,7 @@ Pure numpy/scipy; deterministic (no random draws; vote ties go to the lower radi
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,7 +55,11 @@ import numpy.typing as npt
 from ..errors import InputError
 from .shape_fit import azimuths_deg, fit_round, lean_tolerance_deg, round_inliers, spread, vote_peaks
 
-__all__ = ["Cylinder", "CylinderSplit", "best_cylinder", "fit_circle", "split_cylinders"]
+__all__ = ["Cylinder", "CylinderSplit", "WallTest", "accept_wall", "best_cylinder", "fit_circle", "split_cylinders"]
+
+# an acceptance test of a fitted wall (step 3): (points, normals, wall voxel indices, inlier positions into them,
+# axis xy, radius, parameters) -> whether the wall is a cylinder's; accept_wall is the default
+WallTest = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, "CylinderSplit"], bool]
 
 
 @dataclass(frozen=True)
@@ -183,10 +188,12 @@ def _band(z: np.ndarray, cfg: CylinderSplit) -> npt.NDArray[np.bool_]:
     return np.asarray((bins >= best[0]) & (bins < best[1]))
 
 
-def _accept(
+def accept_wall(
     p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
     cfg: CylinderSplit,
 ) -> bool:  # fmt: skip
+    """Step 3: whether the banded inliers ``wall[idx]`` of the circle (``centre``, ``radius``) are a cylinder's
+    wall (height, azimuth span and gap, wall share, ridge and bend shares; see the module docstring)."""
     z = p[wall[idx], 2]
     if spread(z) < cfg.min_height_m:
         return False
@@ -206,9 +213,13 @@ def _accept(
     return ridge >= cfg.min_ridge_share and bend >= cfg.min_bend_share
 
 
-def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None) -> Cylinder | None:
-    """The best-supported upright cylinder wall in a voxel cloud with outward normals, or None (steps 1-3)."""
+def best_cylinder(
+    points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None, accept: WallTest | None = None
+) -> Cylinder | None:
+    """The best-supported upright cylinder wall in a voxel cloud with outward normals, or None (steps 1-3);
+    ``accept`` replaces step 3's test (default :func:`accept_wall`)."""
     cfg = cfg or CylinderSplit()
+    test = accept or accept_wall
     p = np.asarray(points, dtype=np.float64)
     n = np.asarray(normals, dtype=np.float64)
     horizontal = np.linalg.norm(n[:, :2], axis=1)
@@ -230,7 +241,7 @@ def best_cylinder(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | 
         if len(idx) < cfg.min_wall_points or not cfg.min_radius_m <= radius <= cfg.max_radius_m:
             continue
         idx = idx[_band(p[wall[idx], 2], cfg)]
-        if len(idx) < cfg.min_wall_points or not _accept(p, n, wall, idx, centre, radius, cfg):
+        if len(idx) < cfg.min_wall_points or not test(p, n, wall, idx, centre, radius, cfg):
             continue
         if best is None or len(idx) > len(best.inliers):
             z = p[wall[idx], 2]
@@ -248,9 +259,12 @@ def _components(points: np.ndarray, adjacency_m: float) -> np.ndarray:
     return np.asarray(connected_components(graph, directed=False)[1])
 
 
-def split_cylinders(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None) -> np.ndarray:
+def split_cylinders(
+    points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None, accept: WallTest | None = None
+) -> np.ndarray:
     """Piece label per voxel: 0 for what the cylinders touched, 1, 2 ... for the cylinders cut out (step 4);
-    all zeros when the segment holds no upright cylinder beside something else."""
+    all zeros when the segment holds no upright cylinder beside something else. ``accept`` replaces step 3's
+    test (:mod:`.rims` cuts a cup out from under what rests on its rim with a test of its own)."""
     cfg = cfg or CylinderSplit()
     p = np.asarray(points, dtype=np.float64)
     n = np.asarray(normals, dtype=np.float64)
@@ -260,7 +274,7 @@ def split_cylinders(points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit 
     base = float(p[:, 2].min()) if len(p) else 0.0  # the segment's lowest point: the table it stands on
     for label in range(1, cfg.max_cylinders + 1):
         rest = np.flatnonzero(pieces == 0)
-        cyl = best_cylinder(p[rest], n[rest], cfg)
+        cyl = best_cylinder(p[rest], n[rest], cfg, accept)
         if cyl is None:
             break
         q = p[rest]

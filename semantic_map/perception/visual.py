@@ -33,6 +33,7 @@ from .pointcloud import (
     segment_cloud,
     voxel_downsample,
 )
+from .rims import RimSplit, split_rims
 from .shape_index import shape_index
 from .spheres import SphereSplit, split_spheres
 from .stacks import StackSplit, split_stack
@@ -192,6 +193,7 @@ def perceive_frame(
     amodal: AmodalJoin | None = None,
     spheres: SphereSplit | None = None,
     cylinders: CylinderSplit | None = None,
+    rims: RimSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -199,7 +201,9 @@ def perceive_frame(
     used where objects touch (stacks). Without it, segments are DBSCAN clusters (labels 0, 1, ...).
     ``only`` restricts feature extraction to these labels. ``stacks`` (DBSCAN segments only) splits a
     segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
-    get new labels after the DBSCAN ones. ``convexity`` (DBSCAN segments only, after ``stacks``) splits a
+    get new labels after the DBSCAN ones. ``rims`` (DBSCAN segments only, after ``stacks``) cuts an open cup out
+    from under what rests on its rim (:func:`~.rims.split_rims`); its pieces get new labels too.
+    ``convexity`` (DBSCAN segments only, after ``rims``) splits a
     segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
     its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, next) joins the segments that are pieces
     of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind or
@@ -221,6 +225,8 @@ def perceive_frame(
     clouds = _SegmentClouds(pts, cam, cfg)
     if stacks is not None and instance_labels is None:
         parts = _split_stacks(parts, clouds, stacks)
+    if rims is not None and instance_labels is None:
+        parts = _split_parts(parts, clouds, lambda p, n: split_rims(p, n, rims))
     if convexity is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_concave(p, n, convexity))
     if amodal is not None and instance_labels is None:

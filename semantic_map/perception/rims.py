@@ -1,0 +1,108 @@
+"""Cutting an open cup (or a can) out from under what rests on its rim: a tool laid across it, a box set on it.
+
+An object resting on a cup's rim touches it all round the rim, so DBSCAN joins them, and the stack split finds
+no support's top to cut at: an open cup shows the camera a thin rim and its inside, not a flat top. The
+cylinder cut (:mod:`.cylinders`) finds the cup's wall but rejects it, because its tests are made for a cylinder
+seen beside a neighbour: what rests on the rim hides part of the wall's top and leans over it, so fewer of the
+wall voxels near the circle are inliers (the wall share) and the curvature fit near the rim, reaching into what
+rests there, reads fewer of them as bending one way only (the ridge share).
+
+The rim cut runs on each segment after the stack split and before the concave split (which would otherwise
+cut a tool lying across the cup at the rim, leaving its part over the mouth with the cup). It reuses the
+cylinder cut's vote, fit, band and cut (steps 1, 2 and 4 of :mod:`.cylinders`) with a test of its own for step
+3. A wall is a cup's carrying a load when, together:
+
+- it stands on the table: its lowest inlier lies within ``foot_m`` of the segment's lowest point, and its
+  inliers reach ``min_wall_height_m`` up;
+- something rests on its rim: at least ``min_load_points`` voxels lie higher than the wall's top plus
+  ``clearance_m`` and within ``load_margin_m`` of its circle (x, y; over the mouth), the lowest of them within
+  ``max_rest_gap_m`` of the wall's top (resting on it, not floating far above);
+- that load rises: its voxels (all those over the wall's top plus ``clearance_m``) span at least
+  ``min_load_rise_m`` in height (5th to 95th percentile). A closed cylinder's or a box's own top, just over
+  the band a wall was fitted to, is a thin flat layer;
+- the wall passes the cylinder cut's own tests with ``cylinder``'s parameters: the wall and ridge shares
+  lowered (``min_wall_share`` 0.5, ``min_ridge_share`` 0.25), the azimuth span and gap, the height and the
+  bend share as for a cylinder beside a neighbour (a box's vertical edge still does not bend).
+
+The cut is the cylinder cut's: the cup is every voxel within ``piece_margin_m`` of the circle from the wall's
+foot to its top (plus ``top_margin_m``), with its handle; the rest (what rested on the rim, and anything else
+the segment held) keeps the segment's label. One cup per segment.
+
+The parameters were set on the depth frames of development seeds 101-150 and 151-200 (robot regime, 500
+frames): merged segments 68 -> 63, fragments 29 -> 30 (8 segments fixed, 3 made worse; seeds 201-230, not
+looked at while setting them, are the check in the README). Pure numpy/scipy; deterministic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .cylinders import CylinderSplit, accept_wall, split_cylinders
+from .shape_fit import spread
+
+__all__ = ["RimSplit", "carries_load", "split_rims"]
+
+
+def _rim_cylinder() -> CylinderSplit:
+    return CylinderSplit(min_wall_share=0.5, min_ridge_share=0.25, max_cylinders=1)
+
+
+@dataclass(frozen=True)
+class RimSplit:
+    """Parameters of :func:`split_rims` (metres; point counts are voxels of the segment's cloud)."""
+
+    foot_m: float = 0.01
+    min_wall_height_m: float = 0.03
+    clearance_m: float = 0.008
+    load_margin_m: float = 0.005
+    min_load_points: int = 40
+    max_rest_gap_m: float = 0.02
+    min_load_rise_m: float = 0.008
+    # the vote, the fit, the wall tests and the cut (see the module docstring for the two shares lowered)
+    cylinder: CylinderSplit = field(default_factory=_rim_cylinder)
+
+    def __post_init__(self) -> None:
+        lengths = (self.foot_m, self.min_wall_height_m, self.clearance_m, self.load_margin_m, self.max_rest_gap_m)
+        if min(lengths) < 0 or self.min_load_rise_m < 0:
+            raise InputError(
+                "RimSplit: foot_m, min_wall_height_m, clearance_m, load_margin_m, max_rest_gap_m and "
+                f"min_load_rise_m must be >= 0; got {(*lengths, self.min_load_rise_m)}"
+            )
+        if self.min_load_points < 1:
+            raise InputError(f"RimSplit: min_load_points must be >= 1, got {self.min_load_points}")
+
+
+def carries_load(
+    p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
+    cfg: RimSplit,
+) -> bool:  # fmt: skip
+    """Whether the banded wall inliers ``wall[idx]`` of the circle (``centre``, ``radius``) are a cup's standing on
+    the table with a load on its rim (the tests of the module docstring)."""
+    z = p[wall[idx], 2]
+    if z.min() > p[:, 2].min() + cfg.foot_m or spread(z) < cfg.min_wall_height_m:
+        return False
+    above = p[:, 2] > z.max() + cfg.clearance_m
+    over = above & (np.linalg.norm(p[:, :2] - centre, axis=1) <= radius + cfg.load_margin_m)
+    if over.sum() < cfg.min_load_points or p[over, 2].min() > z.max() + cfg.max_rest_gap_m:
+        return False
+    if spread(p[above, 2]) < cfg.min_load_rise_m:
+        return False
+    return accept_wall(p, n, wall, idx, centre, radius, cfg.cylinder)
+
+
+def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None = None) -> np.ndarray:
+    """Piece label per voxel: 1 for a cup cut out from under what rests on its rim, 0 for the rest; all zeros
+    when the segment holds no such cup. ``points`` and ``normals`` (N, 3) are the segment's voxels and their
+    camera-oriented normals (robot frame, z up)."""
+    cfg = config or RimSplit()
+
+    def test(
+        p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
+        _: CylinderSplit,
+    ) -> bool:  # fmt: skip
+        return carries_load(p, n, wall, idx, centre, radius, cfg)
+
+    return split_cylinders(points, normals, cfg.cylinder, accept=test)
