@@ -29,8 +29,9 @@ foot to its top (plus ``top_margin_m``), with its handle; the rest (what rested 
 the segment held) keeps the segment's label. One cup per segment.
 
 The parameters were set on the depth frames of development seeds 101-150 and 151-200 (robot regime, 500
-frames): merged segments 68 -> 63, fragments 29 -> 30 (8 segments fixed, 3 made worse; seeds 201-230, not
-looked at while setting them, are the check in the README). Pure numpy/scipy; deterministic.
+frames): merged segments 68 -> 62, fragments 29 -> 30 (8 segments fixed, 3 made worse); on seeds 201-230, not
+looked at while setting them, merged 22 -> 19, fragments 13 -> 13 (4 fixed, 1 made worse). Pure numpy/scipy;
+deterministic.
 """
 
 from __future__ import annotations
