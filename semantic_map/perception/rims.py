@@ -1,4 +1,4 @@
-"""Cutting an open cup (or a can) out from under what rests on its rim: a tool laid across it, a box set on it.
+"""Cutting a cup out of a stack at its rim or its foot: a tool laid across it, a box set on it, it on another.
 
 An object resting on a cup's rim touches it all round the rim, so DBSCAN joins them, and the stack split finds
 no support's top to cut at: an open cup shows the camera a thin rim and its inside, not a flat top. The
@@ -24,13 +24,22 @@ cylinder cut's vote, fit, band and cut (steps 1, 2 and 4 of :mod:`.cylinders`) w
   lowered (``min_wall_share`` 0.5, ``min_ridge_share`` 0.25), the azimuth span and gap, the height and the
   bend share as for a cylinder beside a neighbour (a box's vertical edge still does not bend).
 
+The same wall, turned over: a cup standing on what is under it (another cup's rim, a box's top mostly hidden by
+the cup) is cut out of the stack when its wall's foot lies at least ``min_support_height_m`` over the segment's
+lowest point, at least ``min_load_points`` voxels lie lower than the foot less ``clearance_m`` within
+``support_reach_m`` of its circle (what it stands on, seen below it), the highest of them within
+``max_rest_gap_m`` of the foot, and the wall passes the same tests. (Two cups of nearly one radius, one on the
+other, fit one circle whose band runs through both: no wall ends at the upper cup's foot, and they stay merged.)
+
 The cut is the cylinder cut's: the cup is every voxel within ``piece_margin_m`` of the circle from the wall's
 foot to its top (plus ``top_margin_m``), with its handle; the rest (what rested on the rim, and anything else
-the segment held) keeps the segment's label. One cup per segment.
+the segment held) keeps the segment's label; for a cup on a support the cut runs from its foot up, and the
+support keeps the label. One cup per segment.
 
 The parameters were set on the depth frames of development seeds 101-150 and 151-200 (robot regime, 500
 frames): merged segments 68 -> 62, fragments 29 -> 30 (8 segments fixed, 3 made worse); on seeds 201-230, not
-looked at while setting them, merged 22 -> 19, fragments 13 -> 13 (4 fixed, 1 made worse). Pure numpy/scipy;
+looked at while setting them, merged 22 -> 19, fragments 13 -> 13 (4 fixed, 1 made worse). The support rule, set
+on the same 500 frames afterwards: merged 62 -> 59, fragments 30 -> 30; seeds 201-230 unchanged. Pure numpy/scipy;
 deterministic.
 """
 
@@ -44,7 +53,7 @@ from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, split_cylinders
 from .shape_fit import spread
 
-__all__ = ["RimSplit", "carries_load", "split_rims"]
+__all__ = ["RimSplit", "carries_load", "split_rims", "stands_on_support"]
 
 
 def _rim_cylinder() -> CylinderSplit:
@@ -62,6 +71,9 @@ class RimSplit:
     min_load_points: int = 40
     max_rest_gap_m: float = 0.02
     min_load_rise_m: float = 0.008
+    # a cup standing on a support (None: no such cut); the support's voxels within support_reach_m of the circle
+    min_support_height_m: float | None = 0.03
+    support_reach_m: float = 0.03
     # the vote, the fit, the wall tests and the cut (see the module docstring for the two shares lowered)
     cylinder: CylinderSplit = field(default_factory=_rim_cylinder)
 
@@ -71,6 +83,13 @@ class RimSplit:
             raise InputError(
                 "RimSplit: foot_m, min_wall_height_m, clearance_m, load_margin_m, max_rest_gap_m and "
                 f"min_load_rise_m must be >= 0; got {(*lengths, self.min_load_rise_m)}"
+            )
+        low = self.min_support_height_m is not None and self.min_support_height_m <= self.foot_m
+        if low or self.support_reach_m < 0:
+            raise InputError(
+                "RimSplit: min_support_height_m must be None or over foot_m (a wall on the table is no cup on a "
+                f"support) and support_reach_m >= 0; got {self.min_support_height_m}, {self.support_reach_m} "
+                f"(foot_m {self.foot_m})"
             )
         if self.min_load_points < 1:
             raise InputError(f"RimSplit: min_load_points must be >= 1, got {self.min_load_points}")
@@ -94,16 +113,35 @@ def carries_load(
     return accept_wall(p, n, wall, idx, centre, radius, cfg.cylinder)
 
 
+def stands_on_support(
+    p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
+    cfg: RimSplit,
+) -> bool:  # fmt: skip
+    """Whether the banded wall inliers ``wall[idx]`` are a cup's standing on a support (its foot high over the
+    table, the support seen under the foot near its circle and reaching up to it; see the module docstring)."""
+    if cfg.min_support_height_m is None:
+        return False
+    z = p[wall[idx], 2]
+    if z.min() < p[:, 2].min() + cfg.min_support_height_m or spread(z) < cfg.min_wall_height_m:
+        return False
+    below = p[:, 2] < z.min() - cfg.clearance_m
+    under = below & (np.linalg.norm(p[:, :2] - centre, axis=1) <= radius + cfg.support_reach_m)
+    if under.sum() < cfg.min_load_points or p[under, 2].max() < z.min() - cfg.max_rest_gap_m:
+        return False
+    return accept_wall(p, n, wall, idx, centre, radius, cfg.cylinder)
+
+
 def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None = None) -> np.ndarray:
-    """Piece label per voxel: 1 for a cup cut out from under what rests on its rim, 0 for the rest; all zeros
-    when the segment holds no such cup. ``points`` and ``normals`` (N, 3) are the segment's voxels and their
-    camera-oriented normals (robot frame, z up)."""
+    """Piece label per voxel: 1 for a cup cut out from under what rests on its rim (or off what it stands on),
+    0 for the rest; all zeros when the segment holds no such cup. ``points`` and ``normals`` (N, 3) are the
+    segment's voxels and their camera-oriented normals (robot frame, z up)."""
     cfg = config or RimSplit()
 
     def test(
         p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
         _: CylinderSplit,
     ) -> bool:  # fmt: skip
-        return carries_load(p, n, wall, idx, centre, radius, cfg)
+        on_rim = carries_load(p, n, wall, idx, centre, radius, cfg)
+        return on_rim or stands_on_support(p, n, wall, idx, centre, radius, cfg)
 
     return split_cylinders(points, normals, cfg.cylinder, accept=test)

@@ -1,5 +1,6 @@
-"""Cutting an open cup out from under what rests on its rim: a box set on a cup and a tool laid across one come
-apart from the cup; a cup, a cup with its handle, a closed cylinder, a box and a cup beside a box stay whole.
+"""Cutting a cup out of a stack at its rim or its foot: a box set on a cup and a tool laid across one come apart
+from the cup, a cup standing on a box from the box; a cup, a cup with its handle, a closed cylinder, a box and a
+cup beside a box stay whole.
 Each acceptance rule is one that can fail: a flat lid on the rim stays with the cup only by the rise test; on
 real robot-regime percepts the cup is cut only because the wall and ridge shares are lowered (with the cylinder
 cut's own shares it is not).
@@ -14,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_perception_convexity import TABLE_Z, _box, _cup, _disc, _purity, _seen, _tube
+from test_perception_convexity import TABLE_Z, _box, _cup, _disc, _purity, _rim, _seen, _tube
 
 from semantic_map.errors import InputError
 from semantic_map.perception.cylinders import CylinderSplit, split_cylinders
@@ -91,6 +92,44 @@ def test_robot_frames_cups_under_loads_are_cut_with_the_shares_lowered(name: str
     assert np.mean(pieces[~is_cup] == 0) >= 0.8  # but for the load's foot over the mouth (top_margin_m)
 
 
+def _cup_at(cx: float, cy: float, r: float, h: float, z0: float) -> list:
+    """An open cup (6 mm wall, 12 mm floor) standing at height ``z0``."""
+    return [
+        _tube(cx, cy, r, z0, z0 + h),
+        _tube(cx, cy, r - 0.006, z0 + 0.012, z0 + h, outward=False),
+        _disc(cx, cy, r - 0.006, z0 + 0.012),
+        _rim(cx, cy, r - 0.006, r, z0 + h),
+    ]
+
+
+def test_a_cup_standing_on_a_box_comes_off_it_by_the_support_rule() -> None:
+    box = _box(0.6, 0.0, 0.09, 0.09, 0.08)
+    cup = _cup_at(0.6, 0.0, 0.035, 0.07, TABLE_Z + 0.08)
+    vox, normals, who = _seen([*box, *cup])
+    upper = who >= len(box)
+    pieces = split_rims(vox, normals)
+    assert pieces.max() == 1
+    assert np.mean(pieces[upper] == 1) >= 0.9 and np.mean(pieces[~upper] == 0) >= 0.9
+    assert split_rims(vox, normals, RimSplit(min_support_height_m=None)).max() == 0  # the rule is what cuts it
+
+
+@pytest.mark.parametrize("name", ["cup_on_box", "cup_on_cup"])
+def test_robot_frames_cups_standing_on_supports_are_cut_by_the_support_rule(name: str) -> None:
+    """Real percepts of the robot regime (development seeds 129 scene 2, a cup standing on a box whose top it
+    mostly hides; 117 scene 4, a cup on a wider cup): the cylinder cut rejects the upper cup, the rim cut without
+    the support rule finds nothing, with it the upper cup comes out."""
+    with np.load(_SEGMENTS) as data:
+        vox = data[f"{name}_points"].astype(np.float64)
+        normals = data[f"{name}_normals"].astype(np.float64)
+        upper = data[f"{name}_is_cup"]  # the upper cup's voxels
+    assert split_cylinders(vox, normals).max() == 0
+    assert split_rims(vox, normals, RimSplit(min_support_height_m=None)).max() == 0
+    pieces = split_rims(vox, normals)
+    assert pieces.max() == 1
+    assert np.mean(pieces[upper] == 1) >= 0.95
+    assert np.mean(pieces[~upper] == 0) >= 0.9
+
+
 def test_the_cut_is_deterministic_and_order_free() -> None:
     vox, normals, _ = _seen([*_CUP, *_box(0.6, 0.0, 0.06, 0.05, 0.04, TABLE_Z + 0.07)])
     first = split_rims(vox, normals)
@@ -104,3 +143,5 @@ def test_bad_parameters_are_named() -> None:
         RimSplit(min_load_rise_m=-0.001)
     with pytest.raises(InputError, match="min_load_points"):
         RimSplit(min_load_points=0)
+    with pytest.raises(InputError, match="min_support_height_m"):
+        RimSplit(min_support_height_m=0.005)
