@@ -5,6 +5,9 @@ dataset <= 10 minutes on 2 cores).
     .venv/bin/python tools/bench_tabletop.py --full     # also regenerate the whole dataset (workers=2) into a temp dir
     .venv/bin/python tools/bench_tabletop.py --robot 101 102 103   # robot-regime scenes with and without the cuts
 
+For ``--robot`` set ``OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1``: the normals (open3d) and the fits run on threads,
+and on a shared machine their CPU time then varies with the other jobs by more than the cuts cost.
+
 Prints medians; nothing here is a test.
 """
 
@@ -120,10 +123,10 @@ def bench_full(workers: int) -> None:
 
 def bench_robot(seeds: list[int]) -> None:
     """One robot-regime scene per seed (layout, physics, render, perception, interaction), with the segmentation's
-    steps added one by one, and the default with this release's rules switched off (the ledge; the small-ball
-    allowance, extra places and tube guard; the cylinder cut's handle lift, lean allowance, facing walls and bend
-    test); median seconds per scene, median segmentation CPU per frame (``perceive_frame``, every layout tried),
-    and the ratios to DBSCAN with the stack and concave splits and the join, all in one run."""
+    steps added one by one (the rim cut last), and the cylinder cut with its later rules switched off (the ledge;
+    the small-ball allowance, extra places and tube guard; the cylinder cut's handle lift, lean allowance, facing
+    walls and bend test); median seconds per scene, median segmentation CPU per frame (``perceive_frame``, every
+    layout tried), and the ratios to DBSCAN with the stack and concave splits and the join, all in one run."""
     from dataclasses import replace
 
     from semantic_map.sim.tabletop import robot_scenes
@@ -145,10 +148,11 @@ def bench_robot(seeds: list[int]) -> None:
         ),
     )
     variants = [
-        ("stack + concave split + join", replace(full, spheres=None, cylinders=None)),
-        ("+ ball cut", replace(full, cylinders=None)),
-        ("+ cylinder cut, this release off", before),
-        ("+ cylinder cut (default)", full),
+        ("stack + concave split + join", replace(full, spheres=None, cylinders=None, rims=None)),
+        ("+ ball cut", replace(full, cylinders=None, rims=None)),
+        ("+ cylinder cut, later rules off", replace(before, rims=None)),
+        ("+ cylinder cut", replace(full, rims=None)),
+        ("+ rim cut (default)", full),
     ]
     segmenting: list[float] = []
     perceive = robot_scenes.perceive_frame
@@ -160,22 +164,27 @@ def bench_robot(seeds: list[int]) -> None:
         return out
 
     print(f"robot-regime scene generation, one scene per seed of {seeds} (median of the seeds)")
-    base = seg_base = 0.0
+    # seed by seed, every variant in turn: a shared machine's load drifts, and the variants of one seed are then
+    # measured within seconds of one another
+    wall: dict[str, list[float]] = {name: [] for name, _ in variants}
+    cpu: dict[str, list[float]] = {name: [] for name, _ in variants}
+    seg: dict[str, list[float]] = {name: [] for name, _ in variants}
     robot_scenes.perceive_frame = timed  # type: ignore[assignment]
     try:
-        for name, regime in variants:
-            wall, cpu = [], []
-            segmenting.clear()
-            for seed in seeds:
+        for seed in seeds:
+            for name, regime in variants:
+                segmenting.clear()
                 t, c = time.perf_counter(), time.process_time()
                 generate_robot_scenes(seed, 1, queries_per_scene=0, regime=regime)
-                wall.append(time.perf_counter() - t)
-                cpu.append(time.process_time() - c)
-            w, c_med, seg = statistics.median(wall), statistics.median(cpu), statistics.median(segmenting)
-            base, seg_base = base or c_med, seg_base or seg
+                wall[name].append(time.perf_counter() - t)
+                cpu[name].append(time.process_time() - c)
+                seg[name] += segmenting
+        base, seg_base = statistics.median(cpu[variants[0][0]]), statistics.median(seg[variants[0][0]])
+        for name, _ in variants:
+            w, c_med, s_med = statistics.median(wall[name]), statistics.median(cpu[name]), statistics.median(seg[name])
             print(
                 f"  {name:34s} {w:6.2f} s wall  {c_med:6.2f} s CPU  CPU ratio {c_med / base:.2f}   "
-                f"segmentation {seg:5.3f} s CPU per frame ({len(segmenting)} frames)  ratio {seg / seg_base:.2f}"
+                f"segmentation {s_med:5.3f} s CPU per frame ({len(seg[name])} frames)  ratio {s_med / seg_base:.2f}"
             )
     finally:
         robot_scenes.perceive_frame = perceive
