@@ -136,6 +136,12 @@ def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None 
     0 for the rest; all zeros when the segment holds no such cup. ``points`` and ``normals`` (N, 3) are the
     segment's voxels and their camera-oriented normals (robot frame, z up)."""
     cfg = config or RimSplit()
+    p, n = np.asarray(points, dtype=np.float64), np.asarray(normals, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
+        raise InputError(
+            f"split_rims needs (N, 3) points and normals of one segment, got {p.shape} and {n.shape}; pass the "
+            "segment's voxels and their normals"
+        )
 
     def test(
         p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
@@ -144,4 +150,4 @@ def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None 
         on_rim = carries_load(p, n, wall, idx, centre, radius, cfg)
         return on_rim or stands_on_support(p, n, wall, idx, centre, radius, cfg)
 
-    return split_cylinders(points, normals, cfg.cylinder, accept=test)
+    return split_cylinders(p, n, cfg.cylinder, accept=test)

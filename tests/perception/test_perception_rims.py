@@ -138,10 +138,12 @@ def test_the_cut_is_deterministic_and_order_free() -> None:
     np.testing.assert_array_equal(split_rims(vox[perm], normals[perm]), first[perm])
 
 
-def test_bad_parameters_are_named() -> None:
+def test_bad_parameters_and_inputs_are_named() -> None:
     with pytest.raises(InputError, match="min_load_rise_m"):
         RimSplit(min_load_rise_m=-0.001)
     with pytest.raises(InputError, match="min_load_points"):
         RimSplit(min_load_points=0)
     with pytest.raises(InputError, match="min_support_height_m"):
         RimSplit(min_support_height_m=0.005)
+    with pytest.raises(InputError, match=r"split_rims needs \(N, 3\) points and normals"):
+        split_rims(np.zeros((10, 3)), np.zeros((9, 3)))
