@@ -136,6 +136,7 @@ def bench_robot(seeds: list[int]) -> None:
     assert full.stacks is not None and full.spheres is not None and full.cylinders is not None
     before = replace(
         full,
+        rims=None,
         stacks=replace(full.stacks, ledge_tilt_rad=None),
         spheres=replace(full.spheres, normal_patch_m=0.0, places=0, rod_axis_step_deg=0.0),
         cylinders=replace(
@@ -150,7 +151,7 @@ def bench_robot(seeds: list[int]) -> None:
     variants = [
         ("stack + concave split + join", replace(full, spheres=None, cylinders=None, rims=None)),
         ("+ ball cut", replace(full, cylinders=None, rims=None)),
-        ("+ cylinder cut, later rules off", replace(before, rims=None)),
+        ("+ cylinder cut, later rules off", before),
         ("+ cylinder cut", replace(full, rims=None)),
         ("+ rim cut (default)", full),
     ]

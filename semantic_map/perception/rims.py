@@ -53,7 +53,7 @@ from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, split_cylinders
 from .shape_fit import spread
 
-__all__ = ["RimSplit", "carries_load", "split_rims", "stands_on_support"]
+__all__ = ["RimSplit", "in_a_stack", "split_rims"]
 
 
 def _rim_cylinder() -> CylinderSplit:
@@ -95,38 +95,38 @@ class RimSplit:
             raise InputError(f"RimSplit: min_load_points must be >= 1, got {self.min_load_points}")
 
 
-def carries_load(
-    p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
-    cfg: RimSplit,
-) -> bool:  # fmt: skip
-    """Whether the banded wall inliers ``wall[idx]`` of the circle (``centre``, ``radius``) are a cup's standing on
-    the table with a load on its rim (the tests of the module docstring)."""
-    z = p[wall[idx], 2]
-    if z.min() > p[:, 2].min() + cfg.foot_m or spread(z) < cfg.min_wall_height_m:
+def _carries_load(p: np.ndarray, z: np.ndarray, off_axis: np.ndarray, radius: float, cfg: RimSplit) -> bool:
+    """A wall (inlier heights ``z``) standing on the table with a load on its rim; ``off_axis`` is every voxel's
+    horizontal distance from the circle's axis."""
+    if z.min() > p[:, 2].min() + cfg.foot_m:
         return False
     above = p[:, 2] > z.max() + cfg.clearance_m
-    over = above & (np.linalg.norm(p[:, :2] - centre, axis=1) <= radius + cfg.load_margin_m)
+    over = above & (off_axis <= radius + cfg.load_margin_m)
     if over.sum() < cfg.min_load_points or p[over, 2].min() > z.max() + cfg.max_rest_gap_m:
         return False
-    if spread(p[above, 2]) < cfg.min_load_rise_m:
+    return spread(p[above, 2]) >= cfg.min_load_rise_m
+
+
+def _stands_on_support(p: np.ndarray, z: np.ndarray, off_axis: np.ndarray, radius: float, cfg: RimSplit) -> bool:
+    """A wall whose foot stands high over the table on a support seen under it near its circle, reaching up to it."""
+    if cfg.min_support_height_m is None or z.min() < p[:, 2].min() + cfg.min_support_height_m:
         return False
-    return accept_wall(p, n, wall, idx, centre, radius, cfg.cylinder)
+    under = (p[:, 2] < z.min() - cfg.clearance_m) & (off_axis <= radius + cfg.support_reach_m)
+    return bool(under.sum() >= cfg.min_load_points and p[under, 2].max() >= z.min() - cfg.max_rest_gap_m)
 
 
-def stands_on_support(
+def in_a_stack(
     p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
     cfg: RimSplit,
 ) -> bool:  # fmt: skip
-    """Whether the banded wall inliers ``wall[idx]`` are a cup's standing on a support (its foot high over the
-    table, the support seen under the foot near its circle and reaching up to it; see the module docstring)."""
-    if cfg.min_support_height_m is None:
-        return False
+    """Whether the banded wall inliers ``wall[idx]`` of the circle (``centre``, ``radius``) are a cup's carrying a
+    load on its rim or standing on a support (the tests of the module docstring), and pass the cylinder cut's
+    wall tests with ``cfg.cylinder``'s shares."""
     z = p[wall[idx], 2]
-    if z.min() < p[:, 2].min() + cfg.min_support_height_m or spread(z) < cfg.min_wall_height_m:
+    if spread(z) < cfg.min_wall_height_m:
         return False
-    below = p[:, 2] < z.min() - cfg.clearance_m
-    under = below & (np.linalg.norm(p[:, :2] - centre, axis=1) <= radius + cfg.support_reach_m)
-    if under.sum() < cfg.min_load_points or p[under, 2].max() < z.min() - cfg.max_rest_gap_m:
+    off_axis = np.linalg.norm(p[:, :2] - centre, axis=1)
+    if not (_carries_load(p, z, off_axis, radius, cfg) or _stands_on_support(p, z, off_axis, radius, cfg)):
         return False
     return accept_wall(p, n, wall, idx, centre, radius, cfg.cylinder)
 
@@ -144,10 +144,9 @@ def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None 
         )
 
     def test(
-        p: np.ndarray, n: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
+        q: np.ndarray, m: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
         _: CylinderSplit,
     ) -> bool:  # fmt: skip
-        on_rim = carries_load(p, n, wall, idx, centre, radius, cfg)
-        return on_rim or stands_on_support(p, n, wall, idx, centre, radius, cfg)
+        return in_a_stack(q, m, wall, idx, centre, radius, cfg)
 
     return split_cylinders(p, n, cfg.cylinder, accept=test)

@@ -73,6 +73,16 @@ def test_a_flat_layer_on_the_rim_is_no_load_by_the_rise_test() -> None:
 _SEGMENTS = Path(__file__).parent / "data" / "rim_segments.npz"
 
 
+def _segment(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(voxels, normals, which voxels are the cut cup's) of one stored robot-regime segment."""
+    with np.load(_SEGMENTS) as data:
+        return (
+            data[f"{name}_points"].astype(np.float64),
+            data[f"{name}_normals"].astype(np.float64),
+            data[f"{name}_is_cup"],
+        )
+
+
 @pytest.mark.parametrize("name", ["box_on_cup", "tool_across_cup", "tool_on_cup"])
 def test_robot_frames_cups_under_loads_are_cut_with_the_shares_lowered(name: str) -> None:
     """Real percepts of the robot regime (development seeds 124 scene 3, 140 scene 1, 110 scene 1: the segment
@@ -80,10 +90,7 @@ def test_robot_frames_cups_under_loads_are_cut_with_the_shares_lowered(name: str
     cylinder cut rejects each cup (wall share 0.57-0.65 < 0.7; two of them by ridge share 0.29, 0.35 < 0.4 too);
     so does the rim cut with the
     cylinder cut's own shares; with the lowered shares the cup comes out."""
-    with np.load(_SEGMENTS) as data:
-        vox = data[f"{name}_points"].astype(np.float64)
-        normals = data[f"{name}_normals"].astype(np.float64)
-        is_cup = data[f"{name}_is_cup"]
+    vox, normals, is_cup = _segment(name)
     assert split_cylinders(vox, normals).max() == 0
     assert split_rims(vox, normals, RimSplit(cylinder=CylinderSplit(max_cylinders=1))).max() == 0
     pieces = split_rims(vox, normals)
@@ -118,10 +125,7 @@ def test_robot_frames_cups_standing_on_supports_are_cut_by_the_support_rule(name
     """Real percepts of the robot regime (development seeds 129 scene 2, a cup standing on a box whose top it
     mostly hides; 117 scene 4, a cup on a wider cup): the cylinder cut rejects the upper cup, the rim cut without
     the support rule finds nothing, with it the upper cup comes out."""
-    with np.load(_SEGMENTS) as data:
-        vox = data[f"{name}_points"].astype(np.float64)
-        normals = data[f"{name}_normals"].astype(np.float64)
-        upper = data[f"{name}_is_cup"]  # the upper cup's voxels
+    vox, normals, upper = _segment(name)  # upper: the upper cup's voxels
     assert split_cylinders(vox, normals).max() == 0
     assert split_rims(vox, normals, RimSplit(min_support_height_m=None)).max() == 0
     pieces = split_rims(vox, normals)
