@@ -53,7 +53,15 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import InputError
-from .shape_fit import azimuths_deg, fit_round, lean_tolerance_deg, round_inliers, spread, vote_peaks
+from .shape_fit import (
+    azimuths_deg,
+    connected_parts,
+    fit_round,
+    lean_tolerance_deg,
+    round_inliers,
+    spread,
+    vote_peaks,
+)
 
 __all__ = ["Cylinder", "CylinderSplit", "WallTest", "accept_wall", "best_cylinder", "fit_circle", "split_cylinders"]
 
@@ -249,16 +257,6 @@ def best_cylinder(
     return best
 
 
-def _components(points: np.ndarray, adjacency_m: float) -> np.ndarray:
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
-    pairs = cKDTree(points).query_pairs(adjacency_m, output_type="ndarray")
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
-    return np.asarray(connected_components(graph, directed=False)[1])
-
-
 def split_cylinders(
     points: np.ndarray, normals: np.ndarray, cfg: CylinderSplit | None = None, accept: WallTest | None = None
 ) -> np.ndarray:
@@ -282,7 +280,7 @@ def split_cylinders(
         inside &= (q[:, 2] >= cyl.bottom_m - cfg.piece_margin_m) & (q[:, 2] <= cyl.top_m + cfg.top_margin_m)
         out = np.flatnonzero(~inside)
         if len(out):
-            comp = _components(q[out], cfg.adjacency_m)
+            comp = connected_parts(q[out], cfg.adjacency_m)
             for c in np.unique(comp):
                 member = out[comp == c]
                 reach = np.linalg.norm(q[member, :2] - cyl.axis_xy, axis=1).max() - cyl.radius_m

@@ -4,7 +4,8 @@
 cylinder's axis, voted at x − r h from the wall's horizontal cross-section). Both read the best-voted
 (radius, cell) bins of :func:`vote_peaks` as starting points, refine them with :func:`fit_round` on the
 :func:`round_inliers`, and measure how far their inliers turn around the centre with :func:`azimuths_deg` and
-:func:`spread`. Pure numpy; deterministic: bins with more votes first, ties to the lower radius, then the
+:func:`spread`; what is left once a shape is cut out falls into :func:`connected_parts`. Pure numpy/scipy;
+deterministic: bins with more votes first, ties to the lower radius, then the
 lower cell.
 """
 
@@ -14,7 +15,15 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["azimuths_deg", "fit_round", "lean_tolerance_deg", "round_inliers", "spread", "vote_peaks"]
+__all__ = [
+    "azimuths_deg",
+    "connected_parts",
+    "fit_round",
+    "lean_tolerance_deg",
+    "round_inliers",
+    "spread",
+    "vote_peaks",
+]
 
 
 def vote_peaks(
@@ -57,6 +66,18 @@ def vote_peaks(
         if np.all(np.linalg.norm(taken - means[k], axis=1) >= reach):
             out.append((flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])))
     return out
+
+
+def connected_parts(points: np.ndarray, gap_m: float) -> np.ndarray:
+    """Connected-part label per point (N, D): points closer than ``gap_m`` are joined (what is left of a
+    segment once a shape is cut out of it falls into these)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(points).query_pairs(gap_m, output_type="ndarray").reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
+    return np.asarray(connected_components(graph, directed=False)[1])
 
 
 def fit_round(points: np.ndarray, what: str = "fit_round") -> tuple[np.ndarray, float]:

@@ -44,11 +44,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from .hulls import inside_hull_xy
+from .shape_fit import connected_parts
 
 __all__ = ["StackSplit", "split_stack"]
 
@@ -78,20 +77,13 @@ class StackSplit:
     ledge_through_m: float = 0.003  # a foot wall this close (x, y) to a wall below the ledge runs on through it
 
 
-def _parts(points: np.ndarray, gap: float) -> np.ndarray:
-    """Connected-component label per point, points closer than ``gap`` joined."""
-    pairs = cKDTree(points).query_pairs(gap, output_type="ndarray").reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
-    return np.asarray(connected_components(graph, directed=False)[1])
-
-
 def _rests_on(
     points: np.ndarray, up: np.ndarray, top: np.ndarray, above: np.ndarray, h: float, cfg: StackSplit
 ) -> bool:
     """Whether the points ``above`` the candidate top (masks over ``points``; ``top`` is its footprint) are
     objects resting on it."""
     upper, top_xy = points[above], points[top, :2]
-    part = _parts(upper, cfg.part_gap_m)
+    part = connected_parts(upper, cfg.part_gap_m)
     inside = inside_hull_xy(upper[:, :2], top_xy, cfg.hull_margin_m)
     if inside.mean() < cfg.min_inside_share:
         return False
