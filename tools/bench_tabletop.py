@@ -123,10 +123,11 @@ def bench_full(workers: int) -> None:
 
 def bench_robot(seeds: list[int]) -> None:
     """One robot-regime scene per seed (layout, physics, render, perception, interaction), with the segmentation's
-    steps added one by one (the rim cut last), and the cylinder cut with its later rules switched off (the ledge;
-    the small-ball allowance, extra places and tube guard; the cylinder cut's handle lift, lean allowance, facing
-    walls and bend test); median seconds per scene, median segmentation CPU per frame (``perceive_frame``, every
-    layout tried), and the ratios to DBSCAN with the stack and concave splits and the join, all in one run."""
+    steps added one by one (the rim cut, then the plate cut, last), and the cylinder cut with its later rules
+    switched off (the ledge; the small-ball allowance, extra places and tube guard; the cylinder cut's handle lift,
+    lean allowance, facing walls and bend test); median seconds per scene, median segmentation CPU per frame
+    (``perceive_frame``, every layout tried), and the ratios to DBSCAN with the stack and concave splits and the
+    join, all in one run."""
     from dataclasses import replace
 
     from semantic_map.sim.tabletop import robot_scenes
@@ -137,6 +138,7 @@ def bench_robot(seeds: list[int]) -> None:
     before = replace(
         full,
         rims=None,
+        plates=None,
         stacks=replace(full.stacks, ledge_tilt_rad=None),
         spheres=replace(full.spheres, normal_patch_m=0.0, places=0, rod_axis_step_deg=0.0),
         cylinders=replace(
@@ -149,11 +151,12 @@ def bench_robot(seeds: list[int]) -> None:
         ),
     )
     variants = [
-        ("stack + concave split + join", replace(full, spheres=None, cylinders=None, rims=None)),
-        ("+ ball cut", replace(full, cylinders=None, rims=None)),
+        ("stack + concave split + join", replace(full, spheres=None, cylinders=None, rims=None, plates=None)),
+        ("+ ball cut", replace(full, cylinders=None, rims=None, plates=None)),
         ("+ cylinder cut, later rules off", before),
-        ("+ cylinder cut", replace(full, rims=None)),
-        ("+ rim cut (default)", full),
+        ("+ cylinder cut", replace(full, rims=None, plates=None)),
+        ("+ rim cut", replace(full, plates=None)),
+        ("+ plate cut (default)", full),
     ]
     segmenting: list[float] = []
     perceive = robot_scenes.perceive_frame

@@ -10,6 +10,7 @@
 - :mod:`.spheres`: cutting a ball out of a segment it shares (a ball in a cup, on a plate, against a neighbour);
 - :mod:`.cylinders`: cutting an upright cylinder or cup out of a segment it shares (beside a box, in a stack);
 - :mod:`.rims`: cutting an open cup out from under what rests on its rim (a tool laid across it, a box on it);
+- :mod:`.plates`: cutting a plate out of what touches or rests on it (a tool beside it or across it, a box);
 - :mod:`.shape_fit`: what the two cuts share (votes, the least-squares fit, inliers, azimuth spreads);
 - :mod:`.hulls`: whether points lie within a footprint's convex hull (the stack split, the concave split, the join);
 - :mod:`.audio`: MFCC (numpy/scipy) and the 13 max−min audio features;

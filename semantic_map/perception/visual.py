@@ -22,6 +22,7 @@ from ..errors import InputError
 from .amodal import AmodalJoin, join_pieces
 from .convexity import ConvexSplit, split_concave
 from .cylinders import CylinderSplit, split_cylinders
+from .plates import PlateSplit, split_plates
 from .pointcloud import (
     CameraIntrinsics,
     PerceptionConfig,
@@ -194,6 +195,7 @@ def perceive_frame(
     spheres: SphereSplit | None = None,
     cylinders: CylinderSplit | None = None,
     rims: RimSplit | None = None,
+    plates: PlateSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -202,8 +204,9 @@ def perceive_frame(
     ``only`` restricts feature extraction to these labels. ``stacks`` (DBSCAN segments only) splits a
     segment holding an object that rests on another's flat top (:func:`~.stacks.split_stack`); the upper parts
     get new labels after the DBSCAN ones. ``rims`` (DBSCAN segments only, after ``stacks``) cuts an open cup out
-    from under what rests on its rim (:func:`~.rims.split_rims`); its pieces get new labels too.
-    ``convexity`` (DBSCAN segments only, after ``rims``) splits a
+    from under what rests on its rim (:func:`~.rims.split_rims`); its pieces get new labels too. ``plates``
+    (DBSCAN segments only, next) cuts a plate out of what touches or rests on it (:func:`~.plates.split_plates`);
+    its pieces get new labels too. ``convexity`` (DBSCAN segments only, after ``plates``) splits a
     segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
     its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, next) joins the segments that are pieces
     of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind or
@@ -227,6 +230,8 @@ def perceive_frame(
         parts = _split_stacks(parts, clouds, stacks)
     if rims is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_rims(p, n, rims))
+    if plates is not None and instance_labels is None:
+        parts = _split_parts(parts, clouds, lambda p, n: split_plates(p, n, plates))
     if convexity is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_concave(p, n, convexity))
     if amodal is not None and instance_labels is None:

@@ -5,7 +5,8 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
 - is **segmented by the perception pipeline itself**: plane removal and DBSCAN, the path the training objects
   are seen through (:func:`semantic_map.perception.visual.perceive_frame` without instance masks), then the
   stack split (``stacks``), the cut of a cup from under what rests on its rim (``rims``,
-  :func:`semantic_map.perception.rims.split_rims`) and the concave-boundary split (``convexity``,
+  :func:`semantic_map.perception.rims.split_rims`), the cut of a plate out of what touches or rests on it
+  (``plates``, :func:`semantic_map.perception.plates.split_plates`) and the concave-boundary split (``convexity``,
   :func:`semantic_map.perception.convexity.split_concave`), then the join of the pieces of one object
   (``amodal``, :func:`semantic_map.perception.amodal.join_pieces`: a partly hidden object seen on both sides
   of its occluder, a cup's handle behind or beside its wall), then the ball cut (``spheres``,
@@ -42,6 +43,7 @@ from ...errors import InputError, SimulationError
 from ...perception.amodal import AmodalJoin
 from ...perception.convexity import ConvexSplit
 from ...perception.cylinders import CylinderSplit
+from ...perception.plates import PlateSplit
 from ...perception.rims import RimSplit
 from ...perception.spheres import SphereSplit
 from ...perception.stacks import StackSplit
@@ -87,6 +89,7 @@ class RobotRegime:
     spheres: SphereSplit | None = field(default_factory=SphereSplit)
     cylinders: CylinderSplit | None = field(default_factory=CylinderSplit)
     rims: RimSplit | None = field(default_factory=RimSplit)
+    plates: PlateSplit | None = field(default_factory=PlateSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -206,6 +209,7 @@ def build_robot_scene(
         spheres=regime.spheres,
         cylinders=regime.cylinders,
         rims=regime.rims,
+        plates=regime.plates,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []
