@@ -1,8 +1,10 @@
-"""The ball cut and the cylinder cut on a real robot-regime frame: in the third scene of development seed 104
-(fresh objects, segmented by the perception pipeline, generated here) a small ball touching a thin cylinder and
-a box touching another cylinder share one percept each without the cuts; with them (the default regime) every one
-of those four objects has a percept of its own, no object is split, and each is named right by the default model
-(the CLI's: trained on the default training dataset, refitted on the robot calibration percepts).
+"""The ball cut, the cylinder cut and the plate cut on real robot-regime frames: in the third scene of development
+seed 104 (fresh objects, segmented by the perception pipeline, generated here) a small ball touching a thin cylinder
+and a box touching another cylinder share one percept each without the cuts; with them (the default regime) every
+one of those four objects has a percept of its own, no object is split, and each is named right by the default model
+(the CLI's: trained on the default training dataset, refitted on the robot calibration percepts). In the first scene
+of development seed 124 a thin tool lying against a plate shares the plate's percept without the plate cut; with it
+both have percepts of their own, named right.
 """
 
 from __future__ import annotations
@@ -41,10 +43,32 @@ def test_the_cuts_give_a_ball_and_a_cylinder_percepts_of_their_own() -> None:
     assert _shared(before) == [("ball", "cylinder"), ("box", "cylinder")]
     assert _shared(after) == []
     assert after.fragments == 0 and after.unmatched == 0
-    train = load_tabletop_dataset(TRAIN)
-    model = refit_on_percepts(TabletopWebModel.from_dataset(train), train.objects, load_calibration(CALIBRATION))
-    interp = model.interpret(after.percepts)
+    interp = _model().interpret(after.percepts)
     hosts = after.hosts()
     freed = [o for o in after.truth.objects if before.represented(before.hosts()[o.id]) != {o.id}]
     assert sorted(o.noun for o in freed) == ["ball", "box", "cylinder", "cylinder"]
+    assert all(interp.object(hosts[o.id]).noun == o.noun for o in freed)
+
+
+def _model() -> TabletopWebModel:
+    train = load_tabletop_dataset(TRAIN)
+    return refit_on_percepts(TabletopWebModel.from_dataset(train), train.objects, load_calibration(CALIBRATION))
+
+
+@pytest.mark.skipif(
+    not ((TRAIN / "manifest.json").is_file() and CALIBRATION.is_file()), reason="tabletop datasets not generated"
+)
+def test_the_plate_cut_gives_a_tool_against_a_plate_a_percept_of_its_own() -> None:
+    def scene(plates: bool) -> PerceivedScene:
+        regime = robot_regime() if plates else replace(robot_regime(), plates=None)
+        return generate_robot_scenes(124, 1, queries_per_scene=0, regime=regime)[0][0]
+
+    before, after = scene(plates=False), scene(plates=True)
+    assert _shared(before) == [("plate", "tool")]
+    assert _shared(after) == []
+    assert after.fragments == 0 and after.unmatched == 0
+    interp = _model().interpret(after.percepts)
+    hosts = after.hosts()
+    freed = [o for o in after.truth.objects if before.represented(before.hosts()[o.id]) != {o.id}]
+    assert sorted(o.noun for o in freed) == ["plate", "tool"]
     assert all(interp.object(hosts[o.id]).noun == o.noun for o in freed)
