@@ -22,20 +22,29 @@ cut's vote, fit and band (steps 1 and 2 of :mod:`.cylinders`) with ``cylinder``'
   floor and reads it as bending both ways; the low-wall rule already excludes a ball), the bend share as for a
   cylinder (a box's flat face does not bend).
 
-The cut: the plate is every voxel within ``cylinder.piece_margin_m`` of the circle (horizontally) up to the rim's
-top (the wall's highest inlier) plus ``cylinder.top_margin_m``. The rest falls into connected pieces (voxels
-closer than ``cylinder.adjacency_m``); a piece goes back to the plate when it is small (under
-``cylinder.min_rest_points``), or when it reaches at most ``sliver_reach_m`` out of the circle and at most
-``rise_m`` over the rim's top (the plate's own rim top and outer edge, which the wall's inliers stop a few mm
-short of). What rests on the plate rises well over its rim; what stands beside it reaches well out of it. The
-cut is made only when something is left; one plate per segment. (A square plate has no circle: it is not cut.)
+The cut models the plate as its rim and its floor. The floor's height is the median of the upward-facing voxels
+(normal within ``floor_tilt_deg`` of +z) lying more than ``rim_width_m`` inside the circle and no higher than the
+rim's top (the wall's highest inlier), when there are ``min_floor_points`` of them. The plate is every voxel within
+``cylinder.piece_margin_m`` of the circle (horizontally) up to the rim's top plus ``cylinder.top_margin_m``, but for
+what lies over the floor (more than ``rim_width_m`` inside) higher than ``floor_margin_m`` above it. The rest falls
+into connected pieces (voxels closer than ``cylinder.adjacency_m``); a piece goes back to the plate
+
+- when it lies mostly over the floor and has under ``min_floor_object_points`` voxels or rises less than
+  ``floor_rise_m`` off the floor (the floor's noise): a small ball on the floor shows only a few dozen voxels;
+- when it lies at or outside the rim and has under ``cylinder.min_rest_points`` voxels, or reaches at most
+  ``sliver_reach_m`` out of the circle and at most ``rise_m`` over the rim's top (the plate's own rim top and
+  outer edge, which the wall's inliers stop a few mm short of).
+
+What rests on the plate rises off its floor or over its rim; what stands beside it reaches well out of it. The cut
+is made only when something is left; one plate per segment. (A square plate has no circle: it is not cut.)
 
 The parameters were set on the depth frames of development seeds 101-200 (robot regime, 500 frames, after the
-rim cut): merged segments 59 -> 52, fragments 30 -> 31 (7 merges freed: five tools and two boxes against or on a
-plate; one fragment gone; a plate leaves a piece, and another plate's piece, which lay in a tool's segment, is
-cut out of it as a percept of its own). On seeds 201-230, not looked at while
-setting them: merged 19 -> 18, fragments 13 -> 14 (a plate, a box and a tool in one segment freed; a plate leaves
-a piece). Pure numpy/scipy; deterministic.
+rim cut): merged segments 59 -> 50, fragments 30 -> 31 (9 merges freed: five tools, two boxes and two small balls
+against, across or on a plate; one fragment gone; a plate leaves a piece, and another plate's piece, which lay in a
+tool's segment, is cut out of it as a percept of its own). The floor rule was added last, on the same frames
+(merged 52 -> 50, fragments unchanged). On seeds 201-230, not looked at while setting them: merged 19 -> 17,
+fragments 13 -> 15 (a plate, a box and a tool in one segment and a ball on a plate freed; a plate's piece and a
+cup's piece become fragments). Pure numpy/scipy; deterministic.
 """
 
 from __future__ import annotations
@@ -72,13 +81,37 @@ class PlateSplit:
     max_rim_height_m: float = 0.035
     sliver_reach_m: float = 0.015
     rise_m: float = 0.012
+    # the plate's floor: its upward-facing voxels (normal within floor_tilt_deg of +z) inside the rim (more than
+    # rim_width_m inside the circle), their median height when there are min_floor_points of them (else the floor
+    # is taken at the rim's top: nothing on it is cut)
+    rim_width_m: float = 0.012
+    floor_tilt_deg: float = 25.0
+    min_floor_points: int = 10
+    floor_margin_m: float = 0.006
+    min_floor_object_points: int = 12
+    floor_rise_m: float = 0.008
     # the vote, the fit and the wall tests (see the module docstring for the radii and the shares)
     cylinder: CylinderSplit = field(default_factory=_plate_cylinder)
 
     def __post_init__(self) -> None:
-        lengths = (self.foot_m, self.sliver_reach_m, self.rise_m)
+        lengths = (
+            self.foot_m,
+            self.sliver_reach_m,
+            self.rise_m,
+            self.rim_width_m,
+            self.floor_margin_m,
+            self.floor_rise_m,
+        )
         if min(lengths) < 0:
-            raise InputError(f"PlateSplit: foot_m, sliver_reach_m and rise_m must be >= 0; got {lengths}")
+            raise InputError(
+                "PlateSplit: foot_m, sliver_reach_m, rise_m, rim_width_m, floor_margin_m and floor_rise_m must be "
+                f">= 0; got {lengths}"
+            )
+        if not 0 < self.floor_tilt_deg < 90 or self.min_floor_points < 1 or self.min_floor_object_points < 1:
+            raise InputError(
+                "PlateSplit: floor_tilt_deg must lie in (0, 90), min_floor_points and min_floor_object_points be "
+                f">= 1; got {self.floor_tilt_deg}, {self.min_floor_points}, {self.min_floor_object_points}"
+            )
         if self.max_rim_height_m < self.cylinder.min_height_m:
             raise InputError(
                 f"PlateSplit: max_rim_height_m ({self.max_rim_height_m}) must be at least the wall's "
@@ -123,16 +156,24 @@ def split_plates(points: np.ndarray, normals: np.ndarray, config: PlateSplit | N
     if rim is None:
         return pieces
     off_axis = np.linalg.norm(p[:, :2] - rim.axis_xy, axis=1)
+    inner = off_axis < rim.radius_m - cfg.rim_width_m  # over the plate's floor, inside its rim
+    floor_up = inner & (n[:, 2] > np.cos(np.radians(cfg.floor_tilt_deg))) & (p[:, 2] <= rim.top_m)
+    floor = float(np.median(p[floor_up, 2])) if floor_up.sum() >= cfg.min_floor_points else rim.top_m
     plate = (off_axis <= rim.radius_m + cyl_cfg.piece_margin_m) & (p[:, 2] <= rim.top_m + cyl_cfg.top_margin_m)
+    plate &= ~inner | (p[:, 2] <= floor + cfg.floor_margin_m)
     rest = np.flatnonzero(~plate)
     if len(rest):
         comp = connected_parts(p[rest], cyl_cfg.adjacency_m)
         for c in np.unique(comp):
             member = rest[comp == c]
-            reach = float(off_axis[member].max()) - rim.radius_m
-            rise = float(p[member, 2].max()) - rim.top_m
-            if len(member) < cyl_cfg.min_rest_points or (reach <= cfg.sliver_reach_m and rise <= cfg.rise_m):
-                plate[member] = True  # a sliver, or the plate's own rim top and edge
+            if np.mean(inner[member]) >= 0.5:  # on the floor: an object if it is big enough and rises off it
+                off = len(member) >= cfg.min_floor_object_points and p[member, 2].max() - floor >= cfg.floor_rise_m
+            else:  # at or outside the rim: an object if it reaches out of it or rises over it
+                reach = float(off_axis[member].max()) - rim.radius_m
+                rise = float(p[member, 2].max()) - rim.top_m
+                off = len(member) >= cyl_cfg.min_rest_points and (reach > cfg.sliver_reach_m or rise > cfg.rise_m)
+            if not off:
+                plate[member] = True  # a sliver, the plate's own rim top and edge, or noise over its floor
     if plate.all():
         return pieces
     pieces[plate] = 1

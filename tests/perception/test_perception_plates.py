@@ -1,8 +1,9 @@
-"""Cutting a plate out of a segment: a tool or a box set against a dish's rim and a tool lying across it come
-apart from the dish; a dish alone (whole or partly hidden), a cup, a wide ball, a box and a tool stay whole.
-Each acceptance rule is one that can fail: on real robot-regime percepts the plate is cut only because the ridge
-test is left out (with the cylinder cut's ridge share it is not), and a plate alone stays whole only because its
-rim's top and edge go back to it (without the sliver rule they are cut off).
+"""Cutting a plate out of a segment: a tool or a box set against a dish's rim, a tool lying across it and a small
+ball on its floor come apart from the dish; a dish alone (whole or partly hidden), a cup, a wide ball, a box and a
+tool stay whole. Each acceptance rule is one that can fail: on real robot-regime percepts the plate is cut only
+because the ridge test is left out (with the cylinder cut's ridge share it is not), a plate alone stays whole only
+because its rim's top and edge go back to it (without the sliver rule they are cut off), and the small ball comes
+off the floor only by the floor rule.
 
 The synthetic clouds are those of the concave-split tests (a Kinect at the robot's head, depth noise, the
 pipeline's voxels and normals): :func:`test_perception_convexity._seen`.
@@ -40,6 +41,22 @@ def test_what_touches_or_rests_on_a_dish_comes_apart_from_it(name: str, other: l
     assert _purity(pieces, owner) >= 0.85, name
     assert np.mean(pieces[owner == 0] == 1) >= 0.9, name  # the dish is the cut piece
     assert np.mean(pieces[owner == 1] == 0) >= 0.75, name  # what touched it keeps the label
+
+
+def test_a_small_ball_on_a_dish_floor_comes_apart_by_the_floor_rule() -> None:
+    """A ball 2.4 cm across on the dish's floor (9 mm up), beside a tool against its rim: the ball rises less than
+    1.2 cm over the rim and stays inside it, so the rim rules would give it back to the plate; the floor rule cuts
+    it off."""
+    ball = [_ball(0.62, -0.02, 0.012, TABLE_Z + 0.009)]
+    tool = _box(0.6, 0.085, 0.12, 0.03, 0.02)
+    vox, normals, who = _seen([*_DISH, *ball, *tool])
+    is_ball = who == len(_DISH)
+    assert is_ball.sum() >= 12
+    pieces = split_plates(vox, normals)
+    assert np.mean(pieces[who < len(_DISH)] == 1) >= 0.9
+    assert np.mean(pieces[is_ball] == 0) >= 0.7  # the ball is off the plate (its foot on the floor stays)
+    no_floor_rule = split_plates(vox, normals, PlateSplit(min_floor_object_points=10_000))
+    assert np.mean(no_floor_rule[is_ball] == 0) < 0.3  # without the floor rule it goes back to the plate
 
 
 @pytest.mark.parametrize(
@@ -109,5 +126,7 @@ def test_bad_parameters_and_inputs_are_named() -> None:
         PlateSplit(rise_m=-0.001)
     with pytest.raises(InputError, match="max_rim_height_m"):
         PlateSplit(max_rim_height_m=0.005)
+    with pytest.raises(InputError, match="floor_tilt_deg"):
+        PlateSplit(floor_tilt_deg=90.0)
     with pytest.raises(InputError, match=r"split_plates needs \(N, 3\) points and normals"):
         split_plates(np.zeros((10, 3)), np.zeros((9, 3)))
