@@ -59,6 +59,7 @@ from .shape_fit import (
     fit_round,
     lean_tolerance_deg,
     round_inliers,
+    segment_arrays,
     spread,
     vote_peaks,
 )
@@ -264,10 +265,7 @@ def split_cylinders(
     all zeros when the segment holds no upright cylinder beside something else. ``accept`` replaces step 3's
     test (:mod:`.rims` cuts a cup out from under what rests on its rim with a test of its own)."""
     cfg = cfg or CylinderSplit()
-    p = np.asarray(points, dtype=np.float64)
-    n = np.asarray(normals, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
-        raise InputError(f"split_cylinders needs (N, 3) points and normals, got {p.shape} and {n.shape}")
+    p, n = segment_arrays(points, normals, "split_cylinders")
     pieces = np.zeros(len(p), dtype=np.intp)
     base = float(p[:, 2].min()) if len(p) else 0.0  # the segment's lowest point: the table it stands on
     for label in range(1, cfg.max_cylinders + 1):

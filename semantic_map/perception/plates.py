@@ -55,7 +55,7 @@ import numpy as np
 
 from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, best_cylinder
-from .shape_fit import connected_parts
+from .shape_fit import connected_parts, segment_arrays
 
 __all__ = ["PlateSplit", "low_rim", "split_plates"]
 
@@ -137,22 +137,12 @@ def split_plates(points: np.ndarray, normals: np.ndarray, config: PlateSplit | N
     when the segment holds no plate beside something else. ``points`` and ``normals`` (N, 3) are the segment's
     voxels and their camera-oriented normals (robot frame, z up)."""
     cfg = config or PlateSplit()
-    p, n = np.asarray(points, dtype=np.float64), np.asarray(normals, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
-        raise InputError(
-            f"split_plates needs (N, 3) points and normals of one segment, got {p.shape} and {n.shape}; pass the "
-            "segment's voxels and their normals"
-        )
+    p, n = segment_arrays(points, normals, "split_plates")
     pieces = np.zeros(len(p), dtype=np.intp)
     cyl_cfg = cfg.cylinder
-
-    def test(
-        q: np.ndarray, m: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
-        _: CylinderSplit,
-    ) -> bool:  # fmt: skip
-        return low_rim(q, m, wall, idx, centre, radius, cfg)
-
-    rim = best_cylinder(p, n, cyl_cfg, test)
+    rim = best_cylinder(
+        p, n, cyl_cfg, accept=lambda q, m, wall, idx, centre, radius, _: low_rim(q, m, wall, idx, centre, radius, cfg)
+    )
     if rim is None:
         return pieces
     off_axis = np.linalg.norm(p[:, :2] - rim.axis_xy, axis=1)

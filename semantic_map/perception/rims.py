@@ -51,7 +51,7 @@ import numpy as np
 
 from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, split_cylinders
-from .shape_fit import spread
+from .shape_fit import segment_arrays, spread
 
 __all__ = ["RimSplit", "in_a_stack", "split_rims"]
 
@@ -136,17 +136,7 @@ def split_rims(points: np.ndarray, normals: np.ndarray, config: RimSplit | None 
     0 for the rest; all zeros when the segment holds no such cup. ``points`` and ``normals`` (N, 3) are the
     segment's voxels and their camera-oriented normals (robot frame, z up)."""
     cfg = config or RimSplit()
-    p, n = np.asarray(points, dtype=np.float64), np.asarray(normals, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
-        raise InputError(
-            f"split_rims needs (N, 3) points and normals of one segment, got {p.shape} and {n.shape}; pass the "
-            "segment's voxels and their normals"
-        )
-
-    def test(
-        q: np.ndarray, m: np.ndarray, wall: np.ndarray, idx: np.ndarray, centre: np.ndarray, radius: float,
-        _: CylinderSplit,
-    ) -> bool:  # fmt: skip
-        return in_a_stack(q, m, wall, idx, centre, radius, cfg)
-
-    return split_cylinders(p, n, cfg.cylinder, accept=test)
+    p, n = segment_arrays(points, normals, "split_rims")
+    return split_cylinders(
+        p, n, cfg.cylinder, lambda q, m, wall, idx, centre, radius, _: in_a_stack(q, m, wall, idx, centre, radius, cfg)
+    )

@@ -21,6 +21,7 @@ __all__ = [
     "fit_round",
     "lean_tolerance_deg",
     "round_inliers",
+    "segment_arrays",
     "spread",
     "vote_peaks",
 ]
@@ -66,6 +67,17 @@ def vote_peaks(
         if np.all(np.linalg.norm(taken - means[k], axis=1) >= reach):
             out.append((flat[inverse == k].mean(axis=0), float(radii[uniq[k] // per_radius])))
     return out
+
+
+def segment_arrays(points: np.ndarray, normals: np.ndarray, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """A segment's voxels and normals as float arrays, checked at the boundary of the cut ``what``: both (N, 3)."""
+    p, n = np.asarray(points, dtype=np.float64), np.asarray(normals, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
+        raise InputError(
+            f"{what} needs (N, 3) points and normals of one segment, got {p.shape} and {n.shape}; pass the "
+            "segment's voxels and their normals"
+        )
+    return p, n
 
 
 def connected_parts(points: np.ndarray, gap_m: float) -> np.ndarray:

@@ -58,7 +58,15 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InputError
-from .shape_fit import azimuths_deg, fit_round, lean_tolerance_deg, round_inliers, spread, vote_peaks
+from .shape_fit import (
+    azimuths_deg,
+    fit_round,
+    lean_tolerance_deg,
+    round_inliers,
+    segment_arrays,
+    spread,
+    vote_peaks,
+)
 
 __all__ = ["Sphere", "SphereSplit", "fit_sphere", "split_spheres"]
 
@@ -293,10 +301,7 @@ def split_spheres(points: np.ndarray, normals: np.ndarray, cfg: SphereSplit | No
     """Piece label per voxel: 0 for what the balls touched, 1, 2 ... for the balls cut out (step 4 of the
     module); all zeros when the segment holds no ball beside something else."""
     cfg = cfg or SphereSplit()
-    p = np.asarray(points, dtype=np.float64)
-    n = np.asarray(normals, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or n.shape != p.shape:
-        raise InputError(f"split_spheres needs (N, 3) points and normals, got {p.shape} and {n.shape}")
+    p, n = segment_arrays(points, normals, "split_spheres")
     pieces = np.zeros(len(p), dtype=np.intp)
     for ball in range(1, cfg.max_balls + 1):
         rest = np.flatnonzero(pieces == 0)
