@@ -12,10 +12,10 @@ pipeline's voxels and normals): :func:`test_perception_convexity._seen`.
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
+from stored_segments import stored_segment
 from test_perception_convexity import _TOOL, TABLE_Z, _ball, _box, _cup, _dish, _hidden_dish, _purity, _seen
 
 from semantic_map.errors import InputError
@@ -76,17 +76,9 @@ def test_an_object_alone_is_not_cut(name: str, surfaces: list) -> None:
     assert split_plates(vox, normals).max() == 0, name
 
 
-_SEGMENTS = Path(__file__).parent / "data" / "plate_segments.npz"
-
-
 def _segment(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(voxels, normals, which voxels are the plate's) of one stored robot-regime segment."""
-    with np.load(_SEGMENTS) as data:
-        return (
-            data[f"{name}_points"].astype(np.float64),
-            data[f"{name}_normals"].astype(np.float64),
-            data[f"{name}_is_plate"],
-        )
+    return stored_segment("plate_segments.npz", name, "is_plate")
 
 
 @pytest.mark.parametrize("name", ["tool_beside_plate", "tool_across_plate", "box_against_plate"])

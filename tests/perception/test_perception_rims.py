@@ -11,10 +11,9 @@ pipeline's voxels and normals): :func:`test_perception_convexity._seen`.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from stored_segments import stored_segment
 from test_perception_convexity import TABLE_Z, _box, _cup, _disc, _purity, _rim, _seen, _tube
 
 from semantic_map.errors import InputError
@@ -70,17 +69,9 @@ def test_a_flat_layer_on_the_rim_is_no_load_by_the_rise_test() -> None:
     assert split_rims(vox, normals, RimSplit(min_load_rise_m=0.0)).max() == 1  # the rule is what keeps it whole
 
 
-_SEGMENTS = Path(__file__).parent / "data" / "rim_segments.npz"
-
-
 def _segment(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(voxels, normals, which voxels are the cut cup's) of one stored robot-regime segment."""
-    with np.load(_SEGMENTS) as data:
-        return (
-            data[f"{name}_points"].astype(np.float64),
-            data[f"{name}_normals"].astype(np.float64),
-            data[f"{name}_is_cup"],
-        )
+    return stored_segment("rim_segments.npz", name, "is_cup")
 
 
 @pytest.mark.parametrize("name", ["box_on_cup", "tool_across_cup", "tool_on_cup"])
