@@ -56,6 +56,7 @@ from ..errors import InputError
 from .shape_fit import (
     azimuths_deg,
     connected_parts,
+    dense_band,
     fit_round,
     lean_tolerance_deg,
     round_inliers,
@@ -181,20 +182,9 @@ def _curvature_shares(
 
 
 def _band(z: np.ndarray, cfg: CylinderSplit) -> npt.NDArray[np.bool_]:
-    """The inliers of the wall's one band: the longest run of ``band_bin_m`` height bins each holding at least
-    ``min_bin_share`` of the fullest bin's inliers (the strips where a box's faces touch the circle above or
-    below a cylinder are sparse, a wall is dense from its foot to its top)."""
-    bins = np.floor((z - z.min()) / cfg.band_bin_m).astype(np.int64)
-    counts = np.bincount(bins)
-    dense = counts >= cfg.min_bin_share * counts.max()
-    best, start, run = (0, 0), 0, 0
-    for k, ok in enumerate(dense):
-        run = run + 1 if ok else 0
-        if run == 1:
-            start = k
-        if run > best[1] - best[0]:
-            best = (start, k + 1)
-    return np.asarray((bins >= best[0]) & (bins < best[1]))
+    """The inliers of the wall's one band (:func:`.shape_fit.dense_band` with ``band_bin_m`` and
+    ``min_bin_share``): the strips where a box's faces touch the circle above or below a cylinder are sparse."""
+    return dense_band(z, cfg.band_bin_m, cfg.min_bin_share)
 
 
 def accept_wall(

@@ -4,7 +4,8 @@
 cylinder's axis, voted at x − r h from the wall's horizontal cross-section). Both read the best-voted
 (radius, cell) bins of :func:`vote_peaks` as starting points, refine them with :func:`fit_round` on the
 :func:`round_inliers`, and measure how far their inliers turn around the centre with :func:`azimuths_deg` and
-:func:`spread`; what is left once a shape is cut out falls into :func:`connected_parts`. Pure numpy/scipy;
+:func:`spread`; what is left once a shape is cut out falls into :func:`connected_parts`; a wall's height band is
+:func:`dense_band` (the cylinder and seam cuts). Pure numpy/scipy;
 deterministic: bins with more votes first, ties to the lower radius, then the
 lower cell.
 """
@@ -12,12 +13,14 @@ lower cell.
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
 
 __all__ = [
     "azimuths_deg",
     "connected_parts",
+    "dense_band",
     "fit_round",
     "lean_tolerance_deg",
     "round_inliers",
@@ -90,6 +93,23 @@ def connected_parts(points: np.ndarray, gap_m: float) -> np.ndarray:
     pairs = cKDTree(points).query_pairs(gap_m, output_type="ndarray").reshape(-1, 2)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points)))
     return np.asarray(connected_components(graph, directed=False)[1])
+
+
+def dense_band(z: np.ndarray, bin_m: float, min_share: float) -> npt.NDArray[np.bool_]:
+    """Which of the heights ``z`` lie in their densest band: the longest run of ``bin_m`` height bins each holding
+    at least ``min_share`` of the fullest bin's points (a wall is dense from its foot to its top; the strips where
+    a neighbour's faces touch it above or below are sparse). Ties go to the lower run."""
+    bins = np.floor((z - z.min()) / bin_m).astype(np.int64)
+    counts = np.bincount(bins)
+    dense = counts >= min_share * counts.max()
+    best, start, run = (0, 0), 0, 0
+    for k, ok in enumerate(dense):
+        run = run + 1 if ok else 0
+        if run == 1:
+            start = k
+        if run > best[1] - best[0]:
+            best = (start, k + 1)
+    return np.asarray((bins >= best[0]) & (bins < best[1]))
 
 
 def fit_round(points: np.ndarray, what: str = "fit_round") -> tuple[np.ndarray, float]:
