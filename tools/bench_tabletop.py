@@ -139,6 +139,7 @@ def bench_robot(seeds: list[int]) -> None:
         full,
         rims=None,
         plates=None,
+        seams=None,
         stacks=replace(full.stacks, ledge_tilt_rad=None),
         spheres=replace(full.spheres, normal_patch_m=0.0, places=0, rod_axis_step_deg=0.0),
         cylinders=replace(
@@ -151,12 +152,16 @@ def bench_robot(seeds: list[int]) -> None:
         ),
     )
     variants = [
-        ("stack + concave split + join", replace(full, spheres=None, cylinders=None, rims=None, plates=None)),
-        ("+ ball cut", replace(full, cylinders=None, rims=None, plates=None)),
+        (
+            "stack + concave split + join",
+            replace(full, spheres=None, cylinders=None, rims=None, plates=None, seams=None),
+        ),
+        ("+ ball cut", replace(full, cylinders=None, rims=None, plates=None, seams=None)),
         ("+ cylinder cut, later rules off", before),
-        ("+ cylinder cut", replace(full, rims=None, plates=None)),
-        ("+ rim cut", replace(full, plates=None)),
-        ("+ plate cut (default)", full),
+        ("+ cylinder cut", replace(full, rims=None, plates=None, seams=None)),
+        ("+ rim cut", replace(full, plates=None, seams=None)),
+        ("+ plate cut", replace(full, seams=None)),
+        ("+ seam cut (default)", full),
     ]
     segmenting: list[float] = []
     perceive = robot_scenes.perceive_frame

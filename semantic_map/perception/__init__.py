@@ -11,6 +11,7 @@
 - :mod:`.cylinders`: cutting an upright cylinder or cup out of a segment it shares (beside a box, in a stack);
 - :mod:`.rims`: cutting an open cup out from under what rests on its rim (a tool laid across it, a box on it);
 - :mod:`.plates`: cutting a plate out of what touches or rests on it (a tool beside it or across it, a box);
+- :mod:`.seams`: cutting what rests on a flat-walled object where its walls end (a box on a square cup, a ball in one);
 - :mod:`.shape_fit`: what the two cuts share (votes, the least-squares fit, inliers, azimuth spreads);
 - :mod:`.hulls`: whether points lie within a footprint's convex hull (the stack split, the concave split, the join);
 - :mod:`.audio`: MFCC (numpy/scipy) and the 13 max−min audio features;

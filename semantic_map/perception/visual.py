@@ -35,6 +35,7 @@ from .pointcloud import (
     voxel_downsample,
 )
 from .rims import RimSplit, split_rims
+from .seams import SeamSplit, split_seams
 from .shape_index import shape_index
 from .spheres import SphereSplit, split_spheres
 from .stacks import StackSplit, split_stack
@@ -196,6 +197,7 @@ def perceive_frame(
     cylinders: CylinderSplit | None = None,
     rims: RimSplit | None = None,
     plates: PlateSplit | None = None,
+    seams: SeamSplit | None = None,
 ) -> FramePerception:
     """Depth frame -> table plane removal -> segments -> normals -> 66 visual features per segment.
 
@@ -212,7 +214,9 @@ def perceive_frame(
     of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind or
     beside its cup); a joined segment keeps its smallest label. ``spheres`` then cuts the balls out of the segments
     (:func:`~.spheres.split_spheres`), and ``cylinders`` the upright cylinders and cups
-    (:func:`~.cylinders.split_cylinders`); their pieces get new labels too.
+    (:func:`~.cylinders.split_cylinders`); their pieces get new labels too. ``seams`` (DBSCAN segments only,
+    last) cuts what rests on a flat-walled object at the seam where its walls end (:func:`~.seams.split_seams`: a
+    box on a square cup, a ball in one); the load gets a new label.
     """
     cfg = config or PerceptionConfig()
     fit_pts, _ = depth_to_points(depth_m, intrinsics, T_robot_from_optical, stride=cfg.plane_stride_px)
@@ -240,6 +244,8 @@ def perceive_frame(
         parts = _split_parts(parts, clouds, lambda p, n: split_spheres(p, n, spheres))
     if cylinders is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_cylinders(p, n, cylinders))
+    if seams is not None and instance_labels is None:
+        parts = _split_parts(parts, clouds, lambda p, n: split_seams(p, n, seams))
     segments: dict[int, Segment] = {}
     features: dict[int, np.ndarray] = {}
     pixels: dict[int, np.ndarray] = {}

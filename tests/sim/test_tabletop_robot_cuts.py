@@ -4,7 +4,8 @@ and a box touching another cylinder share one percept each without the cuts; wit
 one of those four objects has a percept of its own, no object is split, and each is named right by the default model
 (the CLI's: trained on the default training dataset, refitted on the robot calibration percepts). In the first scene
 of development seed 124 a thin tool lying against a plate shares the plate's percept without the plate cut; with it
-both have percepts of their own, named right.
+both have percepts of their own, named right. In the first scene of development seed 154 a square cup standing on a
+box shares the box's percept without the seam cut; with it both have percepts of their own, named right.
 """
 
 from __future__ import annotations
@@ -58,17 +59,22 @@ def _model() -> TabletopWebModel:
 @pytest.mark.skipif(
     not ((TRAIN / "manifest.json").is_file() and CALIBRATION.is_file()), reason="tabletop datasets not generated"
 )
-def test_the_plate_cut_gives_a_tool_against_a_plate_a_percept_of_its_own() -> None:
-    def scene(plates: bool) -> PerceivedScene:
-        regime = robot_regime() if plates else replace(robot_regime(), plates=None)
-        return generate_robot_scenes(124, 1, queries_per_scene=0, regime=regime)[0][0]
+@pytest.mark.parametrize(
+    "cut, seed, pair",
+    [("plates", 124, ("plate", "tool")), ("seams", 154, ("box", "cup"))],
+    ids=["plate cut: a tool against a plate", "seam cut: a square cup on a box"],
+)
+def test_a_later_cut_gives_two_objects_sharing_a_percept_one_each(cut: str, seed: int, pair: tuple[str, str]) -> None:
+    def scene(with_cut: bool) -> PerceivedScene:
+        regime = robot_regime() if with_cut else replace(robot_regime(), **{cut: None})
+        return generate_robot_scenes(seed, 1, queries_per_scene=0, regime=regime)[0][0]
 
-    before, after = scene(plates=False), scene(plates=True)
-    assert _shared(before) == [("plate", "tool")]
+    before, after = scene(with_cut=False), scene(with_cut=True)
+    assert _shared(before) == [pair]
     assert _shared(after) == []
     assert after.fragments == 0 and after.unmatched == 0
     interp = _model().interpret(after.percepts)
     hosts = after.hosts()
     freed = [o for o in after.truth.objects if before.represented(before.hosts()[o.id]) != {o.id}]
-    assert sorted(o.noun for o in freed) == ["plate", "tool"]
+    assert sorted(o.noun for o in freed) == list(pair)
     assert all(interp.object(hosts[o.id]).noun == o.noun for o in freed)

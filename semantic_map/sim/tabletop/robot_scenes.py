@@ -13,7 +13,9 @@ Against the realistic regime (:func:`.scenes.realistic_scene_config`) a robot-re
   :func:`semantic_map.perception.spheres.split_spheres`: a ball in a cup, on a plate or against another
   object, found by its sphere) and the cylinder cut (``cylinders``,
   :func:`semantic_map.perception.cylinders.split_cylinders`: an upright cylinder or cup against a neighbour or
-  in a stack, found by its wall). Touching objects, stacks and balls in cups the splits
+  in a stack, found by its wall), and last the seam cut (``seams``, :func:`semantic_map.perception.seams.split_seams`:
+  what rests on a flat-walled object, a box on a square cup or a ball in one, cut where the lower object's flat
+  walls end). Touching objects, stacks and balls in cups the splits
   miss stay one segment, a piece the join misses stays a percept of its own;
   every segment is a percept (:class:`semantic_map.tabletop_data.percepts.PerceivedScene`), scored against
   the true objects by point-ownership majority (:mod:`semantic_map.web.percept_scoring`);
@@ -45,6 +47,7 @@ from ...perception.convexity import ConvexSplit
 from ...perception.cylinders import CylinderSplit
 from ...perception.plates import PlateSplit
 from ...perception.rims import RimSplit
+from ...perception.seams import SeamSplit
 from ...perception.spheres import SphereSplit
 from ...perception.stacks import StackSplit
 from ...perception.visual import perceive_frame
@@ -90,6 +93,7 @@ class RobotRegime:
     cylinders: CylinderSplit | None = field(default_factory=CylinderSplit)
     rims: RimSplit | None = field(default_factory=RimSplit)
     plates: PlateSplit | None = field(default_factory=PlateSplit)
+    seams: SeamSplit | None = field(default_factory=SeamSplit)
 
     def __post_init__(self) -> None:
         if not 2 <= self.min_objects <= self.max_objects:
@@ -210,6 +214,7 @@ def build_robot_scene(
         cylinders=regime.cylinders,
         rims=regime.rims,
         plates=regime.plates,
+        seams=regime.seams,
     )
     pixel_ids = frame.object_ids.ravel()
     labels, owners = [], []
