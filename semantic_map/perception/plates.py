@@ -37,6 +37,10 @@ into connected pieces (voxels closer than ``cylinder.adjacency_m``); a piece goe
 
 What rests on the plate rises off its floor or over its rim; what stands beside it reaches well out of it. The cut
 is made only when something is left; one plate per segment. (A square plate has no circle: it is not cut.)
+:func:`find_plate` gives the plate's voxels themselves: the frame pipeline's concave split leaves alone a segment
+that is one whole plate (the crease where its floor meets its rim is concave, and cut there a plate seen alone
+fell in two: on the 500 development frames two such fragments are gone with the guard, 161_004 and 193_004, and no
+segment is made worse; seeds 201-230 are unchanged).
 
 The parameters were set on the depth frames of development seeds 101-200 (robot regime, 500 frames, after the
 rim cut): merged segments 59 -> 50, fragments 30 -> 31 (9 merges freed: five tools, two boxes and two small balls
@@ -57,7 +61,7 @@ from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, best_cylinder
 from .shape_fit import connected_parts, segment_arrays
 
-__all__ = ["PlateSplit", "low_rim", "split_plates"]
+__all__ = ["PlateSplit", "find_plate", "low_rim", "split_plates"]
 
 
 def _plate_cylinder() -> CylinderSplit:
@@ -139,12 +143,24 @@ def split_plates(points: np.ndarray, normals: np.ndarray, config: PlateSplit | N
     cfg = config or PlateSplit()
     p, n = segment_arrays(points, normals, "split_plates")
     pieces = np.zeros(len(p), dtype=np.intp)
+    plate = find_plate(p, n, cfg)
+    if plate is None or plate.all():
+        return pieces
+    pieces[plate] = 1
+    return pieces
+
+
+def find_plate(points: np.ndarray, normals: np.ndarray, config: PlateSplit | None = None) -> np.ndarray | None:
+    """Which of the segment's voxels are the plate's (its rim and floor, the slivers given back to it), or None
+    when the segment holds no plate's rim; all True when the segment is one plate."""
+    cfg = config or PlateSplit()
+    p, n = segment_arrays(points, normals, "find_plate")
     cyl_cfg = cfg.cylinder
     rim = best_cylinder(
         p, n, cyl_cfg, accept=lambda q, m, wall, idx, centre, radius, _: low_rim(q, m, wall, idx, centre, radius, cfg)
     )
     if rim is None:
-        return pieces
+        return None
     off_axis = np.linalg.norm(p[:, :2] - rim.axis_xy, axis=1)
     inner = off_axis < rim.radius_m - cfg.rim_width_m  # over the plate's floor, inside its rim
     floor_up = inner & (n[:, 2] > np.cos(np.radians(cfg.floor_tilt_deg))) & (p[:, 2] <= rim.top_m)
@@ -164,7 +180,4 @@ def split_plates(points: np.ndarray, normals: np.ndarray, config: PlateSplit | N
                 off = len(member) >= cyl_cfg.min_rest_points and (reach > cfg.sliver_reach_m or rise > cfg.rise_m)
             if not off:
                 plate[member] = True  # a sliver, the plate's own rim top and edge, or noise over its floor
-    if plate.all():
-        return pieces
-    pieces[plate] = 1
-    return pieces
+    return np.asarray(plate)

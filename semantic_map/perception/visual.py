@@ -22,7 +22,7 @@ from ..errors import InputError
 from .amodal import AmodalJoin, join_pieces
 from .convexity import ConvexSplit, split_concave
 from .cylinders import CylinderSplit, split_cylinders
-from .plates import PlateSplit, split_plates
+from .plates import PlateSplit, find_plate, split_plates
 from .pointcloud import (
     CameraIntrinsics,
     PerceptionConfig,
@@ -172,6 +172,19 @@ def _split_parts(
     return out
 
 
+def _split_concave_but_plates(
+    points: np.ndarray, normals: np.ndarray, convexity: ConvexSplit, plates: PlateSplit | None
+) -> np.ndarray:
+    """The concave split of a segment (:func:`~.convexity.split_concave`), but none of one the plate cut reads as a
+    whole plate (``plates``; None: every segment is split): the crease where a plate's floor meets its rim is
+    concave, and the split would cut a plate seen alone in two there."""
+    if plates is not None:
+        plate = find_plate(points, normals, plates)
+        if plate is not None and plate.all():
+            return np.zeros(len(points), dtype=np.intp)
+    return split_concave(points, normals, convexity)
+
+
 @dataclass(frozen=True)
 class FramePerception:
     """What one depth frame yields: the table plane, segments and their visual features; ``pixels[label]``
@@ -209,7 +222,8 @@ def perceive_frame(
     from under what rests on its rim (:func:`~.rims.split_rims`); its pieces get new labels too. ``plates``
     (DBSCAN segments only, next) cuts a plate out of what touches or rests on it (:func:`~.plates.split_plates`);
     its pieces get new labels too. ``convexity`` (DBSCAN segments only, after ``plates``) splits a
-    segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup);
+    segment at its concave boundaries (:func:`~.convexity.split_concave`: touching objects, a ball in a cup), but
+    not one that ``plates`` reads as a whole plate (:func:`~.plates.find_plate`: its rim-floor crease is concave);
     its pieces, too, get new labels. ``amodal`` (DBSCAN segments only, next) joins the segments that are pieces
     of one object (:func:`~.amodal.join_pieces`: seen on both sides of a nearer occluder, a handle behind or
     beside its cup); a joined segment keeps its smallest label. ``spheres`` then cuts the balls out of the segments
@@ -237,7 +251,7 @@ def perceive_frame(
     if plates is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_plates(p, n, plates))
     if convexity is not None and instance_labels is None:
-        parts = _split_parts(parts, clouds, lambda p, n: split_concave(p, n, convexity))
+        parts = _split_parts(parts, clouds, lambda p, n: _split_concave_but_plates(p, n, convexity, plates))
     if amodal is not None and instance_labels is None:
         parts = join_pieces(parts, pts, flat, depth_m, amodal)
     if spheres is not None and instance_labels is None:

@@ -19,8 +19,10 @@ from stored_segments import stored_segment
 from test_perception_convexity import _TOOL, TABLE_Z, _ball, _box, _cup, _dish, _hidden_dish, _purity, _seen
 
 from semantic_map.errors import InputError
+from semantic_map.perception.convexity import ConvexSplit, split_concave
 from semantic_map.perception.cylinders import CylinderSplit
-from semantic_map.perception.plates import PlateSplit, split_plates
+from semantic_map.perception.plates import PlateSplit, find_plate, split_plates
+from semantic_map.perception.visual import _split_concave_but_plates
 
 _DISH = _dish(0.6, 0.0)  # 14 cm across, 2.4 cm tall
 
@@ -103,6 +105,30 @@ def test_robot_frames_a_lone_plate_stays_whole_by_the_sliver_rule() -> None:
     assert is_plate.mean() >= 0.95
     assert split_plates(vox, normals).max() == 0
     assert split_plates(vox, normals, PlateSplit(sliver_reach_m=0.0, rise_m=0.0)).max() == 1
+
+
+def test_find_plate_reads_a_dish_alone_as_one_plate_and_a_box_as_none() -> None:
+    vox, normals, _ = _seen(_DISH)
+    plate = find_plate(vox, normals)
+    assert plate is not None and plate.all()
+    vox, normals, who = _seen([*_DISH, *_box(0.6, 0.085, 0.12, 0.03, 0.02)])
+    plate = find_plate(vox, normals)
+    assert plate is not None and np.mean(plate[who < len(_DISH)]) >= 0.9 and np.mean(plate[who >= len(_DISH)]) <= 0.25
+    vox, normals, _ = _seen(_box(0.6, 0.0, 0.14, 0.14, 0.025))
+    assert find_plate(vox, normals) is None
+
+
+def test_the_concave_split_leaves_a_whole_plate_alone() -> None:
+    """A real plate alone (development seed 193 scene 4, the segment the concave split is given): the crease
+    where its floor meets its rim is concave and the split cuts the plate in two there; the frame pipeline's
+    concave stage asks the plate cut first and, the segment being one whole plate, leaves it whole."""
+    vox, normals, is_plate = _segment("plate_alone_creased")
+    assert is_plate.all()
+    assert split_concave(vox, normals, ConvexSplit()).max() >= 1  # the failure the guard is for
+    plate = find_plate(vox, normals)
+    assert plate is not None and plate.all()
+    assert _split_concave_but_plates(vox, normals, ConvexSplit(), PlateSplit()).max() == 0
+    assert _split_concave_but_plates(vox, normals, ConvexSplit(), None).max() >= 1  # no plate cut, no guard
 
 
 def test_the_cut_is_deterministic_and_order_free() -> None:
