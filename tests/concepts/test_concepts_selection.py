@@ -33,11 +33,12 @@ def test_constraint_invariants(p_pos, p_neg, kappa):
         flags = kept[c, order]
         n_kept = int(flags.sum())
         assert np.all(flags[:n_kept]) and not np.any(flags[n_kept:])
-        # and the next one would have broken the constraint
+        # and the next one would have broken the constraint (up to rounding: at a margin of exactly zero the sum
+        # taken in another order may land on either side of it)
         if n_kept < len(order):
             nxt = order[n_kept]
             margin = p_pos[c, kept[c]].sum() - p_neg[c, kept[c]].sum()
-            assert margin + p_pos[c, nxt] - p_neg[c, nxt] < 0
+            assert margin + p_pos[c, nxt] - p_neg[c, nxt] < 1e-12
 
 
 def test_constraint_example():
