@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .shape_fit import dense_band, fit_round, round_inliers, segment_arrays, spread
+from .shape_fit import dense_band, fit_round, round_inliers, segment_arrays, spread, wrap_deg
 
 __all__ = ["Face", "SeamSplit", "find_seam", "split_seams", "vertical_faces"]
 
@@ -131,10 +131,6 @@ class Face:
     turn: float
 
 
-def _wrap_deg(a: np.ndarray) -> np.ndarray:
-    return np.asarray((a + 180.0) % 360.0 - 180.0)
-
-
 def _face_start(phi: np.ndarray, xy: np.ndarray, cfg: SeamSplit) -> tuple[float, float, int]:
     """(azimuth, offset, votes) of the best-voted bin of the remaining wall voxels (azimuths ``phi``, centred
     positions ``xy``), each bin summed with its eight neighbours (azimuth wrapping round)."""
@@ -177,7 +173,7 @@ def vertical_faces(points: np.ndarray, normals: np.ndarray, config: SeamSplit | 
         member = np.zeros(len(wall), dtype=bool)
         for _ in range(3):
             u = np.array([np.cos(np.radians(a0)), np.sin(np.radians(a0))])
-            member = left & (np.abs(_wrap_deg(phi - a0)) <= cfg.azimuth_tolerance_deg)
+            member = left & (np.abs(wrap_deg(phi - a0)) <= cfg.azimuth_tolerance_deg)
             member &= np.abs(xy @ u - d0) <= cfg.distance_tolerance_m
             if member.sum() < cfg.min_face_points:
                 break
@@ -186,7 +182,7 @@ def vertical_faces(points: np.ndarray, normals: np.ndarray, config: SeamSplit | 
             u = np.array([np.cos(np.radians(a0)), np.sin(np.radians(a0))])
             d0 = float(np.median(xy[member] @ u))
         if not member.any():  # the vote's own bin holds no inlier of its refitted plane: retire what voted for it
-            member = left & (np.abs(_wrap_deg(phi - a0)) <= cfg.azimuth_step_deg)
+            member = left & (np.abs(wrap_deg(phi - a0)) <= cfg.azimuth_step_deg)
         left &= ~member
         idx = wall[np.flatnonzero(member)]
         if len(idx) < cfg.min_face_points:

@@ -27,6 +27,7 @@ __all__ = [
     "segment_arrays",
     "spread",
     "vote_peaks",
+    "wrap_deg",
 ]
 
 
@@ -145,11 +146,16 @@ def lean_tolerance_deg(radius_m: float, tolerance_deg: float, patch_m: float) ->
     return max(tolerance_deg, float(np.degrees(patch_m / (2.0 * radius_m))))
 
 
+def wrap_deg(angles_deg: np.ndarray) -> np.ndarray:
+    """Angles (degrees) wrapped into [-180, 180)."""
+    return np.asarray((angles_deg + 180.0) % 360.0 - 180.0)
+
+
 def azimuths_deg(directions: np.ndarray) -> np.ndarray:
     """Azimuths (degrees) of directions in the (x, y) plane, relative to their mean direction, in [-180, 180)."""
     az = np.degrees(np.arctan2(directions[:, 1], directions[:, 0]))
     mean = np.degrees(np.arctan2(directions[:, 1].mean(), directions[:, 0].mean()))
-    return np.asarray((az - mean + 180.0) % 360.0 - 180.0)
+    return wrap_deg(az - mean)
 
 
 def spread(values: np.ndarray) -> float:
