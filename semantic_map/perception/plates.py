@@ -61,7 +61,7 @@ from ..errors import InputError
 from .cylinders import CylinderSplit, accept_wall, best_cylinder
 from .shape_fit import connected_parts, segment_arrays
 
-__all__ = ["PlateSplit", "find_plate", "low_rim", "split_plates"]
+__all__ = ["PlateSplit", "find_plate", "low_rim", "plate_pieces", "split_plates"]
 
 
 def _plate_cylinder() -> CylinderSplit:
@@ -140,13 +140,16 @@ def split_plates(points: np.ndarray, normals: np.ndarray, config: PlateSplit | N
     """Piece label per voxel: 1 for a plate cut out of what touches or rests on it, 0 for the rest; all zeros
     when the segment holds no plate beside something else. ``points`` and ``normals`` (N, 3) are the segment's
     voxels and their camera-oriented normals (robot frame, z up)."""
-    cfg = config or PlateSplit()
     p, n = segment_arrays(points, normals, "split_plates")
-    pieces = np.zeros(len(p), dtype=np.intp)
-    plate = find_plate(p, n, cfg)
-    if plate is None or plate.all():
-        return pieces
-    pieces[plate] = 1
+    return plate_pieces(find_plate(p, n, config), len(p))
+
+
+def plate_pieces(plate: np.ndarray | None, count: int) -> np.ndarray:
+    """:func:`split_plates`' piece labels from :func:`find_plate`'s reading of a segment of ``count`` voxels: the
+    plate 1 and the rest 0, all zeros when there is no plate or nothing but the plate."""
+    pieces = np.zeros(count, dtype=np.intp)
+    if plate is not None and not plate.all():
+        pieces[plate] = 1
     return pieces
 
 

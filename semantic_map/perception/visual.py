@@ -22,7 +22,7 @@ from ..errors import InputError
 from .amodal import AmodalJoin, join_pieces
 from .convexity import ConvexSplit, split_concave
 from .cylinders import CylinderSplit, split_cylinders
-from .plates import PlateSplit, find_plate, split_plates
+from .plates import PlateSplit, find_plate, plate_pieces
 from .pointcloud import (
     CameraIntrinsics,
     PerceptionConfig,
@@ -172,14 +172,35 @@ def _split_parts(
     return out
 
 
+class _PlateReads:
+    """:func:`~.plates.find_plate` of each segment's voxel cloud, read once: the plate stage reads every segment, and
+    the concave stage asks again of the segments the plate stage left as they were, whose voxel array is the same
+    object (:class:`_SegmentClouds`); only the pieces the plate cut made are read anew."""
+
+    def __init__(self, cfg: PlateSplit) -> None:
+        self.cfg = cfg
+        self._read: dict[int, tuple[np.ndarray, np.ndarray | None]] = {}  # id(voxels) -> voxels, plate mask
+
+    def plate(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray | None:
+        hit = self._read.get(id(points))
+        if hit is None or hit[0] is not points:
+            hit = (points, find_plate(points, normals, self.cfg))
+            self._read[id(points)] = hit
+        return hit[1]
+
+    def pieces(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+        """The plate stage: :func:`~.plates.split_plates`' pieces."""
+        return plate_pieces(self.plate(points, normals), len(points))
+
+
 def _split_concave_but_plates(
-    points: np.ndarray, normals: np.ndarray, convexity: ConvexSplit, plates: PlateSplit | None
+    points: np.ndarray, normals: np.ndarray, convexity: ConvexSplit, plates: _PlateReads | None
 ) -> np.ndarray:
     """The concave split of a segment (:func:`~.convexity.split_concave`), but none of one the plate cut reads as a
     whole plate (``plates``; None: every segment is split): the crease where a plate's floor meets its rim is
     concave, and the split would cut a plate seen alone in two there."""
     if plates is not None:
-        plate = find_plate(points, normals, plates)
+        plate = plates.plate(points, normals)
         if plate is not None and plate.all():
             return np.zeros(len(points), dtype=np.intp)
     return split_concave(points, normals, convexity)
@@ -248,10 +269,11 @@ def perceive_frame(
         parts = _split_stacks(parts, clouds, stacks)
     if rims is not None and instance_labels is None:
         parts = _split_parts(parts, clouds, lambda p, n: split_rims(p, n, rims))
-    if plates is not None and instance_labels is None:
-        parts = _split_parts(parts, clouds, lambda p, n: split_plates(p, n, plates))
+    plate_reads = _PlateReads(plates) if plates is not None and instance_labels is None else None
+    if plate_reads is not None:
+        parts = _split_parts(parts, clouds, plate_reads.pieces)
     if convexity is not None and instance_labels is None:
-        parts = _split_parts(parts, clouds, lambda p, n: _split_concave_but_plates(p, n, convexity, plates))
+        parts = _split_parts(parts, clouds, lambda p, n: _split_concave_but_plates(p, n, convexity, plate_reads))
     if amodal is not None and instance_labels is None:
         parts = join_pieces(parts, pts, flat, depth_m, amodal)
     if spheres is not None and instance_labels is None:

@@ -22,7 +22,7 @@ from semantic_map.errors import InputError
 from semantic_map.perception.convexity import ConvexSplit, split_concave
 from semantic_map.perception.cylinders import CylinderSplit
 from semantic_map.perception.plates import PlateSplit, find_plate, split_plates
-from semantic_map.perception.visual import _split_concave_but_plates
+from semantic_map.perception.visual import _PlateReads, _split_concave_but_plates
 
 _DISH = _dish(0.6, 0.0)  # 14 cm across, 2.4 cm tall
 
@@ -127,7 +127,7 @@ def test_the_concave_split_leaves_a_whole_plate_alone() -> None:
     assert split_concave(vox, normals, ConvexSplit()).max() >= 1  # the failure the guard is for
     plate = find_plate(vox, normals)
     assert plate is not None and plate.all()
-    assert _split_concave_but_plates(vox, normals, ConvexSplit(), PlateSplit()).max() == 0
+    assert _split_concave_but_plates(vox, normals, ConvexSplit(), _PlateReads(PlateSplit())).max() == 0
     assert _split_concave_but_plates(vox, normals, ConvexSplit(), None).max() >= 1  # no plate cut, no guard
 
 
