@@ -131,13 +131,10 @@ class Face:
     turn: float
 
 
-def _face_start(phi: np.ndarray, xy: np.ndarray, cfg: SeamSplit) -> tuple[float, float, int]:
-    """(azimuth, offset, votes) of the best-voted bin of the remaining wall voxels (azimuths ``phi``, centred
-    positions ``xy``), each bin summed with its eight neighbours (azimuth wrapping round)."""
-    u = np.column_stack([np.cos(np.radians(phi)), np.sin(np.radians(phi))])
-    d = np.einsum("ij,ij->i", xy, u)
+def _face_start(a_bin: np.ndarray, d: np.ndarray, cfg: SeamSplit) -> tuple[float, float, int]:
+    """(azimuth, offset, votes) of the best-voted bin of the remaining wall voxels (their azimuth bins ``a_bin`` and
+    offsets ``d`` along their own normals), each bin summed with its eight neighbours (azimuth wrapping round)."""
     n_az = round(360.0 / cfg.azimuth_step_deg)
-    a_bin = np.floor((phi + 180.0) / cfg.azimuth_step_deg).astype(np.int64) % n_az
     d_lo = float(d.min())
     d_bin = np.floor((d - d_lo) / cfg.offset_step_m).astype(np.int64)
     grid = np.zeros((n_az, int(d_bin.max()) + 3))
@@ -161,13 +158,17 @@ def vertical_faces(points: np.ndarray, normals: np.ndarray, config: SeamSplit | 
     h = n[wall, :2] / horizontal[wall, None]
     phi = np.degrees(np.arctan2(h[:, 1], h[:, 0]))
     xy = p[wall, :2] - p[wall, :2].mean(axis=0)
+    # each wall voxel's vote, the same for every face: its azimuth bin and its offset along its own normal
+    own = np.column_stack([np.cos(np.radians(phi)), np.sin(np.radians(phi))])
+    d_own = np.einsum("ij,ij->i", xy, own)
+    a_bin = np.floor((phi + 180.0) / cfg.azimuth_step_deg).astype(np.int64) % round(360.0 / cfg.azimuth_step_deg)
     left = np.ones(len(wall), dtype=bool)
     faces: list[Face] = []
     for _ in range(cfg.max_faces):
         if left.sum() < cfg.min_face_points:
             break
         rest = np.flatnonzero(left)
-        a0, d0, votes = _face_start(phi[rest], xy[rest], cfg)
+        a0, d0, votes = _face_start(a_bin[rest], d_own[rest], cfg)
         if votes < cfg.min_face_points:
             break
         member = np.zeros(len(wall), dtype=bool)
