@@ -1,7 +1,8 @@
 """Do the web's noun-adjective cliques help name objects the classifiers have not seen? The committed
 robot-regime calibration percepts, read out of fold by object (as the temperatures are fitted) and tempered;
 per weight w of the cliques, each percept's exact noun posterior under its noun unary and the five
-noun-adjective cliques (the object's own sub-web), its log loss and accuracy.
+noun-adjective cliques (the object's own sub-web, semantic_map.web.clique_weight), its log loss and accuracy,
+and the weight of least log loss that the calibration fits and sets.
 
 .venv/bin/python tools/check_web_weight.py [--weights 0 0.25 0.5 0.75 1 1.5]
 """
@@ -17,10 +18,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--weights", type=float, nargs="+", default=[0.0, 0.25, 0.5, 0.75, 1.0, 1.5])
     args = parser.parse_args(argv)
     import numpy as np
-    from scipy.special import log_softmax, logsumexp
 
     from semantic_map.tabletop_data import default_dataset_dir, default_training_dir, load_tabletop_dataset
     from semantic_map.web import LogisticDetector, TabletopWebModel
+    from semantic_map.web.clique_weight import clique_log_loss, fit_clique_weight, sub_web_noun_log_posterior
     from semantic_map.web.robot_calibration import (
         CALIBRATION_FILE,
         held_out_readings,
@@ -40,18 +41,19 @@ def main(argv: list[str] | None = None) -> int:
     noun_det, adjective_det = model.detectors.nouns_, model.detectors.adjectives_
     assert isinstance(noun_det, LogisticDetector) and isinstance(adjective_det, LogisticDetector)
     nouns, adjectives = noun_det.temper(r.nouns), adjective_det.temper(r.adjectives)
-    tables = [model.web.noun_adjective_table(k) for k in range(r.adjective_labels.shape[1])]
-    rows = np.arange(len(r.noun_labels))
+    tables = np.stack([model.web.noun_adjective_table(k) for k in range(r.adjective_labels.shape[1])])
     n_objects = len({p.object_id for p in percepts})
-    print(f"{len(rows)} calibration percepts of {n_objects} training objects, read out of fold")
+    print(f"{len(r.noun_labels)} calibration percepts of {n_objects} training objects, read out of fold")
     print("weight  log loss  right")
     for w in args.weights:
-        post = nouns.copy()
-        for k, t in enumerate(tables):
-            post += logsumexp(w * t[None, :, :] + adjectives[:, None, 2 * k : 2 * k + 2], axis=2)
-        post = log_softmax(post, axis=1)
+        post = sub_web_noun_log_posterior(nouns, adjectives, tables, w)
+        loss = clique_log_loss(nouns, adjectives, tables, r.noun_labels, w)
         right = float(np.mean(post.argmax(axis=1) == r.noun_labels))
-        print(f"{w:6.2f}  {-post[rows, r.noun_labels].mean():8.4f}  {100 * right:.2f} %")
+        print(f"{w:6.2f}  {loss:8.4f}  {100 * right:.2f} %")
+    fitted = fit_clique_weight(nouns, adjectives, tables, r.noun_labels)
+    print(f"least log loss on these readings: weight {fitted:.3f}; the calibration's fit on its three pooled fold")
+    set_weight = getattr(model, "calibration_clique_weight_", float("nan"))
+    print(f"assignments, set on the model's MRF: {set_weight:.3f}")
     return 0
 
 

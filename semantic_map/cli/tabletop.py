@@ -169,6 +169,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         if robot_regime:
             doc["calibration_percepts"] = calibrated
             doc["calibration_temperatures"] = dict(getattr(model, "calibration_temperatures_", {}))
+            doc["calibration_clique_weight"] = getattr(model, "calibration_clique_weight_", None)
             doc["segmentation"] = {
                 "percepts": sum(len(s.percepts.objects) for s in scenes),
                 "merged": sum(s.merged for s in scenes),

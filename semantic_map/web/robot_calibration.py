@@ -23,6 +23,13 @@ Development seeds 101-130 (robot regime, 1581 objects, 3000 queries; 1431 percep
 2808 either way): the untempered adjectives were sure and wrong (a tool read "tall" at 1.00, the
 thin/thick pair right 87 % of the time), the nouns less sure than they were right.
 
+Clique weight (:mod:`semantic_map.web.clique_weight`). On the same tempered out-of-fold readings, the weight of
+the web's noun-adjective cliques under which each percept's exact noun posterior (its noun reading, its adjective
+readings and the cliques) gives the true nouns the largest likelihood; it is set on ``model.mrf``
+(``HybridMRF.noun_adjective_weight``) and kept as ``model.calibration_clique_weight_``. The noun and adjective
+classifiers read the same features, so on readings of unseen objects the cliques are worth less than a whole
+second opinion: on the committed file the fit is about 0.25.
+
 File (``robot_calibration.json`` in a dataset folder, written by ``tools/make_robot_calibration.py``):
 ``{"format": "semantic_map.tabletop_robot_calibration/3", "seeds": [...], "percepts": [{"noun",
 "adjectives": {"hard|soft": "hard", ...}, "object": id, "centre_offset": [dx, dy, dz], "entity": [91]}]}``
@@ -48,6 +55,7 @@ from ..jsonio import load_json_file
 from ..tabletop_data import FLOAT_DECIMALS, FrozenMap, json_text
 from ..tabletop_data.percepts import PerceivedScene
 from ..vocabulary import load_tabletop_vocabulary
+from .clique_weight import fit_clique_weight
 from .interpret import TabletopWebModel
 from .logistic_detector import LogisticDetector, fit_temperature
 from .sight_bias import SightBias, fit_sight_bias
@@ -61,6 +69,7 @@ __all__ = [
     "calibration_percepts",
     "calibration_text",
     "dump_calibration",
+    "fit_calibration_clique_weight",
     "fit_temperatures",
     "held_out_readings",
     "load_calibration",
@@ -130,20 +139,32 @@ def refit_on_percepts(
     percepts: Sequence[CalibrationPercept],
     temperature_folds: int = TEMPERATURE_FOLDS,
     temperature_repeats: int = TEMPERATURE_REPEATS,
+    fit_clique_weight: bool = True,
 ) -> TabletopWebModel:
     """Refit ``model``'s noun and adjective detectors on the training objects (``split == "train"``) and the
     calibration percepts, then fit their temperatures (:func:`fit_temperatures`; ``temperature_folds`` < 2, a
-    file without object ids or prototype detectors: none). In place; returns the model."""
+    file without object ids or prototype detectors: none) and, on the same readings, the weight of the
+    noun-adjective cliques (``fit_clique_weight``; :func:`fit_calibration_clique_weight`, set on ``model.mrf``).
+    In place; returns the model."""
     if not percepts:
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
+    if temperature_repeats < 1:
+        raise InputError(f"temperature repeats must be >= 1, got {temperature_repeats!r}")
     train = [o for o in training_objects if getattr(o, "split", "train") == "train"]
     model.detectors.fit_entity_detectors([*train, *percepts])
     model.detectors.sight_bias_ = _sight_bias(percepts, model.detectors.vocabulary.nouns)
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
     temps: dict[str, float] = {}
+    weight: float | None = None
     if temperature_folds >= 2:
-        temps = fit_temperatures(model, train, percepts, temperature_folds, temperature_repeats)
+        r = _pooled_readings(model, train, percepts, temperature_folds, tuple(range(temperature_repeats)))
+        if r is not None:
+            temps = _set_temperatures(model, r)
+            if fit_clique_weight:
+                weight = fit_calibration_clique_weight(model, r)
+                model.mrf.noun_adjective_weight = weight
     model.calibration_temperatures_ = temps  # type: ignore[attr-defined]
+    model.calibration_clique_weight_ = weight  # type: ignore[attr-defined]
     return model
 
 
@@ -273,8 +294,11 @@ def fit_temperatures(
     if repeats < 1:
         raise InputError(f"temperature repeats must be >= 1, got {repeats!r}")
     r = _pooled_readings(model, training_objects, percepts, folds, tuple(range(repeats)))
-    if r is None:
-        return {}
+    return {} if r is None else _set_temperatures(model, r)
+
+
+def _set_temperatures(model: TabletopWebModel, r: HeldOutReadings) -> dict[str, float]:
+    """Fit the temperatures on out-of-fold readings and set them on ``model``'s detectors."""
     det = model.detectors
     voc = det.vocabulary
     pairs = ["|".join(pair) for pair in voc.adjective_pairs]
@@ -287,6 +311,21 @@ def fit_temperatures(
     adjectives.set_temperatures([temps[name] for name in pairs])
     _log.info("robot calibration: temperatures %s", {k: round(v, 3) for k, v in temps.items()})
     return temps
+
+
+def fit_calibration_clique_weight(model: TabletopWebModel, readings: HeldOutReadings) -> float:
+    """The noun-adjective clique weight (:func:`semantic_map.web.clique_weight.fit_clique_weight`) on the
+    out-of-fold ``readings`` tempered by ``model``'s detectors (their temperatures already set) and ``model.web``'s
+    cliques; the model is not changed."""
+    nouns, adjectives = model.detectors.nouns_, model.detectors.adjectives_
+    if not (isinstance(nouns, LogisticDetector) and isinstance(adjectives, LogisticDetector)):
+        raise InputError("the clique weight is fitted on the logistic detectors' readings; the model has other ones")
+    tables = [model.web.noun_adjective_table(k) for k in range(readings.adjective_labels.shape[1])]
+    w = fit_clique_weight(
+        nouns.temper(readings.nouns), adjectives.temper(readings.adjectives), np.stack(tables), readings.noun_labels
+    )
+    _log.info("robot calibration: noun-adjective clique weight %.3f", w)
+    return w
 
 
 def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int]) -> dict[str, Any]:

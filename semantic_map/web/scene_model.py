@@ -127,6 +127,10 @@ class HybridMRF:
     use_web : include the web factors (default True); False gives the prototypes-only baseline.
     relation_clique : :class:`RelationClique` (default ``"pair"``).
     web_weight : scale of the noun-adjective, noun-verb and adjective-verb clique log-potentials (default 1.0).
+    noun_adjective_weight : a further scale of the noun-adjective cliques alone (default 1.0: the paper's web). The
+        noun and adjective classifiers read one segment's features, so the cliques count part of one piece of
+        evidence twice; the robot calibration fits this weight on out-of-fold readings of its percepts
+        (:mod:`semantic_map.web.clique_weight`) and sets it here.
     relation_weight : scale of the relation clique log-potentials (default 1.0).
     relation_presence : add per pair the clique over its three axis variables that penalises "no relation
         on any axis" (:meth:`ConceptWeb.relation_presence_table`; default False). The formations are made to
@@ -167,6 +171,7 @@ class HybridMRF:
         relation_clique: RelationClique | str = RelationClique.PAIR,
         web_weight: float = 1.0,
         relation_weight: float = 1.0,
+        noun_adjective_weight: float = 1.0,
         relation_presence: bool = False,
         relation_exclusion: bool = True,
         nouns_from_relations: bool = True,
@@ -181,6 +186,9 @@ class HybridMRF:
         self.relation_clique = RelationClique(relation_clique)
         self.web_weight = float(web_weight)
         self.relation_weight = float(relation_weight)
+        self.noun_adjective_weight = float(noun_adjective_weight)
+        if not (np.isfinite(self.noun_adjective_weight) and self.noun_adjective_weight >= 0):
+            raise InputError(f"noun_adjective_weight must be a finite number >= 0, got {noun_adjective_weight!r}")
         self.relation_presence = bool(relation_presence)
         self.relation_exclusion = bool(relation_exclusion)
         self.nouns_from_relations = bool(nouns_from_relations)
@@ -291,7 +299,7 @@ class HybridMRF:
             return g.add_factors(variables, table, name)
 
         for k in range(adjective_var.shape[1]):
-            table = self.web_weight * tables.noun_adjective[k]
+            table = self.web_weight * self.noun_adjective_weight * tables.noun_adjective[k]
             add(np.stack([noun_var, adjective_var[:, k]], axis=1), table, f"N-A.{k}")
         for v in range(verb_var.shape[1]):
             have = np.flatnonzero(verb_var[:, v] >= 0)

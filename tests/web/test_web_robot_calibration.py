@@ -12,6 +12,7 @@ from percept_fixtures import perceived_scene
 from semantic_map.errors import DataFormatError, InputError
 from semantic_map.tabletop_data import FrozenMap, default_dataset_dir, load_tabletop_dataset
 from semantic_map.web import TabletopWebModel
+from semantic_map.web.clique_weight import CLIQUE_WEIGHT_MAX
 from semantic_map.web.robot_calibration import (
     CalibrationPercept,
     calibration_percepts,
@@ -121,9 +122,14 @@ def test_temperatures_are_fitted_on_objects_left_out() -> None:
     assert (r.noun_labels == model.detectors.vocabulary.nouns.index("cylinder")).all()
     assert np.allclose(np.exp(r.nouns).sum(axis=1), 1.0)
     assert (r.nouns.argmax(axis=1) == model.detectors.vocabulary.nouns.index("box")).mean() > 0.9
-    # the same inputs give the same temperatures
+    # the noun-adjective clique weight is fitted on the same readings and set on the web's MRF
+    w = model.calibration_clique_weight_
+    assert w is not None and 0.0 <= w <= CLIQUE_WEIGHT_MAX and model.mrf.noun_adjective_weight == w
+    # the same inputs give the same temperatures and weight
     again = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake)
-    assert again.calibration_temperatures_ == temps
+    assert again.calibration_temperatures_ == temps and again.calibration_clique_weight_ == w
+    unweighted = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, fit_clique_weight=False)
+    assert unweighted.calibration_clique_weight_ is None and unweighted.mrf.noun_adjective_weight == 1.0
 
 
 @pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
@@ -134,6 +140,7 @@ def test_no_temperatures_without_object_ids_or_when_asked_for_none() -> None:
         model = refit_on_percepts(TabletopWebModel.from_dataset(ds), ds.objects, fake, temperature_folds=folds)
         assert model.calibration_temperatures_ == {}
         assert np.allclose(model.detectors.nouns_.temperatures_, 1.0)
+        assert model.calibration_clique_weight_ is None and model.mrf.noun_adjective_weight == 1.0
 
 
 @pytest.mark.skipif(not (DATA / "manifest.json").is_file(), reason="tabletop dataset not generated yet")
