@@ -49,6 +49,11 @@ committed dataset and development seeds < 1000):
   (``relation_exclusion``, learned from the joint counts of the formations' per-axis truth;
   ``ConceptWeb(formation_labels="axes")``); the penalty on "no relation on any axis"
   (``relation_presence``) is off by default: formations are sampled in a relation, tables are not.
+- the noun-adjective cliques enter at full weight (the paper's web) unless the robot calibration fits theirs
+  (``HybridMRF(noun_adjective_weight=...)``, :mod:`.clique_weight`): the weight under which the exact noun
+  posterior of each calibration percept — its out-of-fold noun and adjective readings and the cliques — gives
+  the true nouns the largest likelihood (0.243 on the committed file). The noun and adjective classifiers read
+  one segment's features, so at full weight the cliques count part of one piece of evidence twice.
 - the noun-relation cliques join nouns and relations in BP (``HybridMRF(nouns_from_relations=True)``, the
   paper's hybrid MRF). The option ``False`` folds them into the relation unaries under the noun detectors'
   probabilities, ``log sum_{a,b} P_i(a) P_j(b) exp(psi(a, R, b))``: the web then corrects a relation by the
