@@ -36,6 +36,7 @@ from .heading import AzimuthFeatures, azimuth_features, dropped_columns, heading
 from .logistic_detector import LogisticDetector
 from .scene_evidence import SceneEvidence, SceneUnaries, effects_array, reverse_spatial
 from .sight_bias import SightBias
+from .support_rise import SUPPORT_RISE_M, SUPPORT_RISE_SCALE_M, check_support_rise, support_rise_log_gate
 from .training_labels import AXES, FormationLabels, designed_axes
 from .verb_effects import VerbEffectRule
 
@@ -99,6 +100,11 @@ class ConceptDetectors:
         horizontally is the web's ``relation_exclusion`` clique (learned from the same per-axis truth).
         Development seeds 100-109 (realistic), relations with the web / prototypes alone: 97.1 / 95.3 % -> 98.1 /
         96.0 % (plain distances, presence clique on); with the defaults, 97.9 / 97.8 % (True) -> 99.3 / 99.2 %.
+    support_rise_m, support_rise_scale_m : the support-rise gate of the vertical unary (:mod:`.support_rise`):
+        "i on j" keeps its evidence only where i's top lies above j's by about ``support_rise_m`` (default 3 mm,
+        over ``support_rise_scale_m``, default 1 mm); None turns it off. A ball that fell into a cup, read as
+        stacked by the centre offsets, is then no longer "on" the cup. Robot-regime development seeds 101-150
+        (web / detectors alone): relations 40001 / 39999 -> 40009 / 40003, queries 4787 / 4787 -> 4796 / 4787.
     prototype_labels : which formations make a relation's prototype under ``formation_labels="axes"``:
         ``"designed"`` (default) — those designed in it, the typical instances (a "left" pair is built well to
         the left; one that happens to stand 5 cm in front is a marginal "in front"); ``"axes"`` — every pair in
@@ -141,10 +147,16 @@ class ConceptDetectors:
         formation_labels: FormationLabels | str = FormationLabels.AXES,
         prototype_labels: FormationLabels | str = FormationLabels.DESIGNED,
         stacked_negatives: bool = False,
+        support_rise_m: float | None = SUPPORT_RISE_M,
+        support_rise_scale_m: float = SUPPORT_RISE_SCALE_M,
         verb_rule: VerbEffectRule | None = None,
         vocabulary: TabletopVocabulary | None = None,
     ) -> None:
         self.stacked_negatives = bool(stacked_negatives)
+        if support_rise_m is not None:
+            check_support_rise(support_rise_m, support_rise_scale_m)
+        self.support_rise_m = None if support_rise_m is None else float(support_rise_m)
+        self.support_rise_scale_m = float(support_rise_scale_m)
         self.verb_rule = verb_rule if verb_rule is not None else VerbEffectRule()
         self.formation_labels = FormationLabels(formation_labels)
         self.prototype_labels = FormationLabels(prototype_labels)
@@ -360,6 +372,10 @@ class ConceptDetectors:
             s1 = w * (p1 + q0) + w * (p0t + q1t)  # i r1 j  <=>  j r0 i
             s2 = w * (q0 + q1) + w * (q0t + q1t)
             relation[axis] = np.stack([s0, s1, s2], axis=2)
+        if self.support_rise_m is not None:  # "i on j" needs i's top above j's (:mod:`.support_rise`)
+            gate = support_rise_log_gate(evidence.entity, voc, self.support_rise_m, self.support_rise_scale_m)
+            relation["vertical"][:, :, 0] += gate
+            relation["vertical"][:, :, 1] += gate.T
         # verbs: the prior where no behaviour was applied, the verb detector's P(active | effect) where one was
         prior = self.verb_prior_
         verb = np.broadcast_to(np.stack([np.log(prior), np.log1p(-prior)], axis=1), (n, len(voc.verbs), 2)).copy()
