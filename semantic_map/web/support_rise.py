@@ -11,7 +11,7 @@ The gate multiplies the evidence for "i on j" by ``sigma((top_i - top_j - rise_m
 percept's highest point (its bounding box's top, ``position_xyz`` z + half ``dimensions_whd`` height): "i on j"
 keeps its evidence where i's top lies clearly above j's and loses it where it does not; "i below j" is "j on i".
 "neither" is left as it is. Defaults: ``rise_m`` 3 mm — the training formations' stacks rise 5-150 mm above
-their supports (the least, 5 mm, a ball in a plate), and the robot-regime development scenes' 94 stacks at
+their supports (the least, 4.9 mm), and the robot-regime development scenes' 94 stacks at
 least 3.3 mm (a ball on a cup's rim), 1 mm or so of that is the noise of a seen top; ``scale_m`` 1 mm, that
 noise. Balls inside cups on the development seeds 101-150 rise -33 to +1 mm above the rim.
 """
