@@ -57,6 +57,7 @@ from .records import (
     TabletopObject,
     adjective_key,
     relation_axis,
+    spatial_vector,
 )
 
 # FLOAT_DECIMALS, RELATION_PHRASE and json_text are public but, as before the split, not in __all__.
@@ -90,4 +91,5 @@ __all__ = [
     "query_text",
     "relation_axis",
     "scenes_from_json",
+    "spatial_vector",
 ]

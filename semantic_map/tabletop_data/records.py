@@ -33,6 +33,7 @@ __all__ = [
     "TabletopObject",
     "adjective_key",
     "relation_axis",
+    "spatial_vector",
 ]
 
 NEITHER = "neither"
@@ -64,6 +65,13 @@ def relation_axis(relation: str) -> Axis:
 def adjective_key(pair: Sequence[str]) -> str:
     """The key of an adjective pair in ``objects.json``: ``("hard", "soft")`` -> ``"hard|soft"``."""
     return f"{pair[0]}|{pair[1]}"
+
+
+def spatial_vector(visual_first: np.ndarray, visual_second: np.ndarray) -> np.ndarray:
+    """A pair's 135-vector from its two objects' visual 66-vectors (the entity vector's first 66 entries):
+    relative xyz (first − second, from the perceived positions) | visual first | visual second."""
+    a, b = np.asarray(visual_first, dtype=np.float64), np.asarray(visual_second, dtype=np.float64)
+    return np.concatenate([a[:3] - b[:3], a, b])
 
 
 class FrozenMap(dict):

@@ -80,6 +80,26 @@ class LogisticCalibrator:
         self.intercept_: FloatArray = intercept
         return self
 
+    def refit_concept(self, concept: int, distances: npt.ArrayLike, membership: npt.ArrayLike) -> LogisticCalibrator:
+        """Refit one concept's law (column ``concept``, per-concept laws only) on other instances: ``distances``
+        (n,) to its prototype and ``membership`` (n,) booleans, members and non-members both present. In place;
+        returns self."""
+        if not hasattr(self, "coef_"):
+            raise ModelError("LogisticCalibrator is not fitted; call fit(distances, membership) first")
+        if self.shared:
+            raise ModelError("a shared law is one for the whole family; refit it with fit(), not per concept")
+        if not 0 <= concept < self.coef_.shape[0]:
+            raise InputError(f"concept column {concept!r} is not one of the calibrator's 0..{self.coef_.shape[0] - 1}")
+        d = np.asarray(distances, dtype=np.float64).ravel()
+        y = np.asarray(membership, dtype=bool).ravel()
+        if d.shape != y.shape or y.all() or not y.any():
+            raise InputError(
+                f"refit_concept needs equal (n,) distances and memberships with members and non-members; got "
+                f"{d.shape}, {y.shape} with {int(y.sum())} members"
+            )
+        self.coef_[concept], self.intercept_[concept] = self._fit_one(d, y.astype(np.float64))
+        return self
+
     def _fit_one(self, d: FloatArray, y: FloatArray) -> tuple[float, float]:
         scaler = StandardScaler().fit(d[:, None])
         z = scaler.transform(d[:, None])

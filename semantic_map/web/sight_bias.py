@@ -131,10 +131,21 @@ class SightBias:
                 f"corrected_relative_xyz needs relative xyz ({n}, {n}, 3) and noun probabilities ({n}, "
                 f"{len(self.nouns)}); got {rel.shape} and {p.shape}"
             )
-        expected = np.einsum("ij,ij->i", p, self.pulls_m(dimensions_whd, n))
-        pull = expected[:, None] * sight_directions(centres_xyz)  # (n, 2)
+        pull = self.shifts_m(centres_xyz, p, dimensions_whd)
         rel[:, :, :2] -= pull[:, None, :] - pull[None, :, :]
         return rel
+
+    def shifts_m(
+        self, centres_xyz: npt.ArrayLike, noun_proba: npt.ArrayLike, dimensions_whd: npt.ArrayLike | None = None
+    ) -> FloatArray:
+        """(n, 2): each percept's expected pull under ``noun_proba`` (n, nouns) along its horizontal sight
+        direction (x, y; m): the amount its measured centre lies off its object's, which the correction takes
+        back."""
+        p = np.asarray(noun_proba, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != len(self.nouns):
+            raise InputError(f"noun probabilities must be (n, {len(self.nouns)}), got shape {p.shape}")
+        expected = np.einsum("ij,ij->i", p, self.pulls_m(dimensions_whd, p.shape[0]))
+        return np.asarray(expected[:, None] * sight_directions(centres_xyz))
 
     def as_dict(self) -> dict[str, float]:
         """The pull per noun of a percept of zero size (with no size term: the pull)."""

@@ -15,6 +15,7 @@ from ...errors import SimulationError
 from ...perception.haptic import trace_stats
 from ...perception.pointcloud import PerceptionConfig
 from ...perception.visual import perceive_frame
+from ...tabletop_data import spatial_vector
 from ...vocabulary import load_tabletop_vocabulary
 from .behaviours import BehaviourConfig, apply_behaviour
 from .camera import DepthCamera, SensorNoise
@@ -106,11 +107,6 @@ def look_at_objects(
         set(object_ids),
     )
     return dict(seen.features)
-
-
-def spatial_vector(visual_first: np.ndarray, visual_second: np.ndarray) -> np.ndarray:
-    """135 = relative xyz (first − second, from the perceived positions) | visual first | visual second."""
-    return np.concatenate([visual_first[:3] - visual_second[:3], visual_first, visual_second])
 
 
 def interaction_features(
