@@ -170,6 +170,8 @@ def _evaluate(args: argparse.Namespace) -> int:
             doc["calibration_percepts"] = calibrated
             doc["calibration_temperatures"] = dict(getattr(model, "calibration_temperatures_", {}))
             doc["calibration_clique_weight"] = getattr(model, "calibration_clique_weight_", None)
+            doc["calibration_relation_pairs"] = getattr(model, "n_calibration_pairs_", 0)
+            doc["calibration_relation_laws"] = sorted(getattr(model, "calibration_relation_laws_", {}))
             doc["segmentation"] = {
                 "percepts": sum(len(s.percepts.objects) for s in scenes),
                 "merged": sum(s.merged for s in scenes),
@@ -185,14 +187,15 @@ def _robot_calibration(model: Any, train: Any, args: argparse.Namespace) -> int:
     calibration percepts, when the dataset folder holds them (and ``--no-robot-calibration`` is not given);
     returns how many percepts were used."""
     from ..tabletop_data import default_dataset_dir
-    from ..web.robot_calibration import CALIBRATION_FILE, load_calibration, refit_on_percepts
+    from ..web.robot_calibration import CALIBRATION_FILE, load_calibration_file, refit_on_percepts
 
     path = (args.data if args.data is not None else default_dataset_dir()) / CALIBRATION_FILE
     if args.no_robot_calibration or not path.is_file():
         return 0
-    percepts = load_calibration(path)
-    refit_on_percepts(model, train.objects, percepts)
-    return len(percepts)
+    calibration = load_calibration_file(path)
+    refit_on_percepts(model, train.objects, calibration.percepts, pairs=calibration.pairs)
+    model.n_calibration_pairs_ = len(calibration.pairs)
+    return len(calibration.percepts)
 
 
 def _calibration_note(calibrated: int) -> str:

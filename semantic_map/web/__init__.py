@@ -35,7 +35,11 @@ committed dataset and development seeds < 1000):
   relations (``stacked_negatives=False``; the exclusion clique says stacked pairs are "neither" there);
   relations nearly unpenalised (``l2=1e-6``: their training distances are separable; it also has the lowest
   nested out-of-fold log loss, 0.028 against 0.037 / 0.068 / 0.145 for 1e-4 / 1e-3 / 1e-2). Exclusive concepts
-  of the prototype detectors combine as products of binary evidences.
+  of the prototype detectors combine as products of binary evidences. In the robot regime the laws of the four
+  horizontal relations are refitted on the calibration file's pairs of one-object percepts (their truth, both
+  orders, unstacked pairs only; :mod:`.relation_calibration`, ``MIN_RELATION_PAIRS = 100`` members and
+  non-members needed), the prototypes kept: the formations set where a law crosses 50 % by the few of them near
+  the margin; the vertical laws stay the formations'.
 - nouns and adjectives are not told apart by prototypes but by a discriminative classifier
   (``LogisticDetector``: multinomial logistic regression on z-scored features winsorised at 4 sd, C = 1, one
   per exclusive group — the six nouns, each antonym pair), whose class probabilities are the unaries: the

@@ -8,8 +8,8 @@ object — it hosts exactly one true object and at least ``min_share`` of its pi
 joins the training objects as another instance of its noun and adjectives. :func:`refit_on_percepts` then
 refits the noun and adjective detectors (prototypes and calibration) on both, and fits the line-of-sight bias
 of the percepts' centres (:mod:`semantic_map.web.sight_bias`: the relation detectors then read pair offsets
-with each centre moved back along its sight line); the relation and verb detectors themselves are left as they
-are.
+with each centre moved back along its sight line); given the file's calibration pairs, the laws of the horizontal
+relation detectors are refitted on them (:mod:`.relation_calibration`); the verb detectors are left as they are.
 
 Temperatures (:func:`fit_temperatures`). Fitted on the percepts it is then asked about, a classifier's
 probabilities say how sure it is of objects it has seen; a robot's test objects are new instances. So the
@@ -30,42 +30,50 @@ readings and the cliques) gives the true nouns the largest likelihood; it is set
 classifiers read the same features, so on readings of unseen objects the cliques are worth less than a whole
 second opinion: on the committed file the fit is about 0.25.
 
-File (``robot_calibration.json`` in a dataset folder, written by ``tools/make_robot_calibration.py``):
-``{"format": "semantic_map.tabletop_robot_calibration/3", "seeds": [...], "percepts": [{"noun",
-"adjectives": {"hard|soft": "hard", ...}, "object": id, "centre_offset": [dx, dy, dz], "entity": [91]}]}``
-(``object``: the training object the percept shows; ``centre_offset``: the percept's bounding-box centre minus
-the object's, m, robot frame). Format ``/2`` files (no offsets) are read too and get no sight bias; format ``/1``
-files (no objects either) no temperatures.
+File: :mod:`.calibration_file` (the percepts, the pairs, their format). The pairs teach the horizontal relation
+detectors' laws (:mod:`.relation_calibration`).
 """
 
 from __future__ import annotations
 
 import copy
-import json
 import logging
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import DataFormatError, InputError
-from ..jsonio import load_json_file
-from ..tabletop_data import FLOAT_DECIMALS, FrozenMap, json_text
-from ..tabletop_data.percepts import PerceivedScene
+from ..errors import InputError
 from ..vocabulary import load_tabletop_vocabulary
+from .calibration_file import (
+    CALIBRATION_FILE,
+    CALIBRATION_FORMAT,
+    CalibrationFile,
+    CalibrationPair,
+    CalibrationPercept,
+    calibration_pairs,
+    calibration_percepts,
+    calibration_text,
+    dump_calibration,
+    load_calibration,
+    load_calibration_file,
+)
 from .clique_weight import fit_clique_weight
 from .interpret import TabletopWebModel
 from .logistic_detector import LogisticDetector, fit_temperature
+from .relation_calibration import refit_relation_laws
 from .sight_bias import SightBias, fit_sight_bias
 
 __all__ = [
     "CALIBRATION_FILE",
     "CALIBRATION_FORMAT",
     "TEMPERATURE_FOLDS",
+    "CalibrationFile",
+    "CalibrationPair",
     "CalibrationPercept",
     "HeldOutReadings",
+    "calibration_pairs",
     "calibration_percepts",
     "calibration_text",
     "dump_calibration",
@@ -73,16 +81,10 @@ __all__ = [
     "fit_temperatures",
     "held_out_readings",
     "load_calibration",
+    "load_calibration_file",
     "refit_on_percepts",
 ]
 
-CALIBRATION_FORMAT = "semantic_map.tabletop_robot_calibration/3"
-_READABLE_FORMATS = (
-    "semantic_map.tabletop_robot_calibration/1",
-    "semantic_map.tabletop_robot_calibration/2",
-    CALIBRATION_FORMAT,
-)
-CALIBRATION_FILE = "robot_calibration.json"
 #: folds (by object) of the out-of-fold readings the temperatures are fitted on
 TEMPERATURE_FOLDS = 5
 #: how many shuffled assignments of the objects to the folds are pooled: one assignment leaves the temperatures at
@@ -95,44 +97,6 @@ _log = logging.getLogger("semantic_map")
 _LOG_FLOOR = float(np.log(np.finfo(np.float64).tiny))
 
 
-@dataclass(frozen=True)
-class CalibrationPercept:
-    """One percept of a training object seen in a robot-regime scene."""
-
-    noun: str
-    adjectives: Mapping[str, str]  # "hard|soft" -> "hard"
-    entity: np.ndarray  # 91
-    object_id: int | None = None  # the training object it shows (None: not recorded, a format /1 file)
-    #: perceived minus true centre (m, robot frame; None: not recorded, a format /1 or /2 file)
-    centre_offset_m: np.ndarray | None = None
-
-    @property
-    def adjective_labels(self) -> tuple[str, ...]:
-        return tuple(self.adjectives.values())
-
-
-def calibration_percepts(scenes: Iterable[PerceivedScene], min_share: float = 0.9) -> tuple[CalibrationPercept, ...]:
-    """The percepts of ``scenes`` that are one object (see the module docstring), in scene and percept order."""
-    if not 0.5 < min_share <= 1.0:
-        raise InputError(f"min_share must lie in (0.5, 1], got {min_share!r}")
-    position = slice(*load_tabletop_vocabulary().entity_blocks["position_xyz"])
-    out = []
-    for s in scenes:
-        for p in s.percepts.objects:
-            rep = s.represented(p.id)
-            own = s.owners[p.id]
-            if len(rep) != 1:
-                continue
-            (oid,) = rep
-            if own.get(oid, 0) < min_share * sum(own.values()):
-                continue
-            t = s.truth.object(oid)
-            entity = np.asarray(p.entity, dtype=np.float64)
-            offset = entity[position] - np.asarray(t.position, dtype=np.float64)
-            out.append(CalibrationPercept(t.noun, FrozenMap(dict(t.adjectives)), entity, int(oid), offset))
-    return tuple(out)
-
-
 def refit_on_percepts(
     model: TabletopWebModel,
     training_objects: Sequence[Any],
@@ -140,12 +104,15 @@ def refit_on_percepts(
     temperature_folds: int = TEMPERATURE_FOLDS,
     temperature_repeats: int = TEMPERATURE_REPEATS,
     fit_clique_weight: bool = True,
+    pairs: Sequence[CalibrationPair] = (),
 ) -> TabletopWebModel:
     """Refit ``model``'s noun and adjective detectors on the training objects (``split == "train"``) and the
     calibration percepts, then fit their temperatures (:func:`fit_temperatures`; ``temperature_folds`` < 2, a
     file without object ids or prototype detectors: none) and, on the same readings, the weight of the
-    noun-adjective cliques (``fit_clique_weight``; :func:`fit_calibration_clique_weight`, set on ``model.mrf``).
-    In place; returns the model."""
+    noun-adjective cliques (``fit_clique_weight``; :func:`fit_calibration_clique_weight`, set on ``model.mrf``);
+    given calibration ``pairs`` of these percepts, refit the horizontal relation laws on them
+    (:func:`~semantic_map.web.relation_calibration.refit_relation_laws`, kept as ``model.calibration_relation_laws_``,
+    empty without pairs). In place; returns the model."""
     if not percepts:
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
     if temperature_repeats < 1:
@@ -165,6 +132,8 @@ def refit_on_percepts(
                 model.mrf.noun_adjective_weight = weight
     model.calibration_temperatures_ = temps  # type: ignore[attr-defined]
     model.calibration_clique_weight_ = weight  # type: ignore[attr-defined]
+    laws = refit_relation_laws(model, percepts, pairs) if pairs else {}
+    model.calibration_relation_laws_ = laws  # type: ignore[attr-defined]
     return model
 
 
@@ -326,62 +295,3 @@ def fit_calibration_clique_weight(model: TabletopWebModel, readings: HeldOutRead
     )
     _log.info("robot calibration: noun-adjective clique weight %.3f", w)
     return w
-
-
-def dump_calibration(percepts: Iterable[CalibrationPercept], seeds: Sequence[int]) -> dict[str, Any]:
-    """The calibration file's document."""
-    return {
-        "format": CALIBRATION_FORMAT,
-        "seeds": [int(s) for s in seeds],
-        "percepts": [
-            {
-                "noun": p.noun,
-                "adjectives": dict(p.adjectives),
-                **({} if p.object_id is None else {"object": int(p.object_id)}),
-                **(
-                    {}
-                    if p.centre_offset_m is None
-                    else {"centre_offset": [round(float(v), FLOAT_DECIMALS) + 0.0 for v in p.centre_offset_m]}
-                ),
-                "entity": [round(float(v), FLOAT_DECIMALS) + 0.0 for v in p.entity],
-            }
-            for p in percepts
-        ],
-    }
-
-
-def calibration_text(doc: Mapping[str, Any]) -> str:
-    """The calibration document as JSON text, one percept per line (:func:`~semantic_map.tabletop_data.json_text`'s
-    rule for lists; deterministic, keys sorted)."""
-    head = json.dumps({k: v for k, v in doc.items() if k != "percepts"}, sort_keys=True, allow_nan=False)
-    return head[:-1] + ', "percepts": ' + json_text(list(doc["percepts"]), sort_keys=True).rstrip("\n") + "}\n"
-
-
-def load_calibration(path: str | Path) -> tuple[CalibrationPercept, ...]:
-    """Read a calibration file (see the module docstring)."""
-    voc = load_tabletop_vocabulary()
-    doc = load_json_file(path, what="robot calibration file")
-    where = str(path)
-    if not isinstance(doc, dict) or doc.get("format") not in _READABLE_FORMATS:
-        raise DataFormatError(where, "format", f"expected {CALIBRATION_FORMAT!r}; regenerate the file")
-    version = _READABLE_FORMATS.index(doc["format"]) + 1
-    needs_object, needs_offset = version >= 2, version >= 3
-    out = []
-    for k, raw in enumerate(doc.get("percepts", [])):
-        try:
-            entity = np.asarray(raw["entity"], dtype=np.float64)
-            noun, adjectives = str(raw["noun"]), FrozenMap({str(a): str(v) for a, v in raw["adjectives"].items()})
-            object_id = int(raw["object"]) if needs_object else None
-            offset = np.asarray(raw["centre_offset"], dtype=np.float64) if needs_offset else None
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
-            fields = ", ".join(["noun", "adjectives", *(["object"] if needs_object else [])])
-            fields += ", centre_offset and entity" if needs_offset else " and entity"
-            raise DataFormatError(where, f"percepts[{k}]", f"expected {fields}: {exc!r}") from exc
-        if entity.shape != (voc.entity_length,) or not np.all(np.isfinite(entity)):
-            raise DataFormatError(where, f"percepts[{k}].entity", f"expected {voc.entity_length} finite numbers")
-        if offset is not None and (offset.shape != (3,) or not np.all(np.isfinite(offset))):
-            raise DataFormatError(where, f"percepts[{k}].centre_offset", "expected 3 finite numbers (m)")
-        if noun not in voc.nouns:
-            raise DataFormatError(where, f"percepts[{k}].noun", f"unknown noun {noun!r}; expected one of {voc.nouns}")
-        out.append(CalibrationPercept(noun, adjectives, entity, object_id, offset))
-    return tuple(out)

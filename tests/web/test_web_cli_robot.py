@@ -57,6 +57,9 @@ def test_robot_regime_scores_percepts_against_the_true_objects(tmp_path: Path) -
     assert set(temps) == {"nouns", "hard|soft", "noisy|silent", "tall|short", "thin|thick", "round|edgy"}
     assert all(0.05 <= t <= 20.0 for t in temps.values())
     assert 0.0 <= doc["calibration_clique_weight"] <= 2.0  # fitted on the same readings
+    # the committed file's pairs of one-object percepts teach the four horizontal relations' laws
+    assert doc["calibration_relation_pairs"] > 1000
+    assert doc["calibration_relation_laws"] == ["behind", "in_front_of", "left", "right"]
     r = run("evaluate", "tabletop", "--robot-scenes", str(tmp_path / "robot"), "--json", str(saved), "--quiet")
     assert r.returncode == 0, r.stderr
     back = json.loads(saved.read_text())
