@@ -194,7 +194,6 @@ def _robot_calibration(model: Any, train: Any, args: argparse.Namespace) -> int:
         return 0
     calibration = load_calibration_file(path)
     refit_on_percepts(model, train.objects, calibration.percepts, pairs=calibration.pairs)
-    model.n_calibration_pairs_ = len(calibration.pairs)
     return len(calibration.percepts)
 
 

@@ -56,6 +56,7 @@ from .records import (
     TabletopDataset,
     TabletopObject,
     adjective_key,
+    inverse_value,
     relation_axis,
     spatial_vector,
 )
@@ -84,6 +85,7 @@ __all__ = [
     "dump_queries",
     "dump_scenes",
     "formations_from_json",
+    "inverse_value",
     "load_tabletop_dataset",
     "objects_from_json",
     "parse_query_text",

@@ -32,6 +32,7 @@ __all__ = [
     "TabletopDataset",
     "TabletopObject",
     "adjective_key",
+    "inverse_value",
     "relation_axis",
     "spatial_vector",
 ]
@@ -69,9 +70,15 @@ def adjective_key(pair: Sequence[str]) -> str:
 
 def spatial_vector(visual_first: np.ndarray, visual_second: np.ndarray) -> np.ndarray:
     """A pair's 135-vector from its two objects' visual 66-vectors (the entity vector's first 66 entries):
-    relative xyz (first − second, from the perceived positions) | visual first | visual second."""
+    relative xyz (first − second, from the perceived positions) | visual first | visual second. Stacks of pairs
+    ((..., 66) each) give (..., 135)."""
     a, b = np.asarray(visual_first, dtype=np.float64), np.asarray(visual_second, dtype=np.float64)
-    return np.concatenate([a[:3] - b[:3], a, b])
+    return np.concatenate([a[..., :3] - b[..., :3], a, b], axis=-1)
+
+
+def inverse_value(relation: str) -> str:
+    """An axis value read with the pair's two objects swapped: the inverse relation, or ``"neither"``."""
+    return relation if relation == NEITHER else load_tabletop_vocabulary().inverse_relation[relation]
 
 
 class FrozenMap(dict):
@@ -195,7 +202,7 @@ class ScenePair:
             return rel
         if first != self.second:
             raise InputError(f"object {first} is not in the pair ({self.first}, {self.second})")
-        return rel if rel == NEITHER else load_tabletop_vocabulary().inverse_relation[rel]
+        return inverse_value(rel)
 
     def features_for(self, first: int) -> np.ndarray:
         """The spatial vector with ``first`` as first object."""

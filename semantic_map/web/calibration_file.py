@@ -136,24 +136,14 @@ def calibration_pairs(
     out = []
     for s in scenes:
         chosen = list(_one_object_percepts(s, min_share))
-        truth = {(p.first, p.second): p.axes for p in s.truth.pairs}
         for a in range(len(chosen)):
             for b in range(a + 1, len(chosen)):
                 oa, ob = chosen[a][1], chosen[b][1]
-                axes = _axes_first_second(truth, oa, ob)
+                pair = s.truth.pair(oa, ob)
+                axes = {axis.value: pair.value(axis, oa) for axis in PAIR_AXES}
                 out.append(CalibrationPair(start + a, start + b, FrozenMap(axes)))
         start += len(chosen)
     return tuple(out)
-
-
-def _axes_first_second(truth: Mapping[tuple[int, int], Mapping[Any, str]], a: int, b: int) -> dict[str, str]:
-    """The truth of "a REL b" per axis from the scene's pairs (stored with either object first)."""
-    voc = load_tabletop_vocabulary()
-    if (a, b) in truth:
-        return {str(Axis(k).value): v for k, v in truth[(a, b)].items()}
-    if (b, a) in truth:
-        return {str(Axis(k).value): v if v == NEITHER else voc.inverse_relation[v] for k, v in truth[(b, a)].items()}
-    raise InputError(f"the scene's truth has no pair of objects {a} and {b}")
 
 
 def dump_calibration(

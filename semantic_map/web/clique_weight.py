@@ -112,11 +112,10 @@ def fit_clique_weight(
     if len(u) == 0:
         raise InputError("fit_clique_weight needs at least one reading")
     y = _labels(noun_labels, u.shape)
-    rows = np.arange(len(y))
     flat_v = v.reshape(len(u), -1)
 
     def loss(w: float) -> float:
-        return float(-np.mean(sub_web_noun_log_posterior(u, flat_v, t, w)[rows, y]))
+        return clique_log_loss(u, flat_v, t, y, w)
 
     grid = np.linspace(0.0, max_weight, round(max_weight / grid_step) + 1)
     losses = [loss(float(w)) for w in grid]

@@ -34,10 +34,11 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..tabletop_data import NEITHER, Axis, relation_axis, spatial_vector
+from ..tabletop_data import NEITHER, Axis, inverse_value, relation_axis, spatial_vector
 from .calibration import ConceptDetector
 from .calibration_file import CalibrationPair, CalibrationPercept
 from .factor_graph import FloatArray
+from .scene_evidence import reverse_spatial
 
 __all__ = ["MIN_RELATION_PAIRS", "calibration_pair_features", "refit_relation_laws"]
 
@@ -64,9 +65,7 @@ def calibration_pair_features(
     entity = np.stack([np.asarray(p.entity, dtype=np.float64) for p in percepts])
     first = np.asarray([q.first for q in pairs], dtype=np.intp)
     second = np.asarray([q.second for q in pairs], dtype=np.intp)
-    ends = list(zip(first, second, strict=True))
-    forward = np.stack([spatial_vector(entity[a, visual], entity[b, visual]) for a, b in ends])
-    backward = np.stack([spatial_vector(entity[b, visual], entity[a, visual]) for a, b in ends])
+    forward = spatial_vector(entity[first, visual], entity[second, visual])
     r0 = voc.spatial_blocks["relative_xyz"][0]
     bias = det.sight_bias_
     if bias is not None:
@@ -77,10 +76,9 @@ def calibration_pair_features(
             entity[:, slice(*blocks["position_xyz"])], truth, entity[:, slice(*blocks["dimensions_whd"])]
         )
         forward[:, r0 : r0 + 2] -= shift[first] - shift[second]
-        backward[:, r0 : r0 + 2] -= shift[second] - shift[first]
     axes = [dict(q.axes) for q in pairs]
-    inverse = [{k: v if v == NEITHER else voc.inverse_relation[v] for k, v in a.items()} for a in axes]
-    return np.concatenate([forward, backward]), axes + inverse
+    inverse = [{k: inverse_value(v) for k, v in a.items()} for a in axes]
+    return np.concatenate([forward, reverse_spatial(forward, voc)]), axes + inverse
 
 
 def refit_relation_laws(

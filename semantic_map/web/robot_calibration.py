@@ -112,7 +112,7 @@ def refit_on_percepts(
     noun-adjective cliques (``fit_clique_weight``; :func:`fit_calibration_clique_weight`, set on ``model.mrf``);
     given calibration ``pairs`` of these percepts, refit the horizontal relation laws on them
     (:func:`~semantic_map.web.relation_calibration.refit_relation_laws`, kept as ``model.calibration_relation_laws_``,
-    empty without pairs). In place; returns the model."""
+    empty without pairs; their number as ``model.n_calibration_pairs_``). In place; returns the model."""
     if not percepts:
         raise InputError("no calibration percepts; generate them with tools/make_robot_calibration.py")
     if temperature_repeats < 1:
@@ -121,6 +121,7 @@ def refit_on_percepts(
     model.detectors.fit_entity_detectors([*train, *percepts])
     model.detectors.sight_bias_ = _sight_bias(percepts, model.detectors.vocabulary.nouns)
     model.n_calibration_percepts_ = len(percepts)  # type: ignore[attr-defined]
+    model.n_calibration_pairs_ = len(pairs)  # type: ignore[attr-defined]
     temps: dict[str, float] = {}
     weight: float | None = None
     if temperature_folds >= 2:

@@ -23,6 +23,7 @@ import numpy.typing as npt
 
 from ..errors import InputError
 from ..vocabulary import TabletopVocabulary
+from .calibration import log_sigmoid
 from .factor_graph import FloatArray
 
 __all__ = ["SUPPORT_RISE_M", "SUPPORT_RISE_SCALE_M", "check_support_rise", "support_rise_log_gate"]
@@ -56,5 +57,4 @@ def support_rise_log_gate(
     z = e[:, vocabulary.entity_blocks["position_xyz"][0] + 2]
     height = e[:, vocabulary.entity_blocks["dimensions_whd"][0] + 1]
     top = z + 0.5 * height
-    d = (top[:, None] - top[None, :] - float(rise_m)) / float(scale_m)
-    return np.asarray(-np.logaddexp(0.0, -d))
+    return log_sigmoid((top[:, None] - top[None, :] - float(rise_m)) / float(scale_m))
